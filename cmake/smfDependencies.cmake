@@ -1,0 +1,56 @@
+# Finds smf's dependencies (all Debian packages) and links them to a target.
+# Shared by the build tree and by the installed smfConfig.cmake, so both agree.
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tinyobjloader REQUIRED)   # compiled library; we use its float variant
+find_package(nlohmann_json 3 REQUIRED) # configs, annotations, meta.json, checkpoints
+find_package(Spectra REQUIRED)         # shift-invert eigensolver for the WKS
+
+if(SMF_USE_OPENMP)
+  find_package(OpenMP)
+endif()
+
+# Debian's libsuitesparse-dev ships no CMake config: find CHOLMOD by path.
+if(SMF_USE_CHOLMOD AND NOT TARGET smf_cholmod)
+  find_path(SMF_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+  find_library(SMF_CHOLMOD_LIBRARY cholmod)
+  if(SMF_CHOLMOD_INCLUDE_DIR AND SMF_CHOLMOD_LIBRARY)
+    add_library(smf_cholmod INTERFACE IMPORTED)
+    set_target_properties(smf_cholmod PROPERTIES
+      INTERFACE_INCLUDE_DIRECTORIES "${SMF_CHOLMOD_INCLUDE_DIR}"
+      INTERFACE_LINK_LIBRARIES "${SMF_CHOLMOD_LIBRARY}"
+      INTERFACE_COMPILE_DEFINITIONS "SMF_HAVE_CHOLMOD=1")
+  endif()
+endif()
+
+if(SMF_USE_ASSIMP AND NOT TARGET assimp::assimp)
+  find_package(assimp QUIET)
+endif()
+
+if(SMF_USE_BLAS AND NOT TARGET smf_blas)
+  find_package(BLAS)
+  if(BLAS_FOUND)
+    add_library(smf_blas INTERFACE IMPORTED)
+    set_target_properties(smf_blas PROPERTIES
+      INTERFACE_LINK_LIBRARIES "${BLAS_LIBRARIES}"
+      INTERFACE_COMPILE_DEFINITIONS "EIGEN_USE_BLAS")
+  endif()
+endif()
+
+function(smf_link_dependencies target)
+  target_link_libraries(${target} INTERFACE Eigen3::Eigen tinyobjloader::tinyobjloader
+                        nlohmann_json::nlohmann_json Spectra::Spectra)
+  if(TARGET OpenMP::OpenMP_CXX)
+    target_link_libraries(${target} INTERFACE OpenMP::OpenMP_CXX)
+  endif()
+  if(TARGET smf_cholmod)
+    target_link_libraries(${target} INTERFACE smf_cholmod)
+  endif()
+  if(TARGET assimp::assimp)
+    target_link_libraries(${target} INTERFACE assimp::assimp)
+    target_compile_definitions(${target} INTERFACE SMF_HAVE_ASSIMP=1)
+  endif()
+  if(TARGET smf_blas)
+    target_link_libraries(${target} INTERFACE smf_blas)
+  endif()
+endfunction()

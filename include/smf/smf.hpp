@@ -1,0 +1,3 @@
+#pragma once
+// The umbrella header: every layer of smf.
+#include "smf/tensor.hpp"

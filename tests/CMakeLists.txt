@@ -1,0 +1,20 @@
+# One doctest binary per layer (tests mirror include/smf/<layer>/); each layer's .cpp files are
+# globbed, so adding a test file needs no CMake change.
+find_package(doctest REQUIRED)
+
+add_library(smf_test_main OBJECT main.cpp)
+target_link_libraries(smf_test_main PUBLIC smf::smf doctest::doctest smf_project_options)
+
+foreach(layer tensor nn geom ode data model)
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  if(layer_sources)
+    add_executable(smf_test_${layer} ${layer_sources})
+    target_link_libraries(smf_test_${layer} PRIVATE smf_test_main)
+    target_compile_definitions(smf_test_${layer} PRIVATE
+      SMF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      SMF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_test(NAME ${layer} COMMAND smf_test_${layer})
+  endif()
+endforeach()
+
+add_subdirectory(packaging)
