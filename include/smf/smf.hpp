@@ -1,3 +1,4 @@
 #pragma once
 // The umbrella header: every layer of smf.
 #include "smf/tensor.hpp"
+#include "smf/data.hpp"

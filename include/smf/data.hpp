@@ -1,0 +1,7 @@
+#pragma once
+// The data layer: readers (NPY, BVH, MD2, rigged assets), keypoints and annotations, 2D keypoints,
+// procedural characters and the dataset format.
+#include "smf/data/atomic_write.hpp"
+#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints.hpp"
+#include "smf/data/npy.hpp"

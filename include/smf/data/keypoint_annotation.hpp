@@ -1,0 +1,166 @@
+#pragma once
+// Keypoints on any mesh: an annotation lists, per keypoint, a set of faces; the keypoint is the
+// mean centroid of those faces in every frame (as in the paper, keypoints are always extracted
+// from the mesh). On disk: JSON {"pelvis": [face indices], "left_hip": [...], ...}, all 22 names.
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "smf/data/atomic_write.hpp"
+#include "smf/data/keypoints.hpp"
+#include "smf/geom/mesh.hpp"
+
+namespace smf {
+
+struct KeypointAnnotation {
+  std::array<std::vector<int>, kNumKeypoints> faces;  // per keypoint, face indices (non-empty)
+};
+
+// Check every keypoint has at least one face and all indices are in [0, num_faces).
+// `source` names the file (or object) in the message.
+inline void validate_keypoint_annotation(const KeypointAnnotation& a, int num_faces, const std::string& source) {
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const auto& fs = a.faces[size_t(k)];
+    const std::string& name = keypoint_names()[size_t(k)];
+    if (fs.empty()) throw std::runtime_error(source + ": keypoint '" + name + "' has no faces");
+    for (size_t i = 0; i < fs.size(); ++i)
+      if (fs[i] < 0 || (num_faces >= 0 && fs[i] >= num_faces))
+        throw std::runtime_error(source + ": keypoint '" + name + "' entry " + std::to_string(i) + ": face " +
+                                 std::to_string(fs[i]) + " out of range [0, " + std::to_string(num_faces) + ")");
+  }
+}
+
+// From a parsed JSON object. num_faces < 0 skips the range check.
+inline KeypointAnnotation keypoint_annotation_from_json(const nlohmann::json& j, int num_faces = -1,
+                                                        const std::string& source = "keypoint annotation") {
+  if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object {keypoint name: [face indices]}");
+  KeypointAnnotation a;
+  std::array<bool, kNumKeypoints> seen{};
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const int k = find_keypoint(it.key());
+    if (k < 0) throw std::runtime_error(source + ": unknown keypoint name '" + it.key() + "'");
+    if (!it.value().is_array()) throw std::runtime_error(source + ": keypoint '" + it.key() + "' is not a list of face indices");
+    for (size_t i = 0; i < it.value().size(); ++i) {
+      const auto& v = it.value()[i];
+      if (!v.is_number_integer())
+        throw std::runtime_error(source + ": keypoint '" + it.key() + "' entry " + std::to_string(i) + " is not an integer");
+      a.faces[size_t(k)].push_back(v.get<int>());
+    }
+    seen[size_t(k)] = true;
+  }
+  for (int k = 0; k < kNumKeypoints; ++k)
+    if (!seen[size_t(k)]) throw std::runtime_error(source + ": keypoint '" + keypoint_names()[size_t(k)] + "' is missing");
+  validate_keypoint_annotation(a, num_faces, source);
+  return a;
+}
+
+// As a JSON object (e.g. to embed in a sequence's meta.json).
+inline nlohmann::json to_json(const KeypointAnnotation& a) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int k = 0; k < kNumKeypoints; ++k) j[keypoint_names()[size_t(k)]] = a.faces[size_t(k)];
+  return j;
+}
+
+inline KeypointAnnotation read_keypoint_annotation(const std::string& path, int num_faces = -1) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open keypoint annotation");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(path + ": invalid JSON: " + e.what());
+  }
+  return keypoint_annotation_from_json(j, num_faces, path);
+}
+
+// Written in SMPL order, one keypoint per line, atomically.
+inline void write_keypoint_annotation(const std::string& path, const KeypointAnnotation& a) {
+  validate_keypoint_annotation(a, -1, path);
+  write_file_atomic(path, [&](std::ostream& out) {
+    out << "{\n";
+    for (int k = 0; k < kNumKeypoints; ++k)
+      out << "  \"" << keypoint_names()[size_t(k)] << "\": " << nlohmann::json(a.faces[size_t(k)]).dump()
+          << (k + 1 < kNumKeypoints ? ",\n" : "\n");
+    out << "}\n";
+  });
+}
+
+namespace annotation_detail {
+inline Eigen::RowVector3d centroid(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int f) {
+  return (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+}
+}  // namespace annotation_detail
+
+// V  #V by 3 vertex positions of one frame
+// F  #F by 3 faces
+// returns 22 by 3 keypoint positions
+inline Eigen::MatrixXd keypoint_positions(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                          const KeypointAnnotation& a) {
+  if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument("keypoint_positions: V and F must have 3 columns");
+  validate_keypoint_annotation(a, int(F.rows()), "keypoint_positions");
+  Eigen::MatrixXd P(kNumKeypoints, 3);
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    Eigen::RowVector3d s = Eigen::RowVector3d::Zero();
+    for (int f : a.faces[size_t(k)]) {
+      for (int c = 0; c < 3; ++c)
+        if (F(f, c) < 0 || F(f, c) >= V.rows())
+          throw std::invalid_argument("keypoint_positions: face " + std::to_string(f) + " has vertex index " +
+                                      std::to_string(F(f, c)) + " outside [0, " + std::to_string(V.rows()) + ")");
+      s += annotation_detail::centroid(V, F, f);
+    }
+    P.row(k) = s / double(a.faces[size_t(k)].size());
+  }
+  return P;
+}
+
+inline Eigen::MatrixXd keypoint_positions(const Mesh& mesh, const KeypointAnnotation& a) {
+  return keypoint_positions(mesh.V, mesh.F, a);
+}
+
+// frames  T poses (#V by 3 each) of the mesh with faces F
+// returns T by 66 keypoint sequence (row t = keypoints of frame t, see keypoints.hpp)
+inline Eigen::MatrixXd keypoint_sequence(const std::vector<Eigen::MatrixXd>& frames, const Eigen::MatrixXi& F,
+                                         const KeypointAnnotation& a) {
+  Eigen::MatrixXd S(Eigen::Index(frames.size()), 3 * kNumKeypoints);
+  for (size_t t = 0; t < frames.size(); ++t) {
+    const Eigen::MatrixXd P = keypoint_positions(frames[t], F, a);
+    for (int k = 0; k < kNumKeypoints; ++k) S.block<1, 3>(Eigen::Index(t), 3 * k) = P.row(k);
+  }
+  return S;
+}
+
+// Build an annotation from 3D joint positions on the rest mesh: each keypoint gets the faces
+// whose centroid lies within `radius` of its joint, or the nearest face when none does. Joints
+// usually sit inside the body, so a radius a little above the local half-thickness gives a
+// ring of faces whose mean centroid stays near the joint.
+// V       #V by 3 rest vertices
+// F       #F by 3 faces
+// joints  22 by 3 joint positions in SMPL order
+inline KeypointAnnotation annotation_from_joints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                                 const Eigen::MatrixXd& joints, double radius) {
+  if (joints.rows() != kNumKeypoints || joints.cols() != 3)
+    throw std::invalid_argument("annotation_from_joints: joints must be 22 by 3, got " + std::to_string(joints.rows()) +
+                                " by " + std::to_string(joints.cols()));
+  if (F.rows() == 0) throw std::invalid_argument("annotation_from_joints: mesh has no faces");
+  if (!(radius >= 0)) throw std::invalid_argument("annotation_from_joints: radius must be >= 0");
+  Eigen::MatrixXd C(F.rows(), 3);
+  for (int f = 0; f < F.rows(); ++f) C.row(f) = annotation_detail::centroid(V, F, f);
+  KeypointAnnotation a;
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const Eigen::RowVector3d j = joints.row(k);
+    Eigen::Index nearest = 0;
+    const Eigen::VectorXd d2 = (C.rowwise() - j).rowwise().squaredNorm();
+    d2.minCoeff(&nearest);
+    for (int f = 0; f < F.rows(); ++f)
+      if (d2(f) <= radius * radius) a.faces[size_t(k)].push_back(f);
+    if (a.faces[size_t(k)].empty()) a.faces[size_t(k)].push_back(int(nearest));
+  }
+  return a;
+}
+
+}  // namespace smf
