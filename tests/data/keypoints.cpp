@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 TEST_CASE("the 22 keypoints are in SMPL order with a consistent tree") {
   CHECK(smf::kNumKeypoints == 22);
@@ -33,4 +35,43 @@ TEST_CASE("keypoint sequences round-trip through keypoints.npy as T x K x D") {
   CHECK_THROWS_AS(smf::keypoint_frame(S, 4, 2), std::invalid_argument);
   CHECK_THROWS_AS(smf::write_keypoints_npy(p, S, 3), std::invalid_argument);
   std::remove(p.c_str());
+}
+
+TEST_CASE("missing keypoints are interpolated along their chain, with a warning each") {
+  // A straight vertical figure: keypoint k at height k (one frame), x = 0; frame 2 doubled.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2, 66);
+  for (int k = 0; k < 22; ++k) {
+    S(0, 3 * k + 1) = k;
+    S(1, 3 * k + 1) = 2 * k;
+  }
+  const Eigen::MatrixXd truth = S;
+  std::array<bool, 22> present;
+  present.fill(true);
+  present[6] = present[9] = false;  // spine2, spine3 between spine1 (3) and neck (12)
+  present[13] = false;              // left_collar between spine3 (missing) and left_shoulder (16)
+  S.col(3 * 6 + 1).setConstant(-99);
+  std::vector<std::string> warnings;
+  {
+    smf::WarningCapture capture([&](const std::string& w) { warnings.push_back(w); });
+    smf::fill_missing_keypoints(S, present, "test source");
+  }
+  CHECK(warnings.size() == 3);
+  CHECK(warnings[0] == "test source: keypoint 'spine2' missing, interpolated between 'spine1' and 'neck'");
+  CHECK(S(0, 3 * 6 + 1) == doctest::Approx(3 + (12 - 3) / 3.0));
+  CHECK(S(1, 3 * 9 + 1) == doctest::Approx(2 * (3 + 2 * (12 - 3) / 3.0)));
+  CHECK(S(0, 3 * 13 + 1) == doctest::Approx(3 + (16 - 3) * 3.0 / 4.0));  // spine1 -> left_shoulder, 3 of 4 steps
+  CHECK(S.col(3 * 15 + 1) == truth.col(3 * 15 + 1));
+
+  present.fill(true);
+  present[0] = false;
+  S = truth;
+  {
+    smf::WarningCapture capture([&](const std::string&) {});
+    smf::fill_missing_keypoints(S, present, "src");
+  }
+  CHECK(S(1, 1) == doctest::Approx(2 * 1.5));  // mean of hips at heights 1 and 2
+  present[20] = false;                          // a wrist: a chain end
+  smf::WarningCapture quiet([&](const std::string&) {});
+  CHECK_THROWS_WITH_AS(smf::fill_missing_keypoints(S, present, "src"), doctest::Contains("'left_wrist' is missing"),
+                       std::runtime_error);
 }

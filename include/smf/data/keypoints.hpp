@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "smf/data/npy.hpp"
+#include "smf/data/warning.hpp"
 
 namespace smf {
 
@@ -29,6 +30,57 @@ inline const std::array<int, kNumKeypoints>& keypoint_parents() {
   static const std::array<int, kNumKeypoints> parents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7,
                                                          8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
   return parents;
+}
+
+// The child that continues each keypoint's chain away from the pelvis (-1 at the ends: feet, head,
+// wrists); used to interpolate a keypoint a source lacks between its neighbours.
+inline const std::array<int, kNumKeypoints>& keypoint_chain_children() {
+  static const std::array<int, kNumKeypoints> children = {3, 4, 5, 6, 7, 8, 9, 10, 11, 12, -1,
+                                                          -1, 15, 16, 17, -1, 18, 19, 20, 21, -1, -1};
+  return children;
+}
+
+// Fill the keypoints a source lacks: a missing keypoint lies on the segment from its nearest
+// present ancestor a (m steps up) to its nearest present chain descendant d (n steps down), at
+// a + (d - a) m / (m + n); a missing pelvis (also as an ancestor) is the mean of the hips. Each
+// filled keypoint is reported once through warn(), naming `source`. Throws when one cannot be
+// derived (a chain end, or a chain with nothing present further along it).
+// S        T by 22*D keypoint sequence (columns of missing keypoints are overwritten)
+// present  which keypoints hold data
+inline void fill_missing_keypoints(Eigen::MatrixXd& S, const std::array<bool, kNumKeypoints>& present,
+                                   const std::string& source) {
+  if (S.cols() % kNumKeypoints != 0) throw std::invalid_argument(source + ": fill_missing_keypoints needs 22*D columns");
+  const int D = int(S.cols() / kNumKeypoints);
+  const auto& names = keypoint_names();
+  const auto& parents = keypoint_parents();
+  const auto& children = keypoint_chain_children();
+  const bool hips = present[1] && present[2];
+  const Eigen::MatrixXd given = S;
+  auto block = [&](int k) { return given.middleCols(k * D, D); };
+  const Eigen::MatrixXd pelvis = present[0] ? Eigen::MatrixXd(block(0)) : hips ? Eigen::MatrixXd(0.5 * (block(1) + block(2)))
+                                                                             : Eigen::MatrixXd();
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    if (present[size_t(k)]) continue;
+    if (k == 0) {
+      if (!hips) throw std::runtime_error(source + ": keypoint 'pelvis' is missing and cannot be derived without both hips");
+      S.middleCols(0, D) = pelvis;
+      warn(source + ": keypoint 'pelvis' missing, derived as the mean of the hips");
+      continue;
+    }
+    int a = k, m = 0;
+    while (a > 0 && !present[size_t(a)]) a = parents[size_t(a)], ++m;
+    int d = k, n = 0;
+    while (d >= 0 && !present[size_t(d)]) d = children[size_t(d)], ++n;
+    if (d < 0)
+      throw std::runtime_error(source + ": keypoint '" + names[size_t(k)] +
+                               "' is missing and cannot be interpolated (nothing present further along its chain)");
+    if (a == 0 && !present[0] && !hips)
+      throw std::runtime_error(source + ": keypoint '" + names[size_t(k)] + "' is missing, and so are the pelvis and a hip");
+    const Eigen::MatrixXd pa = a == 0 ? pelvis : Eigen::MatrixXd(block(a));
+    S.middleCols(k * D, D) = pa + (block(d) - pa) * (double(m) / double(m + n));
+    warn(source + ": keypoint '" + names[size_t(k)] + "' missing, interpolated between '" + names[size_t(a)] +
+         "' and '" + names[size_t(d)] + "'");
+  }
 }
 
 // Index of a keypoint name, or -1 when it is not one of the 22.
