@@ -2,3 +2,4 @@
 // The umbrella header: every layer of smf.
 #include "smf/tensor.hpp"
 #include "smf/data.hpp"
+#include "smf/geom.hpp"
