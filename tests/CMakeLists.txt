@@ -4,6 +4,7 @@ find_package(doctest REQUIRED)
 
 add_library(smf_test_main OBJECT main.cpp)
 target_link_libraries(smf_test_main PUBLIC smf::smf doctest::doctest smf_project_options)
+target_include_directories(smf_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(layer tensor nn geom ode data model)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)

@@ -1,0 +1,16 @@
+#pragma once
+// The autodiff engine: tensors, the tape, differentiable ops and gradcheck.
+#include "smf/tensor/shape.hpp"
+#include "smf/tensor/buffer_pool.hpp"
+#include "smf/tensor/tensor.hpp"
+#include "smf/tensor/var.hpp"
+#include "smf/tensor/binary_ops.hpp"
+#include "smf/tensor/unary_ops.hpp"
+#include "smf/tensor/matmul.hpp"
+#include "smf/tensor/shape_ops.hpp"
+#include "smf/tensor/indexing.hpp"
+#include "smf/tensor/reduce_ops.hpp"
+#include "smf/tensor/softmax.hpp"
+#include "smf/tensor/layer_norm.hpp"
+#include "smf/tensor/losses.hpp"
+#include "smf/tensor/gradcheck.hpp"

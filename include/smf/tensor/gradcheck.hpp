@@ -1,0 +1,112 @@
+#pragma once
+// gradcheck: compares the tape's gradients of f with central finite differences, in double.
+// f may return any shape; it is reduced to a scalar with fixed random weights R, so every output
+// element is checked at once: phi(x) = sum(f(x) * R). The difference is the 4-point stencil
+// (error O(h^4)); a point within 2h of a kink (relu, abs, max) is skipped and counted.
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "smf/tensor/var.hpp"
+
+namespace smf {
+
+struct GradcheckOptions {
+  double step = 1e-4;                 // finite-difference step h
+  double rtol = 1e-6;                 // relative tolerance
+  double atol = 1e-9;                 // absolute tolerance (for gradients near zero)
+  int max_points_per_input = 64;      // larger inputs are subsampled at random
+  double kink_tol = 1e-4;             // change of slope inside the stencil, relative to the slope, that marks a kink
+  uint64_t seed = 7;
+};
+
+struct GradcheckResult {
+  bool ok = true;
+  double max_error = 0;  // max over checked points of |analytic - numeric| / max(|analytic|, |numeric|, atol / rtol)
+  int checked = 0, skipped_kinks = 0;
+  std::string report;
+  explicit operator bool() const { return ok; }
+};
+
+using GradcheckFunction = std::function<Var<double>(const std::vector<Var<double>>&)>;
+
+inline GradcheckResult gradcheck(const GradcheckFunction& f, std::vector<Tensor<double>> inputs,
+                                 const GradcheckOptions& opt = {}) {
+  GradcheckResult res;
+  std::mt19937_64 rng(opt.seed);
+  tape<double>().clear();
+
+  // Analytic gradients of phi = sum(f * R).
+  std::vector<Var<double>> vars;
+  for (const auto& t : inputs) vars.push_back(Var<double>::param(t));
+  Var<double> out = f(vars);
+  Tensor<double> R = Tensor<double>::randn(out.shape(), rng);
+  if (!out.requires_grad()) {
+    res.ok = false;
+    res.report = "gradcheck: the output does not depend on any input through the tape";
+    return res;
+  }
+  backward(out, R);
+
+  auto phi = [&](const std::vector<Tensor<double>>& xs) {
+    NoGradGuard guard;
+    std::vector<Var<double>> vs;
+    for (const auto& t : xs) vs.push_back(Var<double>::constant(t));
+    Var<double> y = f(vs);
+    return (y.value().array() * R.array()).sum();
+  };
+
+  std::ostringstream rep;
+  const double h = opt.step, floor = opt.atol / opt.rtol;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const int64_t n = inputs[k].numel();
+    std::vector<int64_t> points(n);
+    std::iota(points.begin(), points.end(), 0);
+    if (n > opt.max_points_per_input) {
+      std::shuffle(points.begin(), points.end(), rng);
+      points.resize(opt.max_points_per_input);
+    }
+    const Tensor<double> analytic = vars[k].has_grad() ? vars[k].grad() : Tensor<double>(inputs[k].shape());
+    for (int64_t p : points) {
+      const double x0 = inputs[k][p];
+      auto at = [&](double dx) {
+        inputs[k][p] = x0 + dx;
+        double v = phi(inputs);
+        inputs[k][p] = x0;
+        return v;
+      };
+      const double f0 = at(0), fp1 = at(h), fm1 = at(-h), fp2 = at(2 * h), fm2 = at(-2 * h);
+      // Smooth f has nearly equal second differences across the stencil; a kink inside it
+      // makes them jump by h times the change of slope.
+      const double d2c = fp1 - 2 * f0 + fm1, d2r = fp2 - 2 * fp1 + f0, d2l = f0 - 2 * fm1 + fm2;
+      const double spread = std::max({d2c, d2r, d2l}) - std::min({d2c, d2r, d2l});
+      const double slope = std::max(std::abs(fp1 - f0), std::abs(f0 - fm1)) / h;
+      if (spread > opt.kink_tol * h * slope + 1e-12 * (std::abs(f0) + 1)) {
+        ++res.skipped_kinks;
+        continue;
+      }
+      const double numeric = (-fp2 + 8 * fp1 - 8 * fm1 + fm2) / (12 * h);
+      const double a = analytic[p];
+      const double err = std::abs(a - numeric) / std::max({std::abs(a), std::abs(numeric), floor});
+      ++res.checked;
+      if (err > res.max_error) res.max_error = err;
+      if (err > opt.rtol) {
+        res.ok = false;
+        rep << "input " << k << " " << inputs[k].shape().str() << " element " << p << ": analytic " << a
+            << ", numeric " << numeric << ", relative error " << err << "\n";
+      }
+    }
+  }
+  if (res.checked == 0) {
+    res.ok = false;
+    rep << "no point was checked (all near kinks?)\n";
+  }
+  rep << "gradcheck: " << res.checked << " points, max relative error " << res.max_error << ", "
+      << res.skipped_kinks << " skipped near kinks";
+  res.report = rep.str();
+  return res;
+}
+
+}  // namespace smf

@@ -1,0 +1,35 @@
+#include <doctest/doctest.h>
+
+#include "support/random_tensor.hpp"
+
+using namespace smf;
+using smf::test::randn;
+using V = std::vector<Var<double>>;
+
+// A deliberately wrong op: the forward is x^2, the backward claims 3x.
+static Var<double> wrong_square(const Var<double>& x) {
+  Tensor<double> out = x.value();
+  out.array() *= x.value().array();
+  return record_op("wrong_square", std::move(out), {x}, [x](const Tensor<double>& g) {
+    x.grad().array() += 3.0 * x.value().array() * g.array();
+  });
+}
+
+TEST_CASE("gradcheck catches a wrong backward and reports the element") {
+  auto r = gradcheck([](const V& v) { return wrong_square(v[0]); }, {randn({4})});
+  CHECK(!r.ok);
+  CHECK(r.report.find("element") != std::string::npos);
+}
+
+TEST_CASE("gradcheck catches a missing gradient") {
+  auto r = gradcheck([](const V& v) { return v[0] * v[1].detach(); }, {randn({3}), randn({3})});
+  CHECK(!r.ok);
+}
+
+TEST_CASE("gradcheck subsamples large inputs") {
+  GradcheckOptions opt;
+  opt.max_points_per_input = 10;
+  auto r = gradcheck([](const V& v) { return tanh(v[0]); }, {randn({50, 40})}, opt);
+  CHECK(r.ok);
+  CHECK(r.checked == 10);
+}
