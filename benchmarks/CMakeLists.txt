@@ -5,3 +5,11 @@ foreach(source ${programs})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE smf::smf smf_project_options)
 endforeach()
+
+# The engine benchmark again with Eigen's products sent to OpenBLAS, to measure SMF_USE_BLAS.
+find_package(BLAS QUIET)
+if(BLAS_FOUND AND TARGET bench_tensor)
+  add_executable(bench_tensor_blas bench_tensor.cpp)
+  target_link_libraries(bench_tensor_blas PRIVATE smf::smf smf_project_options ${BLAS_LIBRARIES})
+  target_compile_definitions(bench_tensor_blas PRIVATE EIGEN_USE_BLAS)
+endif()
