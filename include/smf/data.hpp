@@ -3,6 +3,7 @@
 // procedural characters and the dataset format.
 #include "smf/data/atomic_write.hpp"
 #include "smf/data/bvh.hpp"
+#include "smf/data/bvh_keypoints.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/data/npy.hpp"
