@@ -23,7 +23,7 @@ struct ComponentOrientation {
 };
 
 inline std::vector<ComponentOrientation> orientation(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Components& comps) {
-  std::vector<ComponentOrientation> out(size_t(comps.count));
+  std::vector<ComponentOrientation> out(static_cast<size_t>(comps.count));
   // undirected edge -> (uses a->b with a < b, uses b->a)
   std::map<std::pair<int, int>, std::pair<int, int>> uses;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
