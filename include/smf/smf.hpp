@@ -1,5 +1,6 @@
 #pragma once
 // The umbrella header: every layer of smf.
 #include "smf/tensor.hpp"
+#include "smf/ode.hpp"
 #include "smf/data.hpp"
 #include "smf/geom.hpp"

@@ -1,0 +1,3 @@
+#pragma once
+// Integrators over tape states.
+#include "smf/ode/integrate.hpp"

@@ -1,0 +1,69 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "smf/ode.hpp"
+#include "support/random_tensor.hpp"
+
+using namespace smf;
+using smf::test::randn;
+using V = std::vector<Var<double>>;
+
+static double decay_error(ode::Method m, int steps) {
+  NoGradGuard guard;
+  auto h0 = Var<double>::constant(Tensor<double>::full({1}, 1.0));
+  auto states = ode::integrate(m, [](const Var<double>& h, double) { return -h; }, h0, 0.0, 1.0 / steps, steps);
+  return std::abs(states.back().item() - std::exp(-1.0));
+}
+
+TEST_CASE("integrators converge at their order on h' = -h") {
+  // Halving dt divides the error by 2^order.
+  CHECK(decay_error(ode::Method::euler, 20) / decay_error(ode::Method::euler, 40) == doctest::Approx(2).epsilon(0.05));
+  CHECK(decay_error(ode::Method::midpoint, 20) / decay_error(ode::Method::midpoint, 40) == doctest::Approx(4).epsilon(0.05));
+  CHECK(decay_error(ode::Method::rk4, 20) / decay_error(ode::Method::rk4, 40) == doctest::Approx(16).epsilon(0.05));
+  CHECK(decay_error(ode::Method::rk4, 10) < 1e-6);
+}
+
+TEST_CASE("the field's time argument advances by dt") {
+  NoGradGuard guard;
+  auto h0 = Var<double>::constant(Tensor<double>::full({1}, 0.0));
+  // h' = 2t integrates exactly with the midpoint rule: h(1) = 1.
+  auto f = [](const Var<double>& h, double t) { return h * 0.0 + 2 * t; };
+  CHECK(ode::integrate(ode::Method::midpoint, f, h0, 0.0, 0.1, 10).back().item() == doctest::Approx(1.0));
+}
+
+// A small MLP field h' = W2 tanh(W1 [h, c] + b1), conditioned on c.
+static Var<double> field(const V& p, const Var<double>& h, double t) {
+  auto x = concat<double>({h, p[4]}, 1);
+  return linear(tanh(linear(x, p[1], p[2]) + t), p[3]);
+}
+
+TEST_CASE("gradients through a 10-step integration pass gradcheck, for every method") {
+  for (auto m : {ode::Method::euler, ode::Method::midpoint, ode::Method::rk4}) {
+    CAPTURE(ode::to_string(m));
+    auto f = [m](const V& p) {
+      auto states = ode::integrate(m, [&](const Var<double>& h, double t) { return field(p, h, t); }, p[0], 0.0, 0.1, 10);
+      return states.back();
+    };
+    // h0 [2, 3], W1 [4, 5] (3 state + 2 condition), b1 [4], W2 [3, 4], condition [2, 2]
+    SMF_CHECK_GRAD(f, {randn({2, 3}), randn({4, 5}, 0.5), randn({4}), randn({3, 4}, 0.5), randn({2, 2})});
+  }
+}
+
+TEST_CASE("a truncation horizon stops gradients to the initial state, not to the field") {
+  auto W = Var<double>::param(Tensor<double>::full({1, 1}, -0.5));
+  auto h0 = Var<double>::param(Tensor<double>::full({1, 1}, 1.0));
+  auto f = [&](const Var<double>& h, double) { return matmul(h, W); };
+  backward(sum(ode::integrate(ode::Method::euler, f, h0, 0.0, 0.1, 10, 5).back()));
+  CHECK(!h0.has_grad());
+  CHECK(W.has_grad());
+  CHECK(W.grad()[0] != 0.0);
+  backward(sum(ode::integrate(ode::Method::euler, f, h0, 0.0, 0.1, 10).back()));
+  CHECK(h0.grad()[0] == doctest::Approx(std::pow(1 - 0.05, 10)));
+}
+
+TEST_CASE("unknown method names and shape-changing fields are errors") {
+  CHECK_THROWS_AS(ode::method_from_string("leapfrog"), std::invalid_argument);
+  auto h = Var<double>::constant(Tensor<double>({2}));
+  CHECK_THROWS_AS(ode::step(ode::Method::euler, [](const Var<double>&, double) { return Var<double>::constant(Tensor<double>({3})); }, h, 0.0, 0.1), ShapeError);
+}
