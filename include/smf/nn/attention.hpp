@@ -1,0 +1,147 @@
+#pragma once
+// attention: fused multi-head scaled dot-product self-attention, softmax(Q K^T / sqrt(dh)) V per
+// head, as one tape op. q, k, v are [..., T, d] with d = heads * dh; head h owns channels
+// [h*dh, (h+1)*dh) of every token. Every leading index b is one independent sequence (a mesh face,
+// a batch element), and the (b, head) pairs run in parallel.
+//
+// The forward keeps only each row's log-sum-exp; the backward recomputes the probabilities
+// (as flash attention does), so the tape holds O(T) per head instead of O(T^2):
+//   P = exp(S - lse),  dV = P^T dO,  dP = dO V^T,  dS = P * (dP - rowsum(dO * O)),
+//   dQ = dS K / sqrt(dh),  dK = dS^T Q / sqrt(dh).
+//
+// key_mask (optional, [..., T], q's shape without its last dimension): key j of sequence b takes
+// part iff key_mask[b, j] != 0 (a key padding mask). A query whose keys are all masked gets a zero
+// output and zero gradients, never NaN.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "smf/tensor.hpp"
+
+namespace smf::nn {
+
+namespace detail {
+template <class T>
+using HeadMap = Eigen::Map<MatrixRM<T>, 0, Eigen::OuterStride<>>;
+template <class T>
+using ConstHeadMap = Eigen::Map<const MatrixRM<T>, 0, Eigen::OuterStride<>>;
+
+// Per-thread scratch that only grows, so the hot loop never allocates.
+template <class T>
+MatrixRM<T>& attention_scratch(int which, int64_t rows, int64_t cols) {
+  thread_local MatrixRM<T> buf[2];
+  MatrixRM<T>& m = buf[which];
+  if (m.rows() != rows || m.cols() != cols) m.resize(rows, cols);
+  return m;
+}
+}  // namespace detail
+
+template <class T>
+Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t heads,
+                 const Tensor<T>& key_mask = Tensor<T>()) {
+  const Shape& s = q.shape();
+  if (s.rank() < 2) shape_error("attention", "q must be [..., T, d], got " + s.str());
+  if (k.shape() != s) shape_error("attention", s, k.shape(), "q and k differ:");
+  if (v.shape() != s) shape_error("attention", s, v.shape(), "q and v differ:");
+  const int64_t Tn = s[-2], d = s[-1];
+  if (heads <= 0 || d % heads)
+    shape_error("attention", "d = " + std::to_string(d) + " of " + s.str() + " is not divisible by heads = " +
+                                 std::to_string(heads));
+  const int64_t dh = d / heads, B = Tn * d ? s.numel() / (Tn * d) : 0;
+  const bool masked = key_mask.defined();
+  if (masked) {
+    std::vector<int64_t> md = s.dims();
+    md.pop_back();
+    if (key_mask.shape() != Shape(md)) shape_error("attention", s, key_mask.shape(), "key_mask must be q's shape without d; q and key_mask");
+  }
+  const T scale = T(1) / std::sqrt(T(dh));
+  const T neg_inf = -std::numeric_limits<T>::infinity();
+
+  Tensor<T> out = Tensor<T>::empty(s);
+  Tensor<T> lse = Tensor<T>::empty(Shape{B, heads, Tn});  // log-sum-exp of each row's scores
+  {
+    const T *pq = q.value().data(), *pk = k.value().data(), *pv = v.value().data();
+    const T* pm = masked ? key_mask.data() : nullptr;
+    T *po = out.data(), *pl = lse.data();
+    parallel_for(B * heads, Tn * Tn * dh, [=](int64_t bh) {
+      const int64_t b = bh / heads, h = bh % heads, off = b * Tn * d + h * dh;
+      detail::ConstHeadMap<T> Q(pq + off, Tn, dh, Eigen::OuterStride<>(d)), K(pk + off, Tn, dh, Eigen::OuterStride<>(d)),
+          V(pv + off, Tn, dh, Eigen::OuterStride<>(d));
+      detail::HeadMap<T> O(po + off, Tn, dh, Eigen::OuterStride<>(d));
+      MatrixRM<T>& S = detail::attention_scratch<T>(0, Tn, Tn);  // [T, T] scores, then probabilities
+      S.noalias() = (scale * Q) * K.transpose();
+      if (pm)
+        for (int64_t j = 0; j < Tn; ++j)
+          if (pm[b * Tn + j] == T(0)) S.col(j).setConstant(neg_inf);
+      T* l = pl + bh * Tn;
+      for (int64_t i = 0; i < Tn; ++i) {
+        T* row = S.data() + i * Tn;
+        T m = neg_inf;
+        for (int64_t j = 0; j < Tn; ++j) m = std::max(m, row[j]);
+        if (m == neg_inf) {  // every key masked: zero output, and lse = +inf zeroes P in the backward
+          std::fill(row, row + Tn, T(0));
+          l[i] = std::numeric_limits<T>::infinity();
+          continue;
+        }
+        T sum = 0;
+        for (int64_t j = 0; j < Tn; ++j) sum += (row[j] = std::exp(row[j] - m));
+        const T inv = T(1) / sum;
+        for (int64_t j = 0; j < Tn; ++j) row[j] *= inv;
+        l[i] = m + std::log(sum);
+      }
+      O.noalias() = S * V;
+    });
+  }
+
+  return record_op("attention", std::move(out), {q, k, v},
+                   [q, k, v, heads, key_mask, lse = std::move(lse), B, Tn, d, dh, scale](const Tensor<T>& g,
+                                                                                        const Tensor<T>& o) {
+    const T *pq = q.value().data(), *pk = k.value().data(), *pv = v.value().data(), *pg = g.data(), *po = o.data();
+    const T *pl = lse.data(), *pm = key_mask.defined() ? key_mask.data() : nullptr;
+    // Gradients are taken (allocated) here, outside the parallel loop.
+    T* gq = q.requires_grad() ? q.grad().data() : nullptr;
+    T* gk = k.requires_grad() ? k.grad().data() : nullptr;
+    T* gv = v.requires_grad() ? v.grad().data() : nullptr;
+    parallel_for(B * heads, Tn * Tn * dh, [=](int64_t bh) {
+      const int64_t b = bh / heads, h = bh % heads, off = b * Tn * d + h * dh;
+      const Eigen::OuterStride<> st(d);
+      detail::ConstHeadMap<T> Q(pq + off, Tn, dh, st), K(pk + off, Tn, dh, st), V(pv + off, Tn, dh, st),
+          G(pg + off, Tn, dh, st), O(po + off, Tn, dh, st);
+      MatrixRM<T>& P = detail::attention_scratch<T>(0, Tn, Tn);
+      MatrixRM<T>& dS = detail::attention_scratch<T>(1, Tn, Tn);
+      P.noalias() = (scale * Q) * K.transpose();
+      const T* l = pl + bh * Tn;
+      for (int64_t i = 0; i < Tn; ++i) {
+        T* row = P.data() + i * Tn;
+        for (int64_t j = 0; j < Tn; ++j) row[j] = (pm && pm[b * Tn + j] == T(0)) ? T(0) : std::exp(row[j] - l[i]);
+      }
+      if (gv) detail::HeadMap<T>(gv + off, Tn, dh, st).noalias() += P.transpose() * G;
+      if (!gq && !gk) return;
+      dS.noalias() = G * V.transpose();  // dP
+      for (int64_t i = 0; i < Tn; ++i) {
+        const T Di = G.row(i).dot(O.row(i));
+        T *ds = dS.data() + i * Tn, *p = P.data() + i * Tn;
+        for (int64_t j = 0; j < Tn; ++j) ds[j] = p[j] * (ds[j] - Di) * scale;
+      }
+      if (gq) detail::HeadMap<T>(gq + off, Tn, dh, st).noalias() += dS * K;
+      if (gk) detail::HeadMap<T>(gk + off, Tn, dh, st).noalias() += dS.transpose() * Q;
+    });
+  });
+}
+
+// The same attention composed from generic engine ops (reshape, permute, batched matmul,
+// softmax): the reference the fused kernel is tested and benchmarked against. Without a mask.
+template <class T>
+Var<T> attention_composed(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t heads) {
+  const Shape& s = q.shape();
+  if (s.rank() < 2 || k.shape() != s || v.shape() != s || s[-1] % heads)
+    shape_error("attention_composed", s, k.shape(), "q, k, v must be equal [..., T, heads * dh];");
+  const int64_t Tn = s[-2], d = s[-1], dh = d / heads, B = s.numel() / (Tn * d);
+  auto split = [&](const Var<T>& x) { return permute(reshape(x, {B, Tn, heads, dh}), {0, 2, 1, 3}); };  // [B,H,T,dh]
+  Var<T> Q = split(q), K = split(k), V = split(v);
+  Var<T> S = mul_scalar(matmul(Q, transpose(K)), T(1) / std::sqrt(T(dh)));  // [B,H,T,T]
+  Var<T> O = matmul(softmax(S, -1), V);                                      // [B,H,T,dh]
+  return reshape(permute(O, {0, 2, 1, 3}), s.dims());
+}
+
+}  // namespace smf::nn
