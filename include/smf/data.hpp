@@ -6,5 +6,6 @@
 #include "smf/data/bvh_keypoints.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
+#include "smf/data/md2.hpp"
 #include "smf/data/npy.hpp"
 #include "smf/data/warning.hpp"
