@@ -47,7 +47,7 @@ Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t head
   if (heads <= 0 || d % heads)
     shape_error("attention", "d = " + std::to_string(d) + " of " + s.str() + " is not divisible by heads = " +
                                  std::to_string(heads));
-  const int64_t dh = d / heads, B = Tn * d ? s.numel() / (Tn * d) : 0;
+  const int64_t dh = d / heads, B = Tn * d != 0 ? s.numel() / (Tn * d) : 0;
   const bool masked = key_mask.defined();
   if (masked) {
     std::vector<int64_t> md = s.dims();

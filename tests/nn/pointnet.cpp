@@ -1,0 +1,44 @@
+#include <doctest/doctest.h>
+
+#include "nn_test_util.hpp"
+
+using namespace smf;
+using namespace smf::nn;
+using smf::test::randn;
+using smf::test::Vd;
+
+TEST_CASE("PointNet equals the head MLP over [local, broadcast global max]") {
+  Rng rng(12);
+  PointNet<double> pn(PointNetOptions(3, 2).with_local({4}).with_global({5}).with_head_hidden({6}), rng);
+  test::randomize_parameters(pn);
+  auto x = Var<double>::constant(randn({7, 3}));
+  auto loc = pn.local(x);
+  auto glob = max(pn.global(loc), 0, true);  // [1, 5]
+  // The concatenation written out: every point gets [local, global].
+  std::vector<Var<double>> rows;
+  for (int i = 0; i < 7; ++i) rows.push_back(concat<double>({slice(loc, 0, i, i + 1), glob}, 1));
+  auto ref = pn.head(concat(rows, 0));
+  auto y = pn(x);
+  CHECK(y.shape() == Shape{7, 2});
+  CHECK((y.value().array() - ref.value().array()).abs().maxCoeff() < 1e-12);
+  // Batched input: each point set is pooled on its own.
+  auto xb = randn({2, 7, 3});
+  auto yb = pn(Var<double>::constant(xb));
+  auto y1 = pn(Var<double>::constant(xb.reshaped({14, 3}))).value();  // pools over both sets: differs
+  Tensor<double> second = Tensor<double>::empty({7, 3});
+  std::copy(xb.data() + 21, xb.data() + 42, second.data());
+  auto y2 = pn(Var<double>::constant(second)).value();
+  for (int i = 0; i < 14; ++i) CHECK(yb.value()[14 + i] == doctest::Approx(y2[i]));
+  (void)y1;
+  CHECK(pn.named_parameters().front().first == "local.layers.0.weight");
+  CHECK_THROWS_WITH_AS(pn(Var<double>::constant(randn({7, 4}))),
+                       "PointNet: input must be [N, 3] or [B, N, 3] with N >= 1, got [7, 4]", ShapeError);
+}
+
+TEST_CASE("PointNet passes gradcheck w.r.t. input and parameters (away from max ties)") {
+  Rng rng(13);
+  PointNet<double> pn(PointNetOptions(3, 2).with_local({4}).with_global({5}).with_head_hidden({4}), rng);
+  test::randomize_parameters(pn);
+  SMF_CHECK_MODULE_GRAD(pn, {randn({6, 3})}, [&](const Vd& v) { return pn(v[0]); });
+  SMF_CHECK_MODULE_GRAD(pn, {randn({2, 5, 3})}, [&](const Vd& v) { return pn(v[0]); });
+}
