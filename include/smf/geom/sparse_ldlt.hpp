@@ -85,13 +85,67 @@ class SparseLDLT {
   }
 
  private:
-  // Solve L D L^T y = y on columns [0, w) of the row-major block at Y (row stride ld).
+  // Solve L D L^T y = y on columns [0, w) of the row-major block at Y (row stride ld). Narrow
+  // blocks go through fixed-width kernels (a runtime-width inner loop costs more than the
+  // arithmetic when w is 1..8); wide ones through the runtime-width loop, which vectorizes.
   void sweep(double* Y, Eigen::Index ld, Eigen::Index w) const {
+    if (w >= 24) return sweep_wide(Y, ld, w);
+    while (w >= 8) {
+      sweep_fixed<8>(Y, ld);
+      Y += 8, w -= 8;
+    }
+    switch (w) {
+      case 7: sweep_fixed<7>(Y, ld); break;
+      case 6: sweep_fixed<6>(Y, ld); break;
+      case 5: sweep_fixed<5>(Y, ld); break;
+      case 4: sweep_fixed<4>(Y, ld); break;
+      case 3: sweep_fixed<3>(Y, ld); break;
+      case 2: sweep_fixed<2>(Y, ld); break;
+      case 1: sweep_fixed<1>(Y, ld); break;
+      default: break;
+    }
+  }
+
+  template <int W>
+  void sweep_fixed(double* Y, Eigen::Index ld) const {
     const Eigen::Index n = L_.rows();
     const int* outer = L_.outerIndexPtr();
     const int* inner = L_.innerIndexPtr();
     const double* val = L_.valuePtr();
     for (Eigen::Index j = 0; j < n; ++j) {  // L y = b: column j pushes y_j into the rows below
+      double a[W];
+      for (int c = 0; c < W; ++c) a[c] = Y[j * ld + c];
+      for (int p = outer[j]; p < outer[j + 1]; ++p) {
+        double* yi = Y + Eigen::Index(inner[p]) * ld;
+        const double l = val[p];
+        for (int c = 0; c < W; ++c) yi[c] -= l * a[c];
+      }
+    }
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (int c = 0; c < W; ++c) Y[j * ld + c] *= inv_d_[j];
+    for (Eigen::Index j = n - 1; j >= 0; --j) {  // L^T x = y: dot products, two accumulators
+      double a[W], b[W];
+      for (int c = 0; c < W; ++c) a[c] = Y[j * ld + c], b[c] = 0;
+      int p = outer[j];
+      for (; p + 1 < outer[j + 1]; p += 2) {
+        const double *y0 = Y + Eigen::Index(inner[p]) * ld, *y1 = Y + Eigen::Index(inner[p + 1]) * ld;
+        const double l0 = val[p], l1 = val[p + 1];
+        for (int c = 0; c < W; ++c) a[c] -= l0 * y0[c], b[c] -= l1 * y1[c];
+      }
+      if (p < outer[j + 1]) {
+        const double* y0 = Y + Eigen::Index(inner[p]) * ld;
+        for (int c = 0; c < W; ++c) a[c] -= val[p] * y0[c];
+      }
+      for (int c = 0; c < W; ++c) Y[j * ld + c] = a[c] + b[c];
+    }
+  }
+
+  void sweep_wide(double* Y, Eigen::Index ld, Eigen::Index w) const {
+    const Eigen::Index n = L_.rows();
+    const int* outer = L_.outerIndexPtr();
+    const int* inner = L_.innerIndexPtr();
+    const double* val = L_.valuePtr();
+    for (Eigen::Index j = 0; j < n; ++j) {
       const double* yj = Y + j * ld;
       for (int p = outer[j]; p < outer[j + 1]; ++p) {
         double* yi = Y + Eigen::Index(inner[p]) * ld;
@@ -104,7 +158,7 @@ class SparseLDLT {
       const double d = inv_d_[j];
       for (Eigen::Index c = 0; c < w; ++c) yj[c] *= d;
     }
-    for (Eigen::Index j = n - 1; j >= 0; --j) {  // L^T x = y: row j of L^T is column j of L
+    for (Eigen::Index j = n - 1; j >= 0; --j) {
       double* yj = Y + j * ld;
       for (int p = outer[j]; p < outer[j + 1]; ++p) {
         const double* yi = Y + Eigen::Index(inner[p]) * ld;
