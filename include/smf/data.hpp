@@ -12,3 +12,6 @@
 #include "smf/data/projection.hpp"
 #include "smf/data/smoothing.hpp"
 #include "smf/data/warning.hpp"
+#ifdef SMF_HAVE_ASSIMP
+#include "smf/data/assimp_scene.hpp"
+#endif

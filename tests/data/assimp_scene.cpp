@@ -1,0 +1,71 @@
+#ifdef SMF_HAVE_ASSIMP
+#include "smf/data/assimp_scene.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "test_models.hpp"
+
+// glTF's SimpleSkin: a 1 x 2 strip of 10 vertices, 2 joints (node 1 at y = 1, node 2 its child),
+// both inverse bind matrices translate by (-0.5, -1, 0); the animation turns node 2 about Z
+// (90 degrees at t = 1 s); weights on node 2 go 0, 0.25, 0.5, 0.75, 1 from bottom to top.
+TEST_CASE("assimp: glTF SimpleSkin rest mesh and baked skinning against closed form") {
+  const std::string path = assimp_model("glTF2/simple_skin/simple_skin.gltf");
+  const smf::RiggedAsset a(path, 0.0);
+  const smf::Mesh& rest = a.rest();
+  CHECK(rest.V.rows() == 10);
+  CHECK(rest.F.rows() == 8);
+  CHECK(rest.V.col(1).maxCoeff() == doctest::Approx(2.0));
+  REQUIRE(a.num_animations() == 1);
+  CHECK(a.animation_duration(0) == doctest::Approx(5.5));
+  // The rest pose is the skinned static pose: shifted by -0.5 in x. Find its top and bottom left.
+  int top = -1, bottom = -1;
+  for (int v = 0; v < 10; ++v) {
+    if ((rest.V.row(v) - Eigen::RowVector3d(-0.5, 2, 0)).norm() < 1e-6) top = v;
+    if ((rest.V.row(v) - Eigen::RowVector3d(-0.5, 0, 0)).norm() < 1e-6) bottom = v;
+  }
+  REQUIRE(top >= 0);
+  REQUIRE(bottom >= 0);
+  const Eigen::MatrixXd P = a.pose(0, 1.0);
+  // Top: T(0,1,0) Rz90 T(-0.5,-1,0) (0,2,0) = (0,1,0) + Rz90 (-0.5, 1, 0) = (-1, 0.5, 0).
+  CHECK(P(top, 0) == doctest::Approx(-1.0).epsilon(1e-5));
+  CHECK(P(top, 1) == doctest::Approx(0.5).epsilon(1e-5));
+  CHECK(P(bottom, 0) == doctest::Approx(-0.5).epsilon(1e-5));  // weight 1 on node 1: shifted only
+  CHECK(P(bottom, 1) == doctest::Approx(0.0).epsilon(1e-5));
+  const std::vector<Eigen::MatrixXd> frames = a.bake(0, 10.0);
+  CHECK(frames.size() == 56);
+  CHECK((frames[10] - P).norm() < 1e-9);
+  CHECK_THROWS_AS(a.pose(1, 0.0), std::invalid_argument);
+  const smf::RiggedAsset scaled(path, 1.7);
+  CHECK(scaled.rest().V.col(1).maxCoeff() == doctest::Approx(1.7));
+  CHECK((scaled.pose(0, 1.0) - P * (1.7 / 2.0)).norm() < 1e-9);
+}
+
+TEST_CASE("assimp: a real skinned character (DirectX BCN_Epileptic) bakes a moving sequence") {
+  const std::string path = assimp_model("X/BCN_Epileptic.X");
+  const smf::RiggedAsset a(path);
+  CHECK(a.rest().V.rows() > 1000);
+  CHECK(a.rest().F.rows() > 1000);
+  REQUIRE(a.num_animations() >= 1);
+  const double d = a.animation_duration(0);
+  CHECK(d > 0);
+  const Eigen::MatrixXd A = a.pose(0, 0.0), B = a.pose(0, 0.5 * d);
+  CHECK(A.allFinite());
+  CHECK((A - B).rowwise().norm().maxCoeff() > 0.01);  // it moves
+  // Skinning keeps the figure's size: the extent stays within a factor of 1.5 of the rest.
+  const double h = A.col(1).maxCoeff() - A.col(1).minCoeff();
+  CHECK(h > 1.7 / 1.5);
+  CHECK(h < 1.7 * 1.5);
+}
+
+TEST_CASE("assimp: unreadable files give clear errors") {
+  const std::string p = (std::filesystem::temp_directory_path() / "smf_test_bad.gltf").string();
+  std::ofstream(p) << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [";
+  CHECK_THROWS_WITH_AS(smf::RiggedAsset{p}, doctest::Contains("smf_test_bad.gltf: assimp cannot read it"), std::runtime_error);
+  std::remove(p.c_str());
+  CHECK_THROWS_WITH_AS(smf::RiggedAsset("/nonexistent.fbx"), doctest::Contains("/nonexistent.fbx"), std::runtime_error);
+}
+#endif
