@@ -1,0 +1,169 @@
+#pragma once
+// Edge-collapse decimation of a closed manifold mesh, shortest (randomly weighted) edges first.
+// A collapse is done only when it keeps the mesh manifold (the link condition), flips no face
+// and makes none degenerate, so a watertight manifold input stays one. Randomizing the order
+// gives irregular, per-character triangulations.
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <queue>
+#include <stdexcept>
+#include <vector>
+
+#include "smf/data/rng.hpp"
+#include "smf/geom/mesh.hpp"
+
+namespace smf {
+
+// mesh          closed manifold triangle mesh
+// target_faces  stop at or below this many faces (or when no legal collapse is left)
+// seed, jitter  edge cost = length^2 * (1 + jitter * u), u uniform in [0, 1) from seed
+// place         new position of a collapsed edge from its midpoint (e.g. a projection onto the
+//               surface the mesh samples); identity when empty
+inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double jitter = 1.0,
+                     const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& place = {}) {
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
+  std::vector<Eigen::Vector3d> X(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v) X[size_t(v)] = mesh.V.row(v).transpose();
+  std::vector<std::array<int, 3>> F(static_cast<size_t>(nf));
+  std::vector<std::vector<int>> vf(static_cast<size_t>(nv));  // faces around each vertex (alive ones filtered lazily)
+  for (int f = 0; f < nf; ++f) {
+    for (int c = 0; c < 3; ++c) {
+      const int v = mesh.F(f, c);
+      if (v < 0 || v >= nv) throw std::invalid_argument("decimate: face " + std::to_string(f) + " has an out-of-range index");
+      F[size_t(f)][size_t(c)] = v;
+      vf[size_t(v)].push_back(f);
+    }
+  }
+  std::vector<char> face_alive(static_cast<size_t>(nf), 1), vert_alive(static_cast<size_t>(nv), 1);
+  std::vector<uint32_t> version(static_cast<size_t>(nv), 0);
+  Rng rng(seed);
+  struct Item {
+    double cost;
+    int a, b;
+    uint32_t va, vb;
+    bool operator<(const Item& o) const { return cost > o.cost; }  // min-heap
+  };
+  std::priority_queue<Item> heap;
+  auto push_edges_of = [&](int a) {
+    for (int f : vf[size_t(a)]) {
+      if (!face_alive[size_t(f)]) continue;
+      for (int c = 0; c < 3; ++c) {
+        const int b = F[size_t(f)][size_t(c)];
+        if (b == a) continue;
+        const double cost = (X[size_t(a)] - X[size_t(b)]).squaredNorm() * (1.0 + jitter * rng.uniform());
+        heap.push({cost, a, b, version[size_t(a)], version[size_t(b)]});
+      }
+    }
+  };
+  // Quality thresholds, relaxed pass by pass when the strict ones stall above the target:
+  // minimum cosine between a face's normal before and after, minimum area / longest edge^2.
+  const double min_cos[3] = {0.5, 0.2, 0.0}, min_shape[3] = {0.05, 0.02, 0.005};
+  int faces_left = nf;
+  for (int pass = 0; pass < 3 && faces_left > target_faces; ++pass) {
+  heap = {};
+  for (int v = 0; v < nv; ++v)
+    if (vert_alive[size_t(v)]) push_edges_of(v);
+
+  auto normal = [&](const std::array<int, 3>& t, int moved, const Eigen::Vector3d& p) {
+    auto pos = [&](int v) { return v == moved ? p : X[size_t(v)]; };
+    return Eigen::Vector3d((pos(t[1]) - pos(t[0])).cross(pos(t[2]) - pos(t[0])));
+  };
+  auto neighbours = [&](int a) {
+    std::vector<int> n;
+    for (int f : vf[size_t(a)])
+      if (face_alive[size_t(f)])
+        for (int v : F[size_t(f)])
+          if (v != a) n.push_back(v);
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+    return n;
+  };
+  while (faces_left > target_faces && !heap.empty()) {
+    const Item it = heap.top();
+    heap.pop();
+    const int a = it.a, b = it.b;
+    if (!vert_alive[size_t(a)] || !vert_alive[size_t(b)] || version[size_t(a)] != it.va || version[size_t(b)] != it.vb) continue;
+    // Faces on the edge, and the link condition.
+    std::vector<int> shared;
+    for (int f : vf[size_t(a)])
+      if (face_alive[size_t(f)] && std::find(F[size_t(f)].begin(), F[size_t(f)].end(), b) != F[size_t(f)].end()) shared.push_back(f);
+    if (shared.size() != 2) continue;
+    const std::vector<int> na = neighbours(a), nb = neighbours(b);
+    std::vector<int> common;
+    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    if (common.size() != 2) continue;
+    // ... and the edge between the two opposite vertices must not be in both links (a face
+    // (a, c, d) and a face (b, c, d) would collapse onto each other).
+    auto has_face_with = [&](int v, int c, int d) {
+      for (int f : vf[size_t(v)])
+        if (face_alive[size_t(f)] && std::count(F[size_t(f)].begin(), F[size_t(f)].end(), c) && std::count(F[size_t(f)].begin(), F[size_t(f)].end(), d))
+          return true;
+      return false;
+    };
+    if (has_face_with(a, common[0], common[1]) && has_face_with(b, common[0], common[1])) continue;
+    if (faces_left <= 4 + 2) break;  // never collapse towards a tetrahedron or below
+    Eigen::Vector3d p = 0.5 * (X[size_t(a)] + X[size_t(b)]);
+    if (place) p = place(p);
+    // No flipped or degenerate face among those that survive around a and b.
+    bool ok = true;
+    double scale = (X[size_t(a)] - X[size_t(b)]).squaredNorm();
+    for (int v : {a, b}) {
+      for (int f : vf[size_t(v)]) {
+        if (!ok) break;
+        if (!face_alive[size_t(f)] || f == shared[0] || f == shared[1]) continue;
+        const Eigen::Vector3d n0 = normal(F[size_t(f)], -1, p);
+        const Eigen::Vector3d n1 = normal(F[size_t(f)], v, p);
+        const double l1 = n1.norm();
+        if (l1 < 1e-6 * scale || n1.dot(n0) <= min_cos[pass] * l1 * n0.norm()) ok = false;
+        // keep triangles from getting needle-thin: area / (longest edge)^2 bounded below
+        std::array<Eigen::Vector3d, 3> q;
+        for (int c = 0; c < 3; ++c) q[size_t(c)] = F[size_t(f)][size_t(c)] == v ? p : X[size_t(F[size_t(f)][size_t(c)])];
+        const double e2 = std::max({(q[0] - q[1]).squaredNorm(), (q[1] - q[2]).squaredNorm(), (q[2] - q[0]).squaredNorm()});
+        if (l1 < min_shape[pass] * e2) ok = false;
+      }
+    }
+    if (!ok) continue;
+    // Collapse b into a.
+    for (int f : shared) face_alive[size_t(f)] = 0;
+    faces_left -= 2;
+    for (int f : vf[size_t(b)]) {
+      if (!face_alive[size_t(f)]) continue;
+      for (int& v : F[size_t(f)])
+        if (v == b) v = a;
+      vf[size_t(a)].push_back(f);
+    }
+    vert_alive[size_t(b)] = 0;
+    X[size_t(a)] = p;
+    vf[size_t(a)].erase(std::remove_if(vf[size_t(a)].begin(), vf[size_t(a)].end(), [&](int f) { return !face_alive[size_t(f)]; }),
+                        vf[size_t(a)].end());
+    // Only edges at a changed length; others keep their heap entries (legality is checked on pop).
+    ++version[size_t(a)];
+    push_edges_of(a);
+  }
+  }
+  // Compact.
+  std::vector<int> remap(size_t(nv), -1);
+  int n_out = 0;
+  for (int f = 0; f < nf; ++f)
+    if (face_alive[size_t(f)])
+      for (int v : F[size_t(f)])
+        if (remap[size_t(v)] < 0) remap[size_t(v)] = n_out++;
+  Mesh out;
+  out.V.resize(n_out, 3);
+  for (int v = 0; v < nv; ++v)
+    if (remap[size_t(v)] >= 0) out.V.row(remap[size_t(v)]) = X[size_t(v)].transpose();
+  out.F.resize(faces_left, 3);
+  int r = 0;
+  for (int f = 0; f < nf; ++f)
+    if (face_alive[size_t(f)]) {
+      for (int c = 0; c < 3; ++c) out.F(r, c) = remap[size_t(F[size_t(f)][size_t(c)])];
+      ++r;
+    }
+  return out;
+}
+
+}  // namespace smf

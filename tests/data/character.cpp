@@ -1,0 +1,83 @@
+#include "smf/data/character.hpp"
+
+#include <doctest/doctest.h>
+
+#include "mesh_checks.hpp"
+
+using namespace smf;
+
+namespace {
+void check_character(const Character& ch, int target, int genus) {
+  INFO(ch.name << " target " << target << " faces " << ch.rest.num_faces());
+  const auto r = smf_test::check_mesh(ch.rest);
+  CHECK(r.problem == "");
+  CHECK(r.edges_ok);
+  CHECK(r.vertices_ok);
+  CHECK(r.components == 1);
+  CHECK(r.degenerate == 0);
+  CHECK(r.volume > 0);
+  CHECK(r.euler == 2 - 2 * genus);
+  CHECK(ch.rest.num_faces() <= target);
+  CHECK(ch.rest.num_faces() >= 0.9 * target);
+  REQUIRE(ch.weights.rows() == ch.rest.num_vertices());
+  CHECK((ch.weights.rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-12);
+  CHECK(ch.weights.minCoeff() >= 0.0);
+  // The surface spans the skeleton: height within 15% of the shape's.
+  const double top = ch.rest.V.col(1).maxCoeff(), bottom = ch.rest.V.col(1).minCoeff();
+  if (ch.skeleton.shape.kind != BodyKind::Quadruped) CHECK(std::abs((top - bottom) / ch.skeleton.shape.height - 1.0) < 0.15);
+  CHECK(bottom > -0.05);
+  CHECK(bottom < 0.05);
+}
+}  // namespace
+
+TEST_CASE("make_character: humans are watertight, manifold, one component at every resolution") {
+  int seed = 1;
+  for (int target : {1000, 3000, 12000}) {
+    const BodyShape s = sample_body_shape(BodyKind::Human, uint64_t(seed));
+    const Character ch = make_character(s, {target, uint64_t(seed++), true}, "human");
+    check_character(ch, target, 0);
+  }
+}
+
+TEST_CASE("make_character: the holed human has genus 1 and the quadruped genus 0") {
+  const Character holed = make_character(sample_body_shape(BodyKind::HumanWithHole, 7), {2000, 7, true}, "holed");
+  check_character(holed, 2000, 1);
+  const Character quad = make_character(sample_body_shape(BodyKind::Quadruped, 8), {2000, 8, true}, "quadruped");
+  check_character(quad, 2000, 0);
+}
+
+TEST_CASE("make_character: tessellation differs across seeds, geometry is deterministic per seed") {
+  const BodyShape s = sample_body_shape(BodyKind::Human, 3);
+  const Character a = make_character(s, {1500, 1, true}), b = make_character(s, {1500, 2, true}), c = make_character(s, {1500, 1, true});
+  CHECK(a.rest.V == c.rest.V);
+  CHECK(a.rest.F == c.rest.F);
+  CHECK(a.weights == c.weights);
+  CHECK((a.rest.num_vertices() != b.rest.num_vertices() || a.rest.V != b.rest.V));
+}
+
+TEST_CASE("skinning weights follow the bones") {
+  const Character ch = make_character(sample_body_shape(BodyKind::Human, 5), {2000, 5, true});
+  // The vertex nearest the middle of the left forearm is driven by the left elbow; the one nearest
+  // the left shin's middle by the left knee, with nothing from the right leg.
+  auto nearest = [&](const Eigen::RowVector3d& p) {
+    Eigen::Index i;
+    (ch.rest.V.rowwise() - p).rowwise().squaredNorm().minCoeff(&i);
+    return int(i);
+  };
+  const auto& J = ch.skeleton.joints;
+  const int fore = nearest(0.5 * (J.row(18) + J.row(20)));
+  const int shin = nearest(0.5 * (J.row(4) + J.row(7)) + Eigen::RowVector3d(-0.06, 0, 0));  // inner side
+  CHECK(ch.weights(fore, 18) > 0.7);
+  CHECK(ch.weights(shin, 4) > 0.7);
+  CHECK(ch.weights(shin, 5) + ch.weights(shin, 8) + ch.weights(shin, 2) == 0.0);
+}
+
+TEST_CASE("make_character rejects bad options") {
+  BodyShape s;
+  CHECK_THROWS_WITH_AS(make_character(s, {50, 0, true}), doctest::Contains("target_faces"), std::invalid_argument);
+  s.height = std::nan("");
+  CHECK_THROWS_WITH_AS(make_character(s, {1000, 0, true}), doctest::Contains("height"), std::invalid_argument);
+  s = BodyShape{};
+  s.limb_girth = 9;
+  CHECK_THROWS_WITH_AS(make_skeleton(s), doctest::Contains("limb_girth"), std::invalid_argument);
+}
