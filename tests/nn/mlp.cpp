@@ -45,7 +45,7 @@ std::pair<std::vector<float>, float> fit(uint64_t seed, int steps, float* untrai
   MLP<float> mlp(MLPOptions({2, 64, 64, 1}).with_activation(Activation::tanh), rng);
   Adam<float> opt(mlp, AdamOptions().with_lr(1e-2));
   Rng data(99);
-  auto [xt, yt] = samples(512, data);
+  auto [xt, yt] = samples(256, data);
   auto [xh, yh] = samples(256, data);
   auto held_out = [&] {
     NoGradGuard g;
@@ -68,11 +68,13 @@ std::pair<std::vector<float>, float> fit(uint64_t seed, int steps, float* untrai
 
 TEST_CASE("a small MLP fits a 2-D function on held-out points; the same seed gives the same curve") {
   float untrained = 0;
-  auto [curve, held] = fit(11, 600, &untrained);
+  auto [curve, held] = fit(11, 500, &untrained);
   MESSAGE("MLP fit: held-out MSE untrained " << untrained << ", trained " << held);
   CHECK(untrained > 0.05f);
   CHECK(held < 0.005f);
-  auto [curve2, held2] = fit(11, 600);
+  auto [curve2, held2] = fit(11, 500);
   CHECK(curve == curve2);
   CHECK(held == held2);
+  auto [curve3, held3] = fit(12, 50);  // another seed, another curve
+  CHECK(curve3[0] != curve[0]);
 }
