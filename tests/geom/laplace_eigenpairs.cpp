@@ -1,0 +1,36 @@
+#include "smf/geom/laplace_eigenpairs.hpp"
+
+#include <doctest/doctest.h>
+
+#include "smf/geom/primitives.hpp"
+
+TEST_CASE("laplace_eigenpairs: unit sphere eigenvalues near l(l+1) with multiplicity 2l+1") {
+  smf::Mesh m = smf::icosphere(3);
+  smf::Eigenpairs e = smf::laplace_eigenpairs(m.V, m.F, 15);
+  int i = 0;
+  for (int l = 1; l <= 3; ++l)
+    for (int j = 0; j < 2 * l + 1; ++j, ++i) CHECK(e.values[i] == doctest::Approx(l * (l + 1)).epsilon(0.02));
+  // M-orthonormal eigenvectors that satisfy L phi = lambda M phi.
+  Eigen::VectorXd M = smf::lumped_mass(m.V, m.F);
+  Eigen::SparseMatrix<double> L = smf::cotangent_laplacian(m.V, m.F);
+  Eigen::MatrixXd gram = e.vectors.transpose() * M.asDiagonal() * e.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(15, 15)).cwiseAbs().maxCoeff() < 1e-8);
+  Eigen::MatrixXd residual = L * e.vectors - M.asDiagonal() * e.vectors * e.values.asDiagonal();
+  CHECK(residual.cwiseAbs().maxCoeff() < 1e-6 * e.values.maxCoeff());
+}
+
+TEST_CASE("laplace_eigenpairs: every component's zero eigenvalue is skipped") {
+  smf::Mesh a = smf::icosphere(2), m;
+  m.V.resize(2 * a.V.rows(), 3);
+  m.V << a.V, (a.V.rowwise() + Eigen::RowVector3d(3, 0, 0));
+  m.F.resize(2 * a.F.rows(), 3);
+  m.F << a.F, (a.F.array() + int(a.V.rows())).matrix();
+  smf::Eigenpairs e = smf::laplace_eigenpairs(m.V, m.F, 6);
+  for (int i = 0; i < 6; ++i) CHECK(e.values[i] == doctest::Approx(2.0).epsilon(0.02));  // l = 1, twice
+}
+
+TEST_CASE("laplace_eigenpairs: a clear error when the mesh is too small for k") {
+  smf::Mesh m = smf::icosphere(0);  // 12 vertices
+  CHECK_THROWS_WITH_AS(smf::laplace_eigenpairs(m.V, m.F, 50), doctest::Contains("too small for k = 50"), std::invalid_argument);
+  CHECK_NOTHROW(smf::laplace_eigenpairs(m.V, m.F, 5));
+}
