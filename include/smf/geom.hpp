@@ -13,6 +13,7 @@
 #include "smf/geom/join_components.hpp"
 #include "smf/geom/mass_matrix.hpp"
 #include "smf/geom/mesh.hpp"
+#include "smf/geom/metrics.hpp"
 #include "smf/geom/mesh_hash.hpp"
 #include "smf/geom/orient_outward.hpp"
 #include "smf/geom/poisson_solve.hpp"
