@@ -1,10 +1,14 @@
 #include "smf/data/keypoint_annotation.hpp"
 
+#include "smf/data/md2.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include "test_models.hpp"
 
 namespace {
 
@@ -107,4 +111,55 @@ TEST_CASE("annotation from joints takes the faces within the radius, at least on
   a = smf::annotation_from_joints(m.V, m.F, joints, 0.5);
   CHECK(a.faces[0] == std::vector<int>{1});
   CHECK_THROWS_AS(smf::annotation_from_joints(m.V, m.F, joints.topRows(21), 0.5), std::invalid_argument);
+}
+
+TEST_CASE("per-keypoint radii and hand-placed joints from JSON") {
+  const smf::Mesh m = strip(22);
+  nlohmann::json j;
+  for (int k = 0; k < 22; ++k) j[smf::keypoint_names()[size_t(k)]] = {k + 0.5, 0.5, 0.2};
+  j["head"] = {{"position", {15.5, 0.5, 0.2}}, {"radius", 1.2}};
+  const smf::KeypointJoints kj = smf::keypoint_joints_from_json(j, 0.5);
+  CHECK(kj.radii[0] == 0.5);
+  CHECK(kj.radii[15] == 1.2);
+  CHECK(kj.positions(3, 0) == 3.5);
+  const smf::KeypointAnnotation a = smf::annotation_from_joints(m.V, m.F, kj.positions, kj.radii);
+  CHECK(a.faces[14].size() == 2);
+  CHECK(a.faces[15].size() == 6);  // quads 14..16 have centroids within 1.2
+  j["head"] = {{"radius", 1.2}};
+  CHECK_THROWS_WITH_AS(smf::keypoint_joints_from_json(j, 0.5, "j.json"), doctest::Contains("j.json: keypoint 'head' has no \"position\""),
+                       std::runtime_error);
+  j["head"] = {1, 2};
+  CHECK_THROWS_WITH_AS(smf::keypoint_joints_from_json(j, 0.5), doctest::Contains("needs a position [x, y, z]"), std::runtime_error);
+  j.erase("head");
+  CHECK_THROWS_WITH_AS(smf::keypoint_joints_from_json(j, 0.5), doctest::Contains("'head' is missing"), std::runtime_error);
+}
+
+TEST_CASE("the shipped sydney.md2 annotation: reproducible and following all 198 frames") {
+  const std::string path = assimp_model("MD2/sydney.md2");
+  const smf::Md2Model md2 = smf::read_md2(path);
+  const std::string dir = std::string(SMF_SOURCE_DIR) + "/data/annotations/";
+  const smf::KeypointAnnotation shipped = smf::read_keypoint_annotation(dir + "sydney.json", int(md2.F.rows()));
+  // The documented recipe (README.md there) gives exactly the shipped file.
+  const smf::KeypointJoints kj = smf::read_keypoint_joints(dir + "sydney_joints.json", 0.06);
+  const smf::Mesh rest = md2.rest();
+  CHECK(smf::annotation_from_joints(rest.V, rest.F, kj.positions, kj.radii).faces == shipped.faces);
+  const Eigen::MatrixXd P0 = smf::keypoint_positions(rest, shipped);
+  CHECK((P0 - kj.positions).rowwise().norm().maxCoeff() < 0.06);
+  const Eigen::MatrixXd S = smf::keypoint_sequence(md2.frames, md2.F, shipped);
+  REQUIRE(S.rows() == 198);
+  CHECK(S.allFinite());
+  // Upright in every standing and running frame; the shin keeps its length within 20%.
+  const double shin0 = (P0.row(4) - P0.row(7)).norm();
+  for (const char* anim : {"stand", "run"}) {
+    const smf::Md2Animation& a = md2.animations[size_t(md2.find_animation(anim))];
+    for (int t = a.first; t < a.first + a.count; ++t) {
+      const Eigen::MatrixXd K = smf::keypoint_frame(S, t);
+      CAPTURE(t);
+      CHECK(K(15, 1) > K(12, 1));
+      CHECK(K(12, 1) > K(0, 1));
+      CHECK(K(0, 1) > K(7, 1));
+      CHECK(K(0, 1) > K(8, 1));
+      CHECK((K.row(4) - K.row(7)).norm() == doctest::Approx(shin0).epsilon(0.2));
+    }
+  }
 }

@@ -135,32 +135,93 @@ inline Eigen::MatrixXd keypoint_sequence(const std::vector<Eigen::MatrixXd>& fra
 }
 
 // Build an annotation from 3D joint positions on the rest mesh: each keypoint gets the faces
-// whose centroid lies within `radius` of its joint, or the nearest face when none does. Joints
+// whose centroid lies within its radius of its joint, or the nearest face when none does. Joints
 // usually sit inside the body, so a radius a little above the local half-thickness gives a
 // ring of faces whose mean centroid stays near the joint.
 // V       #V by 3 rest vertices
 // F       #F by 3 faces
 // joints  22 by 3 joint positions in SMPL order
+// radii   per keypoint search radius
 inline KeypointAnnotation annotation_from_joints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                                 const Eigen::MatrixXd& joints, double radius) {
+                                                 const Eigen::MatrixXd& joints,
+                                                 const std::array<double, kNumKeypoints>& radii) {
   if (joints.rows() != kNumKeypoints || joints.cols() != 3)
     throw std::invalid_argument("annotation_from_joints: joints must be 22 by 3, got " + std::to_string(joints.rows()) +
                                 " by " + std::to_string(joints.cols()));
   if (F.rows() == 0) throw std::invalid_argument("annotation_from_joints: mesh has no faces");
-  if (!(radius >= 0)) throw std::invalid_argument("annotation_from_joints: radius must be >= 0");
+  for (int k = 0; k < kNumKeypoints; ++k)
+    if (!(radii[size_t(k)] >= 0))
+      throw std::invalid_argument("annotation_from_joints: radius of '" + keypoint_names()[size_t(k)] + "' must be >= 0");
   Eigen::MatrixXd C(F.rows(), 3);
   for (int f = 0; f < F.rows(); ++f) C.row(f) = annotation_detail::centroid(V, F, f);
   KeypointAnnotation a;
   for (int k = 0; k < kNumKeypoints; ++k) {
     const Eigen::RowVector3d j = joints.row(k);
+    const double r = radii[size_t(k)];
     Eigen::Index nearest = 0;
     const Eigen::VectorXd d2 = (C.rowwise() - j).rowwise().squaredNorm();
     d2.minCoeff(&nearest);
     for (int f = 0; f < F.rows(); ++f)
-      if (d2(f) <= radius * radius) a.faces[size_t(k)].push_back(f);
+      if (d2(f) <= r * r) a.faces[size_t(k)].push_back(f);
     if (a.faces[size_t(k)].empty()) a.faces[size_t(k)].push_back(int(nearest));
   }
   return a;
+}
+
+// The same radius for every keypoint.
+inline KeypointAnnotation annotation_from_joints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                                 const Eigen::MatrixXd& joints, double radius) {
+  std::array<double, kNumKeypoints> radii;
+  radii.fill(radius);
+  return annotation_from_joints(V, F, joints, radii);
+}
+
+// Hand-placed joints for annotation_from_joints, as read from JSON: all 22 keypoints, each
+// [x, y, z] or {"position": [x, y, z], "radius": r} (radius defaults to `default_radius`).
+struct KeypointJoints {
+  Eigen::MatrixXd positions = Eigen::MatrixXd::Zero(kNumKeypoints, 3);  // 22 by 3
+  std::array<double, kNumKeypoints> radii{};
+};
+
+inline KeypointJoints keypoint_joints_from_json(const nlohmann::json& j, double default_radius,
+                                                const std::string& source = "joints") {
+  if (!j.is_object()) throw std::runtime_error(source + ": expected a JSON object {keypoint name: position}");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (find_keypoint(it.key()) < 0) throw std::runtime_error(source + ": unknown keypoint name '" + it.key() + "'");
+  KeypointJoints out;
+  out.radii.fill(default_radius);
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const std::string& name = keypoint_names()[size_t(k)];
+    if (!j.contains(name)) throw std::runtime_error(source + ": keypoint '" + name + "' is missing");
+    const nlohmann::json* p = &j[name];
+    if (p->is_object()) {
+      if (p->contains("radius")) {
+        if (!(*p)["radius"].is_number()) throw std::runtime_error(source + ": keypoint '" + name + "': radius is not a number");
+        out.radii[size_t(k)] = (*p)["radius"].get<double>();
+      }
+      if (!p->contains("position")) throw std::runtime_error(source + ": keypoint '" + name + "' has no \"position\"");
+      p = &(*p)["position"];
+    }
+    if (!p->is_array() || p->size() != 3)
+      throw std::runtime_error(source + ": keypoint '" + name + "' needs a position [x, y, z]");
+    for (int c = 0; c < 3; ++c) {
+      if (!(*p)[size_t(c)].is_number()) throw std::runtime_error(source + ": keypoint '" + name + "': coordinate is not a number");
+      out.positions(k, c) = (*p)[size_t(c)].get<double>();
+    }
+  }
+  return out;
+}
+
+inline KeypointJoints read_keypoint_joints(const std::string& path, double default_radius) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open joints file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(path + ": invalid JSON: " + e.what());
+  }
+  return keypoint_joints_from_json(j, default_radius, path);
 }
 
 }  // namespace smf
