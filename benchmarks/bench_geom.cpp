@@ -60,10 +60,7 @@ static void run(const char* name, const Mesh& m) {
   std::vector<std::unique_ptr<PoissonSolver>> solvers;
   std::printf("%-24s %10s %12s %12s %12s\n", "factor / solve (ms)", "build", "solve 32x3", "backward", "solve 1x3");
   std::vector<double> fwd(peers.size()), bwd(peers.size()), one(peers.size());
-  for (size_t p = 0; p < peers.size(); ++p) {
-    double tb = median_seconds([&] { PoissonSolver s(m, {peers[p].backend}); }, 3, 0);
-    solvers.push_back(std::make_unique<PoissonSolver>(m, PoissonOptions{peers[p].backend}));
-  }
+  for (size_t p = 0; p < peers.size(); ++p) solvers.push_back(std::make_unique<PoissonSolver>(m, PoissonOptions{peers[p].backend}));
   // Interleaved repetitions so the peers see the same machine noise.
   for (int round = 0; round < 3; ++round)
     for (size_t p = 0; p < peers.size(); ++p) {
@@ -81,13 +78,29 @@ static void run(const char* name, const Mesh& m) {
   }
   if (peers.size() == 3) {
     double best_fwd = std::min(fwd[1], fwd[2]), best_one = std::min(one[1], one[2]);
-    std::printf("ratio smf / best cholmod: solve 32x3 %.2fx, solve 1x3 %.2fx (target <= 1.2x)\n", fwd[0] / best_fwd, one[0] / best_one);
+    double best_bwd = std::min(bwd[1], bwd[2]);
+    std::printf("ratio smf / best cholmod: solve 32x3 %.2fx, backward %.2fx, solve 1x3 %.2fx (target <= 1.2x)\n", fwd[0] / best_fwd,
+                bwd[0] / best_bwd, one[0] / best_one);
   }
   const double tf = median_seconds([&] { solvers[0]->solve(Jf.data(), T, Xf.data()); }, 5, 1);
   std::printf("solve 32x3 from float   %8.2f ms\n", ms(tf));
   // What not to do: factorize at every call.
   const double tre = median_seconds([&] { PoissonSolver s(m); s.solve(J.data(), T, X.data()); }, 3, 0);
   std::printf("re-factorize + solve    %8.2f ms  (%.1fx the reused factor)\n", ms(tre), tre / fwd[0]);
+  // Factorization alone, of the same pinned matrix.
+  const Eigen::Index n = nv - 1;
+  Eigen::SparseMatrix<double> Kr = solvers[0]->system_matrix().topLeftCorner(n, n);
+  const double tfe = median_seconds([&] { SparseLDLT f(Kr); }, 5, 1);
+  std::printf("factorize: eigen ldlt %.2f ms", ms(tfe));
+#ifdef SMF_HAVE_CHOLMOD
+  const double tcs = median_seconds([&] { Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> f(Kr); }, 5, 1);
+  const double tcn = median_seconds([&] { Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> f(Kr); }, 5, 1);
+  std::printf(", cholmod simplicial %.2f ms, supernodal %.2f ms", ms(tcs), ms(tcn));
+#endif
+  std::printf("\n");
+  WksOptions wo;
+  const double tw = median_seconds([&] { face_wks(m, wo); }, 3, 0);
+  std::printf("WKS (k = %d, E = %d, no cache) %8.1f ms\n", wo.k, wo.energies, ms(tw));
 }
 
 int main() {

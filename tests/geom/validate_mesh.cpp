@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include "smf/geom/orient_outward.hpp"
 #include "smf/geom/primitives.hpp"
 
 namespace {
@@ -85,4 +86,28 @@ TEST_CASE("validate_mesh: inconsistent winding is reported, not flipped") {
   CHECK(r.inconsistent_edges == 3);
   CHECK(r.flipped_components.empty());
   CHECK(c.F == m.F);
+}
+
+TEST_CASE("orient_outward: a nearly closed component wound inward is flipped, an open sheet is left alone") {
+  smf::Mesh m = smf::icosphere(2);
+  m.F.col(1).swap(m.F.col(2));
+  m.F.conservativeResize(m.F.rows() - 1, 3);  // one hole: 3 boundary edges of 480
+  smf::Components c = smf::connected_components(m.F, m.V.rows());
+  auto o = smf::orientation(m.V, m.F, c);
+  CHECK(!o[0].closed);
+  CHECK(o[0].boundary_edges == 3);
+  CHECK(o[0].signed_volume < 0);
+  smf::Mesh flipped = m;
+  CHECK(smf::orient_outward(flipped.V, flipped.F, c) == std::vector<int>{0});
+  CHECK(smf::orientation(flipped.V, flipped.F, c)[0].signed_volume > 0);
+  // A hemisphere has no inside: left as it is, whichever way it is wound.
+  smf::Mesh s = smf::icosphere(2);
+  std::vector<int> keep;
+  for (Eigen::Index f = 0; f < s.F.rows(); ++f)
+    if (s.V(s.F(f, 0), 2) + s.V(s.F(f, 1), 2) + s.V(s.F(f, 2), 2) > 0) keep.push_back(int(f));
+  Eigen::MatrixXi H(Eigen::Index(keep.size()), 3);
+  for (size_t i = 0; i < keep.size(); ++i) H.row(Eigen::Index(i)) = s.F.row(keep[i]);
+  H.col(1).swap(H.col(2));
+  smf::Components ch = smf::connected_components(H, s.V.rows());
+  CHECK(smf::orient_outward(s.V, H, ch).empty());
 }

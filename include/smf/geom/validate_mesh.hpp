@@ -6,7 +6,8 @@
 //   Repairs (warnings in report.warnings, also written to std::cerr unless quiet):
 //     zero-area faces (area <= 1e-14 diag^2, diag = bounding-box diagonal) are dropped;
 //     vertices in no face are dropped, report.vertex_map maps old -> new index (-1: dropped);
-//     closed, consistently wound components of negative volume are flipped outward.
+//     consistently wound components of negative volume that are closed or nearly so (see
+//     orient_outward.hpp) are flipped outward.
 //   Reported: number of components, edges with inconsistent winding (not repaired).
 #include <Eigen/Core>
 #include <cmath>
