@@ -18,19 +18,24 @@ struct GradcheckOptions {
   double rtol = 1e-6;                 // relative tolerance
   double atol = 1e-9;                 // absolute tolerance (for gradients near zero)
   int max_points_per_input = 64;      // larger inputs are subsampled at random
-  double kink_tol = 1e-4;             // change of slope inside the stencil, relative to the slope, that marks a kink
+  double kink_tol = 1e-6;             // change of slope inside the stencil, relative to the slope, that marks a kink
   uint64_t seed = 7;
 };
 
 struct GradcheckResult {
   bool ok = true;
-  double max_error = 0;  // max over checked points of |analytic - numeric| / max(|analytic|, |numeric|, atol / rtol)
+  // max over checked points of |analytic - numeric| / max(|analytic|, |numeric|, atol / rtol,
+  // rounding floor / rtol), where the rounding floor is what double precision allows the stencil
+  double max_error = 0;
   int checked = 0, skipped_kinks = 0;
   std::string report;
   explicit operator bool() const { return ok; }
 };
 
 using GradcheckFunction = std::function<Var<double>(const std::vector<Var<double>>&)>;
+
+// Relative rounding error assumed for one evaluation of phi (double epsilon times a growth factor).
+constexpr double kRounding = 1e3 * 2.220446049250313e-16;
 
 inline GradcheckResult gradcheck(const GradcheckFunction& f, std::vector<Tensor<double>> inputs,
                                  const GradcheckOptions& opt = {}) {
@@ -78,18 +83,23 @@ inline GradcheckResult gradcheck(const GradcheckFunction& f, std::vector<Tensor<
         return v;
       };
       const double f0 = at(0), fp1 = at(h), fm1 = at(-h), fp2 = at(2 * h), fm2 = at(-2 * h);
+      // Rounding: each phi carries an error of about kRounding * |phi| (sums of many terms), which
+      // the stencil divides by h. Differences below that floor are noise, not signal.
+      const double fmax = std::max({std::abs(f0), std::abs(fp1), std::abs(fm1), std::abs(fp2), std::abs(fm2)});
+      const double noise = kRounding * fmax;
       // Smooth f has nearly equal second differences across the stencil; a kink inside it
       // makes them jump by h times the change of slope.
       const double d2c = fp1 - 2 * f0 + fm1, d2r = fp2 - 2 * fp1 + f0, d2l = f0 - 2 * fm1 + fm2;
       const double spread = std::max({d2c, d2r, d2l}) - std::min({d2c, d2r, d2l});
       const double slope = std::max(std::abs(fp1 - f0), std::abs(f0 - fm1)) / h;
-      if (spread > opt.kink_tol * h * slope + 1e-12 * (std::abs(f0) + 1)) {
+      if (spread > opt.kink_tol * h * slope + 8 * noise) {
         ++res.skipped_kinks;
         continue;
       }
       const double numeric = (-fp2 + 8 * fp1 - 8 * fm1 + fm2) / (12 * h);
+      const double floor_here = std::max(floor, 1.5 * noise / h / opt.rtol);
       const double a = analytic[p];
-      const double err = std::abs(a - numeric) / std::max({std::abs(a), std::abs(numeric), floor});
+      const double err = std::abs(a - numeric) / std::max({std::abs(a), std::abs(numeric), floor_here});
       ++res.checked;
       if (err > res.max_error) res.max_error = err;
       if (err > opt.rtol) {

@@ -1,0 +1,66 @@
+#pragma once
+// MeshInputs: everything SMF needs of one rest mesh, computed once and reused for every frame,
+// window and training step: the Poisson solver (one factorization), the rest Jacobians J0, the
+// local bases B of the Jacobian loss, and the per-face network input
+//   [centroid 3, normal 3, WKS E]
+// with centroids centred on the bounding box and divided by its height, so the features do not
+// depend on where the character stands or on its units.
+#include <memory>
+
+#include "smf/geom/face_bases.hpp"
+#include "smf/geom/face_centroids.hpp"
+#include "smf/geom/face_normals.hpp"
+#include "smf/geom/jacobians.hpp"
+#include "smf/geom/poisson_solver.hpp"
+#include "smf/model/config.hpp"
+#include "smf/tensor.hpp"
+
+namespace smf {
+
+// An Eigen matrix (any layout) as a row-major Tensor of the given shape.
+template <class T, class Derived>
+Tensor<T> to_tensor(const Eigen::MatrixBase<Derived>& m, const Shape& shape) {
+  Tensor<T> t = Tensor<T>::empty(shape);
+  if (shape.numel() != m.size()) shape_error("to_tensor", "matrix of " + std::to_string(m.size()) + " entries as " + shape.str());
+  t.matrix(m.rows(), m.cols()) = m.template cast<T>();
+  return t;
+}
+
+template <class T>
+struct MeshInputs {
+  Mesh rest;
+  std::shared_ptr<const PoissonSolver> solver;
+  Var<T> J0;           // [F, 9] rest Jacobians, row-major 3x3 (I - n n^T)
+  Tensor<T> bases;     // [F, 3, 2] local bases B_f
+  Var<T> face_inputs;  // [F, 6 + E]
+  int64_t num_faces() const { return rest.F.rows(); }
+  int64_t num_vertices() const { return rest.V.rows(); }
+};
+
+// wks: #F by E per-face Wave Kernel Signature of `rest`.
+template <class T>
+MeshInputs<T> make_mesh_inputs(const Mesh& rest, const Eigen::MatrixXd& wks,
+                               std::shared_ptr<const PoissonSolver> solver = nullptr) {
+  const int64_t F = rest.F.rows();
+  if (wks.rows() != F)
+    throw std::invalid_argument("make_mesh_inputs: WKS has " + std::to_string(wks.rows()) + " rows for " +
+                                std::to_string(F) + " faces");
+  MeshInputs<T> m;
+  m.rest = rest;
+  m.solver = solver ? solver : std::make_shared<const PoissonSolver>(rest);
+  m.J0 = Var<T>::constant(to_tensor<T>(jacobians(m.solver->gradient(), rest.V), {F, 9}));
+  const Eigen::MatrixXd B = face_bases(rest.V, rest.F);  // F x 6: row f = [b1 b2] = B_f's columns
+  m.bases = Tensor<T>::empty({F, 3, 2});
+  for (int64_t f = 0; f < F; ++f)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 2; ++c) m.bases[(f * 3 + r) * 2 + c] = T(B(f, 3 * c + r));
+  const Eigen::RowVector3d lo = rest.V.colwise().minCoeff(), hi = rest.V.colwise().maxCoeff();
+  const double height = std::max(hi.y() - lo.y(), 1e-12);
+  const Eigen::MatrixXd centroids = (face_centroids(rest.V, rest.F).rowwise() - 0.5 * (lo + hi)) / height;
+  Eigen::MatrixXd in(F, 6 + wks.cols());
+  in << centroids, face_normals(rest.V, rest.F), wks;
+  m.face_inputs = Var<T>::constant(to_tensor<T>(in, {F, in.cols()}));
+  return m;
+}
+
+}  // namespace smf

@@ -1,0 +1,111 @@
+#pragma once
+// SmfModel: the whole pipeline of paper Sec. 3, window by window.
+//   codes      = motion_codes(gamma)                  Kinetic Codes of the whole motion [T, K*D]
+//                (or gamma-delta itself without them: the ablation)
+//   features   = mesh_features(mesh)                  PointNet C [F, c] and f_D's per-face part
+//   out        = forward_window(mesh, features, codes of the window, state)
+//                J = f_D(J0, z, C) [W, F, 9]; with the temporal module J += J^C (state carries);
+//                X = Poisson(J) [W, V, 3], centred
+// Stage 1 trains `codes` alone; stage 2 trains the rest with the codes frozen.
+#include <memory>
+
+#include "smf/geom/poisson_solve.hpp"
+#include "smf/model/config.hpp"
+#include "smf/model/deformation_module.hpp"
+#include "smf/model/kinetic_codes.hpp"
+#include "smf/model/mesh_inputs.hpp"
+#include "smf/model/temporal_module.hpp"
+#include "smf/nn.hpp"
+
+namespace smf {
+
+template <class T>
+struct MeshFeatures {
+  Var<T> C;          // [F, c] PointNet per-face features
+  Var<T> fd_part;    // [F, h0] f_D's first layer on [J0, C]
+};
+
+template <class T>
+struct WindowOutput {
+  Var<T> J;  // [W, F, 9] final Jacobians
+  Var<T> X;  // [W, V, 3] centred vertices
+};
+
+template <class T>
+class SmfModel : public nn::Module<T> {
+ public:
+  explicit SmfModel(const SmfConfig& c) : SmfModel(c, *std::make_unique<nn::Rng>(c.seed)) {}
+  SmfModel(const SmfConfig& c, nn::Rng& rng)
+      : nn::Module<T>("SmfModel"),
+        config(validated(c)),
+        codes(c.use_kinetic_codes ? std::make_unique<KineticCodes<T>>(c, rng) : nullptr),
+        features(nn::PointNetOptions(c.face_input_dim(), c.face_feature_dim)
+                     .with_local({c.pn_local})
+                     .with_global({c.pn_global})
+                     .with_head_hidden({c.pn_hidden}),
+                 rng),
+        deformation(c, rng),
+        temporal(c.use_temporal ? std::make_unique<TemporalModule<T>>(c, rng) : nullptr) {
+    if (codes) this->register_module("codes", *codes);
+    this->register_module("features", features);
+    this->register_module("deformation", deformation);
+    if (temporal) this->register_module("temporal", *temporal);
+  }
+
+  // gamma [T, K, D] -> the per-frame motion representation z [T, K*D], no gradients.
+  Tensor<T> motion_codes(const Tensor<T>& gamma) const {
+    check_keypoints(gamma);
+    Tensor<T> delta = keypoint_displacements(gamma);
+    return codes ? codes->encode_sequence(delta) : delta;
+  }
+
+  MeshFeatures<T> mesh_features(const MeshInputs<T>& m) const {
+    if (m.face_inputs.shape()[1] != config.face_input_dim())
+      shape_error("SmfModel", "mesh inputs have " + std::to_string(m.face_inputs.shape()[1]) +
+                                  " features per face, the model takes " + std::to_string(config.face_input_dim()));
+    Var<T> C = features(m.face_inputs);
+    return {C, deformation.mesh_part(m.J0, C)};
+  }
+
+  TemporalState<T> initial_state(const MeshInputs<T>& m) const {
+    return temporal ? temporal->initial_state(m.num_faces()) : TemporalState<T>{};
+  }
+
+  // z [W, K*D] for one window -> its Jacobians and centred vertices.
+  WindowOutput<T> forward_window(const MeshInputs<T>& m, const MeshFeatures<T>& mf, const Var<T>& z,
+                                 TemporalState<T>& state) const {
+    Var<T> J = deformation.forward(mf.fd_part, m.J0, z);  // [W, F, 9]
+    if (temporal) J = temporal->forward(J, m.J0, state);
+    const int64_t W = J.shape()[0], F = J.shape()[1];
+    Var<T> X = poisson_solve(m.solver, reshape(J, {W, F, 3, 3}));
+    return {J, X};
+  }
+
+  // Parameters trained in stage 2 (everything but the Kinetic Codes).
+  std::vector<Var<T>> motion_field_parameters() const {
+    std::vector<Var<T>> p;
+    for (auto& np : this->named_parameters())
+      if (np.first.rfind("codes.", 0) != 0) p.push_back(np.second);
+    return p;
+  }
+
+  const SmfConfig config;
+  std::unique_ptr<KineticCodes<T>> codes;
+  nn::PointNet<T> features;
+  DeformationModule<T> deformation;
+  std::unique_ptr<TemporalModule<T>> temporal;
+
+ private:
+  static SmfConfig validated(const SmfConfig& c) {
+    c.validate();
+    return c;
+  }
+  void check_keypoints(const Tensor<T>& gamma) const {
+    const Shape& s = gamma.shape();
+    if (s.rank() != 3 || s[1] != config.num_keypoints || s[2] != config.keypoint_dim)
+      shape_error("SmfModel", "keypoints must be [T, " + std::to_string(config.num_keypoints) + ", " +
+                                  std::to_string(config.keypoint_dim) + "], got " + s.str());
+  }
+};
+
+}  // namespace smf
