@@ -2,5 +2,7 @@
 // The umbrella header: every layer of smf.
 #include "smf/tensor.hpp"
 #include "smf/ode.hpp"
+#include "smf/nn.hpp"
 #include "smf/data.hpp"
 #include "smf/geom.hpp"
+#include "smf/model.hpp"
