@@ -177,3 +177,43 @@ TEST_CASE("CMU 01_01 loads: 2752 frames, 31 joints") {
   CHECK(scale < 0.1);
   CHECK(smf::resample(c, 30.0).num_frames() == 688);  // 2751 / 120 s * 30 + 1
 }
+
+TEST_CASE("BVH position channels on a child joint replace its offset") {
+  const std::string text =
+      "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      " JOINT B\n {\n  OFFSET 0 1 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "  End Site\n  {\n   OFFSET 1 0 0\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n"
+      "0 0 0 0 1 0 0 0 0\n90 0 0 0 3 0 0 0 0\n";
+  const smf::BvhClip c = smf::read_bvh(temp_bvh(text));
+  REQUIRE(c.local_translation.size() == 2);
+  check_row(smf::bvh_global_positions(c, 0), 1, 0, 1, 0);
+  Eigen::MatrixXd P = smf::bvh_global_positions(c, 1);  // root Rz90: B at Rz90 (0,3,0) = (-3,0,0)
+  check_row(P, 1, -3, 0, 0);
+  check_row(P, 2, -3, 1, 0);
+  P = smf::bvh_global_positions(smf::resample(c, 20.0), 1);  // halfway: Rz45, B at Rz45 (0,2,0)
+  check_row(P, 1, -std::sqrt(2.0), std::sqrt(2.0), 0);
+}
+
+TEST_CASE("a real BVH with ZXY channel order and a wrong frame count (Boxing_Toes)") {
+  const std::string path = assimp_model("BVH/Boxing_Toes.bvh");
+  std::vector<std::string> warnings;
+  smf::WarningCapture capture([&](const std::string& w) { warnings.push_back(w); });
+  const smf::BvhClip c = smf::read_bvh(path);
+  CHECK(c.num_frames() == 3070);  // the header says 3069
+  REQUIRE(warnings.size() == 1);
+  CHECK(warnings[0].find("header says 3069 frames, the file has 3070 rows") != std::string::npos);
+  CHECK(c.frame_time == doctest::Approx(0.01));
+  CHECK(c.joints[1].channels == std::vector<std::string>{"Zrotation", "Xrotation", "Yrotation"});
+  int joints = 0;
+  for (const auto& j : c.joints) joints += !j.end_site;
+  CHECK(joints == 21);
+  const Eigen::MatrixXd R = smf::bvh_rest_positions(c);
+  for (int t = 0; t < c.num_frames(); t += 300) {
+    const Eigen::MatrixXd P = smf::bvh_global_positions(c, t);
+    // Rigid bones: every joint keeps its distance to its parent.
+    for (int j = 1; j < c.num_joints(); ++j) {
+      const int p = c.joints[size_t(j)].parent;
+      CHECK((P.row(j) - P.row(p)).norm() == doctest::Approx((R.row(j) - R.row(p)).norm()).epsilon(1e-9));
+    }
+  }
+}

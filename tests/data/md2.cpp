@@ -131,3 +131,12 @@ TEST_CASE("MD2 sydney loads all 198 frames in 16 animations, wound outward") {
   // Frames differ (it animates) but stay the same size.
   CHECK((m.frames[45] - m.frames[0]).norm() > 0.1);
 }
+
+TEST_CASE("MD2 faerie loads too (198 frames, same animation set)") {
+  const smf::Md2Model m = smf::read_md2(assimp_model("MD2/faerie.md2"));
+  CHECK(m.num_frames() == 198);
+  CHECK(m.frames[0].rows() == 366);
+  CHECK(m.F.rows() == 654);
+  CHECK(m.animations.size() == 16);
+  CHECK(m.animations.back().name == "death");
+}
