@@ -106,7 +106,7 @@ class PoissonSolver {
   template <class S>
   void solve(const S* J, Eigen::Index T, S* X) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    RowMatrixXd& Y = scratch(T);
+    auto Y = scratch(T);
     Y.setZero();
     const Eigen::Index nf = nf_;
 #pragma omp parallel for schedule(static)
@@ -146,7 +146,7 @@ class PoissonSolver {
   template <class S>
   void solve_adjoint(const S* gX, Eigen::Index T, S* gJ) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    RowMatrixXd& Y = scratch(T);
+    auto Y = scratch(T);
     Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(3 * T);
     for (Eigen::Index t = 0; t < T; ++t)
       for (Eigen::Index v = 0; v < nv_; ++v)
@@ -234,10 +234,12 @@ class PoissonSolver {
     ++counter();
   }
 
+  using Block = Eigen::Map<RowMatrixXd>;
+
   // Y  (#V - 1) by k, rows in pos_ order, overwritten by K_r^-1 Y.
-  void solve_block(RowMatrixXd& Y) const {
+  void solve_block(Block& Y) const {
     if (backend_ == PoissonBackend::Eigen) {
-      ldlt_.solve_permuted_in_place(Y);
+      ldlt_.solve_permuted_in_place(Y.data(), Y.cols());
       return;
     }
 #ifdef SMF_HAVE_CHOLMOD
@@ -247,15 +249,17 @@ class PoissonSolver {
 #endif
   }
 
-  RowMatrixXd& scratch(Eigen::Index T) const {
-    if (Y_.rows() != nv_ - 1 || Y_.cols() != 3 * T) Y_.resize(nv_ - 1, 3 * T);
-    return Y_;
+  // The right-hand-side block, in a buffer that only grows: pages are touched once, not per call.
+  Block scratch(Eigen::Index T) const {
+    const size_t need = size_t((nv_ - 1) * 3 * T);
+    if (buffer_.size() < need) buffer_.resize(need);
+    return Block(buffer_.data(), nv_ - 1, 3 * T);
   }
-  void add_row(RowMatrixXd& Y, int v, Eigen::Index col, const Eigen::Vector3d& x) const {
+  void add_row(Block& Y, int v, Eigen::Index col, const Eigen::Vector3d& x) const {
     const Eigen::Index row = pos_[size_t(v)];
     if (row >= 0) Y.row(row).segment<3>(col) += x.transpose();
   }
-  Eigen::Vector3d row_of(const RowMatrixXd& Y, int v, Eigen::Index col) const {
+  Eigen::Vector3d row_of(const Block& Y, int v, Eigen::Index col) const {
     const Eigen::Index row = pos_[size_t(v)];
     return row < 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(Y.row(row).segment<3>(col).transpose());
   }
@@ -277,7 +281,7 @@ class PoissonSolver {
 #endif
   int factorizations_ = 0;
   mutable std::mutex mutex_;
-  mutable RowMatrixXd Y_;
+  mutable std::vector<double> buffer_;
 };
 
 }  // namespace smf

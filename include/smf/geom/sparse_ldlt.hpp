@@ -66,7 +66,10 @@ class SparseLDLT {
   // Y  n by k row-major with rows in the factor's order, overwritten by the solution (same order).
   void solve_permuted_in_place(RowMatrixXd& Y) const {
     check_rows(Y);
-    const Eigen::Index k = Y.cols();
+    solve_permuted_in_place(Y.data(), Y.cols());
+  }
+  // The same on a raw row-major block of rows() rows and k columns (for callers' reused buffers).
+  void solve_permuted_in_place(double* Y, Eigen::Index k) const {
     // Column blocks per thread: each thread runs the whole triangular sweep on its own columns.
     int threads = 1;
 #ifdef _OPENMP
@@ -80,11 +83,10 @@ class SparseLDLT {
       nt = omp_get_num_threads();
 #endif
       const Eigen::Index c0 = k * t / nt, c1 = k * (t + 1) / nt;
-      sweep(Y.data() + c0, k, c1 - c0);
+      sweep(Y + c0, k, c1 - c0);
     }
   }
 
- private:
   // Solve L D L^T y = y on columns [0, w) of the row-major block at Y (row stride ld). Narrow
   // blocks go through fixed-width kernels (a runtime-width inner loop costs more than the
   // arithmetic when w is 1..8); wide ones through the runtime-width loop, which vectorizes.
