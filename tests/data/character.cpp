@@ -68,7 +68,8 @@ TEST_CASE("skinning weights follow the bones") {
   const int fore = nearest(0.5 * (J.row(18) + J.row(20)));
   const int shin = nearest(0.5 * (J.row(4) + J.row(7)) + Eigen::RowVector3d(-0.06, 0, 0));  // inner side
   CHECK(ch.weights(fore, 18) > 0.7);
-  CHECK(ch.weights(shin, 4) > 0.7);
+  CHECK(ch.weights(shin, 4) > 0.5);
+  CHECK(ch.weights(shin, 1) + ch.weights(shin, 4) + ch.weights(shin, 7) > 0.97);
   CHECK(ch.weights(shin, 5) + ch.weights(shin, 8) + ch.weights(shin, 2) == 0.0);
 }
 

@@ -52,7 +52,7 @@ inline ImplicitBody body_solid(const Skeleton& sk) {
       cap(J(16 + side), J(18 + side), 0.03 * g, 0.023 * g);
       cap(J(18 + side), J(20 + side), 0.022 * g, 0.017 * g);
       const double sx = side == 0 ? 1 : -1;
-      ell(J(20 + side) + Eigen::Vector3d(sx * 0.045 * H, 0, 0), 0.05, 0.014, 0.028);  // hand
+      ell(J(20 + side) + Eigen::Vector3d(sx * 0.045 * H, 0, 0), 0.05, 0.02, 0.03);  // hand
     }
     cap(J(1), J(2), 0.05 * g, 0.05 * g);  // crotch: fills where the thighs meet, so they leave no tunnel
     ell(J(0), 0.1 * s.hip_width * tg, 0.075, 0.07 * tg);  // pelvis
@@ -109,11 +109,17 @@ inline Character make_character(const BodyShape& shape, const CharacterOptions& 
   // A random grid orientation and offset: a different triangulation per character.
   const Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
   const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  // The largest component; a grid too coarse for a thin part (a wrist) splits it off, so refine
+  // until (almost) nothing is dropped.
   auto mesh_at = [&](double h) {
-    SampleGrid g = grid_covering(box, h, R);
-    g.origin -= R * (h * Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform()));
-    g.n[0] += 1, g.n[1] += 1, g.n[2] += 1;
-    return largest_component(marching_tetrahedra(body, g));
+    for (int attempt = 0;; ++attempt, h *= 0.8) {
+      SampleGrid g = grid_covering(box, h, R);
+      g.origin -= R * (h * Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform()));
+      g.n[0] += 1, g.n[1] += 1, g.n[2] += 1;
+      const Mesh all = marching_tetrahedra(body, g);
+      Mesh one = largest_component(all);
+      if (one.num_faces() >= 0.998 * all.num_faces() || attempt == 4) return one;
+    }
   };
   // Faces scale as 1/h^2: calibrate on a coarse grid, then mesh at 1.5-3x the target (never
   // coarser than thin parts allow) and collapse down to it.

@@ -1,5 +1,7 @@
 #pragma once
-// Edge-collapse decimation of a closed manifold mesh, shortest (randomly weighted) edges first.
+// Edge-collapse decimation of a closed manifold mesh, cheapest edges first: cost = quadric error
+// of the collapsed point (Garland-Heckbert, unit face planes: keeps tips and thin parts) plus a
+// randomly weighted squared length (keeps triangles regular, and varies the triangulation).
 // A collapse is done only when it keeps the mesh manifold (the link condition), flips no face
 // and makes none degenerate, so a watertight manifold input stays one. Randomizing the order
 // gives irregular, per-character triangulations.
@@ -20,7 +22,7 @@ namespace smf {
 
 // mesh          closed manifold triangle mesh
 // target_faces  stop at or below this many faces (or when no legal collapse is left)
-// seed, jitter  edge cost = length^2 * (1 + jitter * u), u uniform in [0, 1) from seed
+// seed, jitter  edge cost = quadric + 0.05 length^2 (1 + jitter u), u uniform in [0, 1) from seed
 // place         new position of a collapsed edge from its midpoint (e.g. a projection onto the
 //               surface the mesh samples); identity when empty
 inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double jitter = 1.0,
@@ -40,6 +42,20 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
   }
   std::vector<char> face_alive(static_cast<size_t>(nf), 1), vert_alive(static_cast<size_t>(nv), 1);
   std::vector<uint32_t> version(static_cast<size_t>(nv), 0);
+  // Per-vertex quadrics: sum of (n.x - n.x0)^2 over the planes of its faces.
+  std::vector<Eigen::Matrix4d> Q(static_cast<size_t>(nv), Eigen::Matrix4d::Zero());
+  for (int f = 0; f < nf; ++f) {
+    const Eigen::Vector3d& x0 = X[size_t(F[size_t(f)][0])];
+    Eigen::Vector3d n = (X[size_t(F[size_t(f)][1])] - x0).cross(X[size_t(F[size_t(f)][2])] - x0);
+    if (n.norm() == 0) continue;
+    n.normalize();
+    const Eigen::Vector4d pl(n.x(), n.y(), n.z(), -n.dot(x0));
+    for (int v : F[size_t(f)]) Q[size_t(v)] += pl * pl.transpose();
+  }
+  auto quadric = [&](int a, int b, const Eigen::Vector3d& p) {
+    const Eigen::Vector4d h(p.x(), p.y(), p.z(), 1.0);
+    return std::max(0.0, h.dot((Q[size_t(a)] + Q[size_t(b)]) * h));
+  };
   Rng rng(seed);
   struct Item {
     double cost;
@@ -54,7 +70,8 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
       for (int c = 0; c < 3; ++c) {
         const int b = F[size_t(f)][size_t(c)];
         if (b == a) continue;
-        const double cost = (X[size_t(a)] - X[size_t(b)]).squaredNorm() * (1.0 + jitter * rng.uniform());
+        const Eigen::Vector3d mid = 0.5 * (X[size_t(a)] + X[size_t(b)]);
+        const double cost = quadric(a, b, mid) + 0.05 * (X[size_t(a)] - X[size_t(b)]).squaredNorm() * (1.0 + jitter * rng.uniform());
         heap.push({cost, a, b, version[size_t(a)], version[size_t(b)]});
       }
     }
@@ -137,6 +154,7 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
       vf[size_t(a)].push_back(f);
     }
     vert_alive[size_t(b)] = 0;
+    Q[size_t(a)] += Q[size_t(b)];
     X[size_t(a)] = p;
     vf[size_t(a)].erase(std::remove_if(vf[size_t(a)].begin(), vf[size_t(a)].end(), [&](int f) { return !face_alive[size_t(f)]; }),
                         vf[size_t(a)].end());

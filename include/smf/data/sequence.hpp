@@ -1,0 +1,157 @@
+#pragma once
+// A mesh sequence: a rest mesh, T deformed frames, and the keypoints extracted from those frames
+// through a face annotation (exactly as for a real mesh). On disk a folder holds rest.obj,
+// frames.npy (T×|V|×3 float32), keypoints.npy (T×22×3 float32) and meta.json (fps, source,
+// character, motion category, keypoint annotation, counts).
+#include <Eigen/Core>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "smf/data/atomic_write.hpp"
+#include "smf/data/character.hpp"
+#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints.hpp"
+#include "smf/data/motion.hpp"
+#include "smf/data/npy.hpp"
+#include "smf/geom/read_obj.hpp"
+#include "smf/geom/write_obj.hpp"
+
+namespace smf {
+
+struct Sequence {
+  std::string character;  // character name
+  std::string category;   // motion category
+  std::string source;     // "procedural" or the mocap file
+  double fps = 30;
+  Mesh rest;
+  KeypointAnnotation annotation;
+  std::vector<Eigen::MatrixXd> frames;  // T poses, each #V by 3
+  Eigen::MatrixXd keypoints;            // T by 66 (keypoints.hpp layout)
+  nlohmann::json extra = nlohmann::json::object();  // more meta.json fields (kind, seeds, ...)
+
+  int num_frames() const { return int(frames.size()); }
+};
+
+// The annotation of a procedural character, built once from its rest skeleton: each keypoint
+// takes the faces around its joint within 1.35x the joint's distance to the surface (a ring
+// whose mean centroid stays near the joint), using the readers' annotation_from_joints.
+inline KeypointAnnotation character_annotation(const Character& ch) {
+  const Mesh& m = ch.rest;
+  Eigen::MatrixXd joints = ch.skeleton.joints;
+  KeypointAnnotation a;
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const double depth = std::sqrt((m.V.rowwise() - joints.row(k)).rowwise().squaredNorm().minCoeff());
+    const KeypointAnnotation one = annotation_from_joints(m.V, m.F, joints, 1.35 * depth + 1e-6);
+    a.faces[size_t(k)] = one.faces[size_t(k)];
+  }
+  return a;
+}
+
+// Deform a character by a motion (linear blend skinning) and extract its keypoints.
+inline Sequence animate(const Character& ch, const Motion& motion, const KeypointAnnotation& annotation) {
+  validate_keypoint_annotation(annotation, ch.rest.num_faces(), ch.name);
+  Sequence s;
+  s.character = ch.name;
+  s.category = motion.category;
+  s.source = motion.source;
+  s.fps = motion.fps;
+  s.rest = ch.rest;
+  s.annotation = annotation;
+  s.frames.reserve(size_t(motion.num_frames()));
+  for (const Pose& p : motion.poses) s.frames.push_back(linear_blend_skinning(ch.rest.V, ch.weights, ch.skeleton, forward_kinematics(ch.skeleton, p)));
+  s.keypoints = keypoint_sequence(s.frames, ch.rest.F, annotation);
+  s.extra["kind"] = body_kind_name(ch.skeleton.shape.kind);
+  return s;
+}
+
+// Write a sequence folder (created if missing); each file atomically.
+inline void write_sequence(const std::string& dir, const Sequence& s) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  const int T = s.num_frames(), V = s.rest.num_vertices();
+  if (T == 0) throw std::invalid_argument("write_sequence: " + dir + ": no frames");
+  if (s.keypoints.rows() != T || s.keypoints.cols() != 3 * kNumKeypoints)
+    throw std::invalid_argument("write_sequence: " + dir + ": keypoints are " + std::to_string(s.keypoints.rows()) + "x" +
+                                std::to_string(s.keypoints.cols()) + ", expected " + std::to_string(T) + "x66");
+  write_obj(dir + "/rest.obj", s.rest);
+  std::vector<float> buf(size_t(T) * size_t(V) * 3);
+  for (int t = 0; t < T; ++t) {
+    if (s.frames[size_t(t)].rows() != V || s.frames[size_t(t)].cols() != 3)
+      throw std::invalid_argument("write_sequence: " + dir + ": frame " + std::to_string(t) + " is not #V by 3");
+    for (int v = 0; v < V; ++v)
+      for (int c = 0; c < 3; ++c) buf[(size_t(t) * size_t(V) + size_t(v)) * 3 + size_t(c)] = float(s.frames[size_t(t)](v, c));
+  }
+  write_npy<float>(dir + "/frames.npy", buf.data(), {T, V, 3});
+  write_keypoints_npy(dir + "/keypoints.npy", s.keypoints, 3);
+  nlohmann::json meta = s.extra;
+  meta["fps"] = s.fps;
+  meta["source"] = s.source;
+  meta["character"] = s.character;
+  meta["motion"] = s.category;
+  meta["frames"] = T;
+  meta["vertices"] = V;
+  meta["faces"] = s.rest.num_faces();
+  meta["annotation"] = to_json(s.annotation);
+  const std::string text = meta.dump(1) + "\n";
+  write_file_atomic(dir + "/meta.json", [&](std::ostream& out) { out << text; });
+}
+
+// meta.json of a sequence folder, with its required fields checked.
+inline nlohmann::json read_sequence_meta(const std::string& dir) {
+  const std::string path = dir + "/meta.json";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open sequence metadata");
+  nlohmann::json meta;
+  try {
+    in >> meta;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!meta.is_object()) throw std::runtime_error(path + ": expected a JSON object");
+  for (const char* key : {"fps", "source", "character", "motion", "frames", "vertices", "faces", "annotation"})
+    if (!meta.contains(key)) throw std::runtime_error(path + ": missing field '" + key + "'");
+  if (!meta["fps"].is_number() || !(meta["fps"].get<double>() > 0)) throw std::runtime_error(path + ": 'fps' must be a positive number");
+  for (const char* key : {"frames", "vertices", "faces"})
+    if (!meta[key].is_number_integer() || meta[key].get<long long>() < 1) throw std::runtime_error(path + ": '" + key + "' must be a positive integer");
+  return meta;
+}
+
+// Read a whole sequence folder back; shapes are checked against each other and meta.json.
+inline Sequence read_sequence(const std::string& dir) {
+  const nlohmann::json meta = read_sequence_meta(dir);
+  Sequence s;
+  s.fps = meta["fps"].get<double>();
+  s.source = meta["source"].get<std::string>();
+  s.character = meta["character"].get<std::string>();
+  s.category = meta["motion"].get<std::string>();
+  ValidateOptions quiet;
+  quiet.quiet = true;
+  MeshReport report;
+  s.rest = read_obj(dir + "/rest.obj", &report, quiet);
+  const int V = s.rest.num_vertices(), T = meta["frames"].get<int>();
+  if (report.dropped_vertices > 0 || !report.dropped_faces.empty() || V != meta["vertices"].get<int>() ||
+      s.rest.num_faces() != meta["faces"].get<int>())
+    throw std::runtime_error(dir + "/rest.obj: " + std::to_string(V) + " vertices and " + std::to_string(s.rest.num_faces()) +
+                             " faces after validation, meta.json says " + meta["vertices"].dump() + " and " + meta["faces"].dump());
+  s.annotation = keypoint_annotation_from_json(meta["annotation"], s.rest.num_faces(), dir + "/meta.json annotation");
+  const NpyArray fr = read_npy(dir + "/frames.npy");
+  if (fr.rank() != 3 || fr.shape[0] != T || fr.shape[1] != V || fr.shape[2] != 3)
+    throw std::runtime_error(dir + "/frames.npy: shape must be (" + std::to_string(T) + ", " + std::to_string(V) + ", 3) to match meta.json and rest.obj");
+  const std::vector<double> x = fr.values<double>();
+  s.frames.resize(size_t(T));
+  for (int t = 0; t < T; ++t)
+    s.frames[size_t(t)] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(x.data() + size_t(t) * size_t(V) * 3, V, 3);
+  int D = 0;
+  s.keypoints = read_keypoints_npy(dir + "/keypoints.npy", &D);
+  if (D != 3 || s.keypoints.rows() != T || s.keypoints.cols() != 3 * kNumKeypoints)
+    throw std::runtime_error(dir + "/keypoints.npy: shape must be (" + std::to_string(T) + ", 22, 3)");
+  for (auto it = meta.begin(); it != meta.end(); ++it)
+    if (it.key() != "annotation") s.extra[it.key()] = it.value();
+  return s;
+}
+
+}  // namespace smf
