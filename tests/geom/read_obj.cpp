@@ -51,8 +51,11 @@ TEST_CASE("read_obj: errors name the file and the line") {
   CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("bad_index.obj: face 1 (line 6): vertex index 6 out of range"),
                        std::invalid_argument);
   std::filesystem::remove(p);
-  p = write_text("bad_repeat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\n");
-  CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("(line 4): vertex index repeated"), std::invalid_argument);
+  p = write_text("bad_repeat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 4\n");
+  smf::MeshReport rep;
+  CHECK(smf::read_obj(p, &rep, quiet()).F.rows() == 1);
+  REQUIRE(!rep.warnings.empty());
+  CHECK(rep.warnings[0].find("face 1 (line 6) repeats a vertex index") != std::string::npos);
   std::filesystem::remove(p);
   p = write_text("bad_nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
   CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("bad_nan.obj: line 2: vertex coordinate 'nan'"), std::invalid_argument);

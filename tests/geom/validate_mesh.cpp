@@ -21,8 +21,14 @@ TEST_CASE("validate_mesh: clear errors naming the element") {
                        std::invalid_argument);
   bad = m;
   bad.F(7, 2) = bad.F(7, 0);
-  CHECK_THROWS_WITH_AS(smf::validate_mesh(bad, "x.obj", nullptr, quiet()), doctest::Contains("face 7: vertex index repeated"),
-                       std::invalid_argument);
+  smf::MeshReport r;
+  CHECK(smf::validate_mesh(bad, "x.obj", &r, quiet()).F.rows() == m.F.rows() - 1);
+  REQUIRE(r.warnings.size() >= 1);
+  CHECK(r.warnings[0].find("x.obj: face 7 repeats a vertex index") != std::string::npos);
+  CHECK(r.dropped_faces == std::vector<int>{7});
+  smf::Mesh all_bad = m;
+  all_bad.F.col(1) = all_bad.F.col(0);
+  CHECK_THROWS_WITH_AS(smf::validate_mesh(all_bad, "x.obj", nullptr, quiet()), doctest::Contains("every face is degenerate"), std::invalid_argument);
   bad = m;
   bad.V(3, 1) = std::nan("");
   CHECK_THROWS_WITH_AS(smf::validate_mesh(bad, "x.obj", nullptr, quiet()), doctest::Contains("vertex 3 has a NaN or Inf"), std::invalid_argument);

@@ -1,10 +1,12 @@
 #pragma once
 // validate_mesh(mesh, source, &report) -> a clean copy of the mesh, or throws.
 //   Errors (std::invalid_argument naming `source` and the face or vertex, plus `lines` when given):
-//     not #V by 3 / #F by 3, empty mesh, vertex index out of range, an index repeated in a face,
-//     NaN or Inf coordinates, no face left after dropping.
+//     not #V by 3 / #F by 3, empty mesh, vertex index out of range, NaN or Inf coordinates, no
+//     face left after dropping.
 //   Repairs (warnings in report.warnings, also written to std::cerr unless quiet):
-//     zero-area faces (area <= 1e-14 diag^2, diag = bounding-box diagonal) are dropped;
+//     degenerate faces are dropped: an index repeated in the face (real files have polygons that
+//     revisit a corner), or zero area (<= 1e-14 diag^2, diag = bounding-box diagonal); the
+//     warning names the first one (face and line);
 //     vertices in no face are dropped, report.vertex_map maps old -> new index (-1: dropped);
 //     consistently wound components of negative volume that are closed or nearly so (see
 //     orient_outward.hpp) are flipped outward.
@@ -24,7 +26,7 @@
 namespace smf {
 
 struct MeshReport {
-  std::vector<int> dropped_faces;     // indices (in the input) of zero-area faces removed
+  std::vector<int> dropped_faces;     // indices (in the input) of degenerate faces removed
   std::vector<int> vertex_map;        // input vertex -> output vertex, -1 when dropped
   int dropped_vertices = 0;           // unreferenced vertices removed
   int num_components = 0;
@@ -61,21 +63,30 @@ inline Mesh validate_mesh(const Mesh& in, const std::string& source, MeshReport*
     for (int k = 0; k < 3; ++k)
       if (in.F(f, k) < 0 || in.F(f, k) >= nv)
         throw std::invalid_argument(face_name(f) + ": vertex index " + std::to_string(in.F(f, k)) + " out of range [0, " + std::to_string(nv) + ")");
-    if (in.F(f, 0) == in.F(f, 1) || in.F(f, 1) == in.F(f, 2) || in.F(f, 0) == in.F(f, 2))
-      throw std::invalid_argument(face_name(f) + ": vertex index repeated (" + std::to_string(in.F(f, 0)) + " " +
-                                  std::to_string(in.F(f, 1)) + " " + std::to_string(in.F(f, 2)) + ")");
   }
   // Zero-area faces, relative to the mesh size.
   const double diag = (in.V.colwise().maxCoeff() - in.V.colwise().minCoeff()).norm();
   const Eigen::VectorXd dbl_area = face_area_vectors(in.V, in.F).rowwise().norm();
   std::vector<int> keep;
+  int repeated = 0;
+  std::string first;
   for (Eigen::Index f = 0; f < in.F.rows(); ++f) {
-    if (dbl_area[f] <= 2e-14 * diag * diag) rep.dropped_faces.push_back(int(f));
-    else keep.push_back(int(f));
+    const bool rep_index = in.F(f, 0) == in.F(f, 1) || in.F(f, 1) == in.F(f, 2) || in.F(f, 0) == in.F(f, 2);
+    if (rep_index || dbl_area[f] <= 2e-14 * diag * diag) {
+      if (rep.dropped_faces.empty())
+        first = face_name(f) + (rep_index ? " repeats a vertex index (" + std::to_string(in.F(f, 0)) + " " + std::to_string(in.F(f, 1)) + " " +
+                                                std::to_string(in.F(f, 2)) + ")"
+                                          : " has zero area");
+      repeated += rep_index;
+      rep.dropped_faces.push_back(int(f));
+    } else {
+      keep.push_back(int(f));
+    }
   }
-  if (keep.empty()) throw std::invalid_argument(source + ": every face has zero area");
+  if (keep.empty()) throw std::invalid_argument(source + ": every face is degenerate (zero area or a repeated index), e.g. " + first);
   if (!rep.dropped_faces.empty())
-    warn(source + ": dropped " + std::to_string(rep.dropped_faces.size()) + " zero-area face(s), first " + face_name(rep.dropped_faces[0]));
+    warn(source + ": dropped " + std::to_string(rep.dropped_faces.size()) + " degenerate face(s) (" + std::to_string(repeated) +
+         " with a repeated index, the others of zero area); first: " + first);
   // Unreferenced vertices.
   rep.vertex_map.assign(size_t(nv), -1);
   for (int f : keep)
