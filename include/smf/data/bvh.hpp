@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -249,6 +250,10 @@ inline BvhClip read_bvh(const std::string& path) {
   ++li;
 
   const int J = clip.num_joints();
+  size_t rows = 0;  // reserve for the rows present (not the header's count, which may lie)
+  for (size_t r = li; r < lines.size(); ++r) rows += lines[r].find_first_not_of(" \t\r") != std::string::npos;
+  clip.root_translation.reserve(rows);
+  clip.local_rotation.reserve(rows);
   std::vector<double> row;
   for (; li < lines.size(); ++li) {
     const std::string& l = lines[li];
@@ -258,13 +263,16 @@ inline BvhClip read_bvh(const std::string& path) {
     while (true) {
       while (*s == ' ' || *s == '\t' || *s == '\r') ++s;
       if (*s == '\0') break;
-      errno = 0;
-      const double v = std::strtod(s, &end);
-      if (end == s || errno == ERANGE || !std::isfinite(v) || (*end != '\0' && !std::isspace(static_cast<unsigned char>(*end))))
+      const char* e = s;
+      while (*e != '\0' && *e != ' ' && *e != '\t' && *e != '\r') ++e;
+      double v = 0;
+      const char* b = (*s == '+' && e - s > 1) ? s + 1 : s;  // from_chars takes no leading '+'
+      const auto r = std::from_chars(b, e, v);
+      if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
         throw std::runtime_error(path + ":" + std::to_string(li + 1) + ": bad number in frame " +
                                  std::to_string(clip.num_frames()) + " at column " + std::to_string(row.size() + 1));
       row.push_back(v);
-      s = end;
+      s = e;
     }
     if (int(row.size()) != total) {
       bool last = true;
