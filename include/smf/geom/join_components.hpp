@@ -16,6 +16,7 @@
 
 #include "smf/geom/connected_components.hpp"
 #include "smf/geom/face_normals.hpp"
+#include "smf/tensor/parallel.hpp"
 
 namespace smf {
 
@@ -44,15 +45,14 @@ inline std::vector<JoinPair> join_components(const Eigen::MatrixXd& V, const Eig
   auto add = [&](int c) {
     in_tree[size_t(c)] = 1;
     const std::vector<int>& A = members[size_t(c)];
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index v = 0; v < nv; ++v) {
+    parallel_for(nv, int64_t(A.size()), [&](int64_t v) {
       const int cv = comps.vertex[v];
-      if (cv < 0 || in_tree[size_t(cv)]) continue;
+      if (cv < 0 || in_tree[size_t(cv)]) return;
       for (int a : A) {
         const double d = (V.row(a) - V.row(v)).squaredNorm();
-        if (d < best[size_t(v)]) best[size_t(v)] = d, partner[size_t(v)] = a;
+        if (d < best[size_t(v)]) best[size_t(v)] = d, partner[size_t(v)] = int(a);
       }
-    }
+    });
   };
   int largest = 0;
   for (int c = 1; c < comps.count; ++c)

@@ -35,6 +35,7 @@
 #include "smf/geom/join_components.hpp"
 #include "smf/geom/mesh.hpp"
 #include "smf/geom/sparse_ldlt.hpp"
+#include "smf/tensor/parallel.hpp"
 
 namespace smf {
 
@@ -109,8 +110,7 @@ class PoissonSolver {
     auto Y = scratch(T);
     Y.setZero();
     const Eigen::Index nf = nf_;
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index t = 0; t < T; ++t)
+    parallel_for(T, nf * 27, [&](int64_t t) {
       for (Eigen::Index f = 0; f < nf; ++f) {
         const S* Jf = J + (t * nf + f) * 9;
         for (int i = 0; i < 3; ++i) {
@@ -121,6 +121,7 @@ class PoissonSolver {
             y[c] += double(Jf[3 * c]) * W_(f, 3 * i) + double(Jf[3 * c + 1]) * W_(f, 3 * i + 1) + double(Jf[3 * c + 2]) * W_(f, 3 * i + 2);
         }
       }
+    });
     for (const auto& p : pairs_)
       for (Eigen::Index t = 0; t < T; ++t) {
         Eigen::Vector3d o = Eigen::Vector3d::Zero();  // predicted offset x_i - x_j
@@ -134,12 +135,11 @@ class PoissonSolver {
     solve_block(Y);
     // Centre: the pinned vertex (0) counts in the mean.
     const Eigen::RowVectorXd mean = Y.colwise().sum() / double(nv_);
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index v = 0; v < nv_; ++v) {
+    parallel_for(nv_, 3 * T, [&](int64_t v) {
       const Eigen::Index row = pos_[size_t(v)];
       for (Eigen::Index t = 0; t < T; ++t)
         for (int c = 0; c < 3; ++c) X[(t * nv_ + v) * 3 + c] = S((row < 0 ? 0.0 : Y(row, 3 * t + c)) - mean[3 * t + c]);
-    }
+    });
   }
 
   // The transpose of solve: gX  [T, V, 3] -> gJ  [T, F, 3, 3] (overwritten).
@@ -152,17 +152,15 @@ class PoissonSolver {
       for (Eigen::Index v = 0; v < nv_; ++v)
         for (int c = 0; c < 3; ++c) mean[3 * t + c] += double(gX[(t * nv_ + v) * 3 + c]);
     mean /= double(nv_);
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index v = 0; v < nv_; ++v) {
+    parallel_for(nv_, 3 * T, [&](int64_t v) {
       const Eigen::Index row = pos_[size_t(v)];
-      if (row < 0) continue;
+      if (row < 0) return;
       for (Eigen::Index t = 0; t < T; ++t)
         for (int c = 0; c < 3; ++c) Y(row, 3 * t + c) = double(gX[(t * nv_ + v) * 3 + c]) - mean[3 * t + c];
-    }
+    });
     solve_block(Y);
     const Eigen::Index nf = nf_;
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index t = 0; t < T; ++t)
+    parallel_for(T, nf * 27, [&](int64_t t) {
       for (Eigen::Index f = 0; f < nf; ++f) {
         double g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
         for (int i = 0; i < 3; ++i) {
@@ -175,6 +173,7 @@ class PoissonSolver {
         S* out = gJ + (t * nf + f) * 9;
         for (int k = 0; k < 9; ++k) out[k] = S(g[k]);
       }
+    });
     for (const auto& p : pairs_)
       for (Eigen::Index t = 0; t < T; ++t) {
         Eigen::Vector3d y = eps_ * (row_of(Y, p.i, 3 * t) - row_of(Y, p.j, 3 * t));
@@ -268,7 +267,7 @@ class PoissonSolver {
   PoissonBackend backend_ = PoissonBackend::Eigen;
   Eigen::SparseMatrix<double> G_, L_, K_;
   Eigen::VectorXd A_;
-  Eigen::MatrixXd W_;
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> W_;  // #F by 9: A_f grad(phi_i), i-major
   Eigen::MatrixXi F_;
   Components comps_;
   std::vector<JoinPair> pairs_;

@@ -9,6 +9,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -71,20 +72,20 @@ class SparseLDLT {
   // The same on a raw row-major block of rows() rows and k columns (for callers' reused buffers).
   void solve_permuted_in_place(double* Y, Eigen::Index k) const {
     // Column blocks per thread: each thread runs the whole triangular sweep on its own columns.
-    int threads = 1;
+    // Small systems stay serial: starting threads would cost more than the sweep.
 #ifdef _OPENMP
-    threads = std::max(1, std::min<int>(omp_get_max_threads(), int(k / 8)));
-#endif
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
-      int t = 0, nt = 1;
-#ifdef _OPENMP
-      t = omp_get_thread_num();
-      nt = omp_get_num_threads();
-#endif
-      const Eigen::Index c0 = k * t / nt, c1 = k * (t + 1) / nt;
-      sweep(Y + c0, k, c1 - c0);
+    const int threads = std::max(1, std::min<int>(omp_get_max_threads(), int(k / 8)));
+    if (threads > 1 && L_.nonZeros() * k >= (int64_t(1) << 20)) {
+#pragma omp parallel num_threads(threads)
+      {
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+        const Eigen::Index c0 = k * t / nt, c1 = k * (t + 1) / nt;
+        sweep(Y + c0, k, c1 - c0);
+      }
+      return;
     }
+#endif
+    sweep(Y, k, k);
   }
 
   // Solve L D L^T y = y on columns [0, w) of the row-major block at Y (row stride ld). Narrow
