@@ -1,0 +1,154 @@
+#pragma once
+// Streams a dataset (dataset.hpp layout) without holding it in memory: lists the sequences of a
+// split and reads one sequence's window [t0, t0 + W) of frames and keypoints, reading only that
+// slice of each .npy file (by offset from its header).
+#include <Eigen/Core>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints.hpp"
+#include "smf/data/npy.hpp"
+#include "smf/data/sequence.hpp"
+#include "smf/geom/read_obj.hpp"
+
+namespace smf {
+
+// Rows [row0, row0 + rows) along the first axis of a little-endian float32 C-order .npy file,
+// read by seeking past the others. Returns the values and the file's full shape in *shape.
+inline std::vector<float> read_npy_rows_f32(const std::string& path, int64_t row0, int64_t rows, std::vector<int64_t>* shape) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open npy file");
+  in.seekg(0, std::ios::end);
+  const int64_t file_size = int64_t(in.tellg());
+  in.seekg(0);
+  unsigned char pre[12];
+  if (!in.read(reinterpret_cast<char*>(pre), 10) || std::memcmp(pre, "\x93NUMPY", 6) != 0)
+    throw std::runtime_error(path + ": not an npy file (bad magic string)");
+  int64_t header_len, prefix;
+  if (pre[6] == 1) {
+    header_len = pre[8] | pre[9] << 8;
+    prefix = 10;
+  } else if (pre[6] == 2 || pre[6] == 3) {
+    if (!in.read(reinterpret_cast<char*>(pre + 10), 2)) throw std::runtime_error(path + ": npy file truncated in header length");
+    header_len = int64_t(pre[8]) | int64_t(pre[9]) << 8 | int64_t(pre[10]) << 16 | int64_t(pre[11]) << 24;
+    prefix = 12;
+  } else {
+    throw std::runtime_error(path + ": unsupported npy format version " + std::to_string(int(pre[6])));
+  }
+  if (header_len > (1 << 20) || prefix + header_len > file_size) throw std::runtime_error(path + ": npy header length exceeds the file");
+  std::string header(size_t(header_len), '\0');
+  if (!in.read(&header[0], header_len)) throw std::runtime_error(path + ": npy file truncated in header");
+  const std::string descr = npy_detail::dict_value(header, "descr", path);
+  if (descr != "'<f4'" && descr != "\"<f4\"") throw std::runtime_error(path + ": expected little-endian float32 data, found descr " + descr);
+  if (npy_detail::dict_value(header, "fortran_order", path) != "False") throw std::runtime_error(path + ": Fortran-order npy arrays are not supported");
+  *shape = npy_detail::parse_shape(npy_detail::dict_value(header, "shape", path), path);
+  if (shape->empty()) throw std::runtime_error(path + ": npy array has rank 0, expected rows");
+  int64_t row_size = 1;
+  for (size_t i = 1; i < shape->size(); ++i) row_size *= (*shape)[i];
+  const int64_t data_bytes = file_size - prefix - header_len;
+  if ((*shape)[0] * row_size * 4 > data_bytes)
+    throw std::runtime_error(path + ": npy data truncated: the header's shape needs " + std::to_string((*shape)[0] * row_size * 4) +
+                             " bytes, the file has " + std::to_string(data_bytes));
+  if (row0 < 0 || rows < 0 || row0 + rows > (*shape)[0])
+    throw std::out_of_range(path + ": rows [" + std::to_string(row0) + ", " + std::to_string(row0 + rows) + ") outside [0, " +
+                            std::to_string((*shape)[0]) + ")");
+  std::vector<float> out(size_t(rows * row_size));
+  in.seekg(prefix + header_len + row0 * row_size * 4);
+  if (!out.empty() && !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(out.size() * 4)))
+    throw std::runtime_error(path + ": npy data truncated while reading rows");
+  if (!npy_detail::host_little_endian()) throw std::runtime_error(path + ": big-endian hosts are not supported");
+  return out;
+}
+
+// W consecutive frames of one sequence.
+struct SequenceWindow {
+  int t0 = 0;
+  std::vector<Eigen::MatrixXd> frames;  // W poses, #V by 3
+  Eigen::MatrixXd keypoints;            // W by 66
+};
+
+class DatasetLoader {
+ public:
+  explicit DatasetLoader(std::string root) : root_(std::move(root)) {
+    const std::string path = root_ + "/split.json";
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open (not a dataset folder?)");
+    try {
+      in >> split_;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+    }
+    for (const char* by : {"by_motion", "by_character"})
+      for (const char* part : {"train", "test"})
+        if (!split_.contains(by) || !split_[by].contains(part) || !split_[by][part].is_array())
+          throw std::runtime_error(path + ": missing list '" + by + "." + part + "'");
+  }
+
+  const std::string& root() const { return root_; }
+  const nlohmann::json& split() const { return split_; }
+
+  // split "train" or "test"; by "motion" (held-out categories) or "character"
+  std::vector<std::string> sequences(const std::string& split, const std::string& by = "motion") const {
+    if (split != "train" && split != "test") throw std::invalid_argument("DatasetLoader::sequences: split must be 'train' or 'test', got '" + split + "'");
+    if (by != "motion" && by != "character") throw std::invalid_argument("DatasetLoader::sequences: by must be 'motion' or 'character', got '" + by + "'");
+    std::vector<std::string> out;
+    for (const auto& s : split_["by_" + by][split]) {
+      if (!s.is_string()) throw std::runtime_error(root_ + "/split.json: sequence names must be strings");
+      out.push_back(s.get<std::string>());
+    }
+    return out;
+  }
+
+  nlohmann::json meta(const std::string& seq) const { return read_sequence_meta(dir(seq)); }
+  int num_frames(const std::string& seq) const { return meta(seq)["frames"].get<int>(); }
+
+  Mesh rest(const std::string& seq) const {
+    ValidateOptions quiet;
+    quiet.quiet = true;
+    return read_obj(dir(seq) + "/rest.obj", nullptr, quiet);
+  }
+  KeypointAnnotation annotation(const std::string& seq) const {
+    const nlohmann::json m = meta(seq);
+    return keypoint_annotation_from_json(m["annotation"], m["faces"].get<int>(), dir(seq) + "/meta.json annotation");
+  }
+
+  // Frames and keypoints [t0, t0 + W): only those bytes are read.
+  SequenceWindow window(const std::string& seq, int t0, int W) const {
+    const nlohmann::json m = meta(seq);
+    const int64_t T = m["frames"].get<int64_t>(), V = m["vertices"].get<int64_t>();
+    if (t0 < 0 || W < 1 || t0 + W > T)
+      throw std::out_of_range(seq + ": window [" + std::to_string(t0) + ", " + std::to_string(t0 + W) + ") outside the sequence's " +
+                              std::to_string(T) + " frames");
+    std::vector<int64_t> fs, ks;
+    const std::vector<float> f = read_npy_rows_f32(dir(seq) + "/frames.npy", t0, W, &fs);
+    if (fs.size() != 3 || fs[0] != T || fs[1] != V || fs[2] != 3)
+      throw std::runtime_error(dir(seq) + "/frames.npy: shape must be (" + std::to_string(T) + ", " + std::to_string(V) + ", 3) as meta.json says");
+    const std::vector<float> k = read_npy_rows_f32(dir(seq) + "/keypoints.npy", t0, W, &ks);
+    if (ks.size() != 3 || ks[0] != T || ks[1] != kNumKeypoints || ks[2] != 3)
+      throw std::runtime_error(dir(seq) + "/keypoints.npy: shape must be (" + std::to_string(T) + ", 22, 3) as meta.json says");
+    SequenceWindow w;
+    w.t0 = t0;
+    w.frames.resize(size_t(W));
+    for (int t = 0; t < W; ++t)
+      w.frames[size_t(t)] = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(f.data() + size_t(t) * size_t(V) * 3, V, 3).cast<double>();
+    w.keypoints = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(k.data(), W, 3 * kNumKeypoints).cast<double>();
+    return w;
+  }
+
+ private:
+  std::string dir(const std::string& seq) const {
+    if (seq.empty() || seq.find('/') != std::string::npos || seq.find("..") != std::string::npos)
+      throw std::invalid_argument("DatasetLoader: bad sequence name '" + seq + "'");
+    return root_ + "/" + seq;
+  }
+  std::string root_;
+  nlohmann::json split_;
+};
+
+}  // namespace smf

@@ -1,0 +1,149 @@
+#include "smf/data/dataset.hpp"
+
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include "smf/data/dataset_loader.hpp"
+
+using namespace smf;
+namespace fs = std::filesystem;
+
+namespace {
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("smf_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+DatasetOptions small_options(uint64_t seed) {
+  DatasetOptions o;
+  o.seed = seed;
+  o.characters = 3;
+  o.holed = 1;
+  o.quadrupeds = 1;
+  o.min_faces = 600;
+  o.max_faces = 800;
+  o.frames = 10;
+  o.motions = {"walk", "squat", "kicks"};
+  o.bvh = {"/usr/share/assimp/models/BVH/01_01.bvh"};
+  o.test_motion_fraction = 0.3;
+  o.test_character_fraction = 0.3;
+  return o;
+}
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+}  // namespace
+
+TEST_CASE("make_dataset: splits, byte-identical per seed, streamed back by the loader") {
+  TempDir a("dataset_a"), b("dataset_b"), c("dataset_c");
+  const bool have_bvh = fs::exists("/usr/share/assimp/models/BVH/01_01.bvh");
+  DatasetOptions o = small_options(42);
+  if (!have_bvh) o.bvh.clear();
+  int calls = 0, last_total = 0;
+  const nlohmann::json split = make_dataset(a.path.string(), o, [&](int done, int total, const std::string&) {
+    ++calls;
+    CHECK(done == calls);
+    last_total = total;
+  });
+  CHECK(calls == last_total);
+  // 2 humans x (3 procedural + mocap) + quadruped x its 4 categories
+  CHECK(calls == 2 * (3 + (have_bvh ? 1 : 0)) + int(motion_categories(BodyKind::Quadruped).size()));
+  CHECK(split["characters"].size() == 3);
+
+  DatasetLoader loader(a.path.string());
+  for (const std::string by : {"motion", "character"}) {
+    const auto train = loader.sequences("train", by), test = loader.sequences("test", by);
+    CHECK(int(train.size() + test.size()) == calls);
+    CHECK(!train.empty());
+    CHECK(!test.empty());
+    std::set<std::string> both(train.begin(), train.end());
+    for (const auto& t : test) CHECK(both.insert(t).second);  // disjoint
+    for (const auto& t : test) {
+      const nlohmann::json m = loader.meta(t);
+      const auto& held = split[by == "motion" ? "test_motions" : "test_characters"];
+      CHECK(std::count(held.begin(), held.end(), m[by == "motion" ? "motion" : "character"]) == 1);
+    }
+    for (const auto& t : train) {
+      const nlohmann::json m = loader.meta(t);
+      const auto& held = split[by == "motion" ? "test_motions" : "test_characters"];
+      CHECK(std::count(held.begin(), held.end(), m[by == "motion" ? "motion" : "character"]) == 0);
+    }
+  }
+  // Every mesh on disk is watertight enough to read, and windows equal the full sequence's slice.
+  const std::string seq = loader.sequences("train")[0];
+  const Sequence full = read_sequence(a.path.string() + "/" + seq);
+  CHECK(loader.num_frames(seq) == 10);
+  CHECK(full.rest.num_faces() >= 0.9 * 600);
+  CHECK(full.rest.num_faces() <= 800);
+  const SequenceWindow w = loader.window(seq, 3, 4);
+  REQUIRE(w.frames.size() == 4);
+  for (int t = 0; t < 4; ++t) CHECK(w.frames[size_t(t)] == full.frames[size_t(3 + t)]);
+  CHECK(w.keypoints == full.keypoints.middleRows(3, 4));
+  CHECK(loader.rest(seq).F == full.rest.F);
+  CHECK_THROWS_WITH_AS(loader.window(seq, 8, 4), doctest::Contains("outside the sequence's 10 frames"), std::out_of_range);
+  CHECK_THROWS_AS(loader.sequences("val"), std::invalid_argument);
+
+  // Same seed: the same bytes in every file. Another seed: other files.
+  make_dataset(b.path.string(), o);
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a.path)) {
+    if (!e.is_regular_file()) continue;
+    ++files;
+    const fs::path other = b.path / fs::relative(e.path(), a.path);
+    REQUIRE(fs::exists(other));
+    CHECK_MESSAGE(bytes(e.path()) == bytes(other), e.path().string());
+  }
+  CHECK(files == 4 * calls + 1);
+  o.seed = 43;
+  make_dataset(c.path.string(), o);
+  CHECK(bytes(a.path / "split.json") != bytes(c.path / "split.json"));
+}
+
+TEST_CASE("dataset loader: damaged files give clear errors") {
+  TempDir a("dataset_damaged");
+  DatasetOptions o = small_options(7);
+  o.characters = 1;
+  o.holed = 0;
+  o.quadrupeds = 0;
+  o.bvh.clear();
+  make_dataset(a.path.string(), o);
+  DatasetLoader loader(a.path.string());
+  const std::string seq = loader.sequences("train", "character").empty() ? loader.sequences("test", "character")[0]
+                                                                         : loader.sequences("train", "character")[0];
+  const fs::path frames = a.path / seq / "frames.npy";
+  fs::resize_file(frames, fs::file_size(frames) - 8);
+  CHECK_THROWS_WITH(loader.window(seq, 0, 2), doctest::Contains("frames.npy: npy data truncated"));
+  std::ofstream(frames, std::ios::binary) << "garbage";
+  CHECK_THROWS_WITH(loader.window(seq, 0, 2), doctest::Contains("not an npy file"));
+  CHECK_THROWS_WITH(loader.window("../etc", 0, 2), doctest::Contains("bad sequence name"));
+  std::ofstream(a.path / "split.json") << "{\"by_motion\": {\"train\": []}}";
+  CHECK_THROWS_WITH(DatasetLoader(a.path.string()), doctest::Contains("missing list 'by_motion.test'"));
+  CHECK_THROWS_WITH(DatasetLoader((a.path / "nowhere").string()), doctest::Contains("cannot open"));
+}
+
+TEST_CASE("make_dataset rejects bad options") {
+  DatasetOptions o;
+  o.characters = 2;
+  o.holed = 2;
+  o.quadrupeds = 1;
+  CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("holed (2) + quadrupeds (1)"), std::invalid_argument);
+  o = DatasetOptions{};
+  o.motions = {"moonwalk"};
+  CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("unknown motion category 'moonwalk'"), std::invalid_argument);
+  o = DatasetOptions{};
+  o.min_faces = 3000;
+  o.max_faces = 2000;
+  CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("face range"), std::invalid_argument);
+  o = DatasetOptions{};
+  o.bvh = {"/nonexistent.bvh"};
+  CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("not found"), std::invalid_argument);
+  CHECK(!fs::exists("/tmp/never"));
+}
