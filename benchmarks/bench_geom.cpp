@@ -103,8 +103,18 @@ static void run(const char* name, const Mesh& m) {
   std::printf("WKS (k = %d, E = %d, no cache) %8.1f ms\n", wo.k, wo.energies, ms(tw));
 }
 
+// The machine is shared: the load average says how far to trust absolute times (ratios between
+// peers timed interleaved in one run hold up better).
+static void print_load() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  double a = 0;
+  if (f && std::fscanf(f, "%lf", &a) == 1) std::printf("load average (1 min): %.2f\n", a);
+  if (f) std::fclose(f);
+}
+
 int main() {
   check_gradients();
+  print_load();
 #ifdef _OPENMP
   std::printf("OpenMP threads: %d\n", omp_get_max_threads());
 #endif
@@ -115,5 +125,6 @@ int main() {
 #endif
   run("torus 150x100", torus(2.0, 0.6, 150, 100));
   run("torus 50x50", torus(2.0, 0.6, 50, 50));
+  print_load();
   return 0;
 }
