@@ -87,3 +87,36 @@ TEST_CASE("damaged COCO files give clear errors") {
   CHECK_THROWS_WITH_AS(smf::read_coco_keypoints(p), doctest::Contains("invalid JSON"), std::runtime_error);
   std::remove(p.c_str());
 }
+
+TEST_CASE("OpenPose BODY_25 frames remap to COCO-17; empty frames are filled in time") {
+  // OpenPose keypoint i of frame t at (1000 t + i, 2 i), confidence 0.9.
+  auto person = [](int t, double conf, int n) {
+    std::vector<double> v;
+    for (int i = 0; i < n; ++i) v.insert(v.end(), {1000.0 * t + i, 2.0 * i, conf});
+    return nlohmann::json{{"pose_keypoints_2d", v}};
+  };
+  const auto dir = std::filesystem::temp_directory_path();
+  std::vector<std::string> files;
+  const nlohmann::json frames[3] = {{{"people", {person(0, 0.9, 25)}}},
+                                    {{"people", nlohmann::json::array()}},
+                                    {{"people", {person(5, 0.2, 25), person(2, 0.9, 18)}}}};
+  for (int t = 0; t < 3; ++t) {
+    files.push_back((dir / ("smf_test_openpose_" + std::to_string(t) + ".json")).string());
+    std::ofstream(files.back()) << frames[t].dump();
+  }
+  smf::WarningCapture quiet([](const std::string&) {});
+  const smf::CocoSequence s = smf::read_openpose_keypoints(files);
+  REQUIRE(s.keypoints.rows() == 3);
+  CHECK(s.keypoints(0, 2 * 1) == 16);       // left_eye = BODY_25 16
+  CHECK(s.keypoints(0, 2 * 11) == 12);      // left_hip = BODY_25 12
+  CHECK(s.keypoints(0, 2 * 16 + 1) == 22);  // right_ankle = BODY_25 11, y = 2 * 11
+  CHECK(s.keypoints(2, 2 * 11) == 2011);    // frame 2: the confident COCO-18 person, left_hip = 11
+  CHECK(s.keypoints(1, 2 * 11) == doctest::Approx(0.5 * (12 + 2011)));  // empty frame: interpolated
+  CHECK(s.confidence(1, 0) == 0);
+  std::ofstream(files[1]) << nlohmann::json{{"people", {person(1, 0.9, 20)}}}.dump();
+  CHECK_THROWS_WITH_AS(smf::read_openpose_keypoints(files), doctest::Contains("has 60 values; expected 75 (BODY_25) or 54"),
+                       std::runtime_error);
+  std::ofstream(files[1]) << "{\"version\": 1.3}";
+  CHECK_THROWS_WITH_AS(smf::read_openpose_keypoints(files), doctest::Contains("\"people\" list"), std::runtime_error);
+  for (const auto& f : files) std::remove(f.c_str());
+}

@@ -7,7 +7,8 @@
 // frame per distinct image_id, in ascending order; with several people in a frame the one with
 // the highest score (else the most visible keypoints) is kept. A keypoint with v = 0 (or, in the
 // results format, v <= `min_confidence`, default 0) is missing in that frame and is interpolated linearly
-// in time from the nearest frames that have it.
+// in time from the nearest frames that have it. OpenPose's per-frame files (BODY_25 or COCO-18)
+// are read too, remapped to COCO-17.
 //
 // The 12 limb keypoints map directly. COCO lacks the rest, so they are derived (and reported
 // once through warn()): pelvis = mean of the hips, neck = mean of the shoulders, head = mean of
@@ -73,6 +74,32 @@ inline Eigen::MatrixXd coco17_to_keypoints22(const Eigen::MatrixXd& coco, const 
   return S;
 }
 
+// Fill each keypoint's frames with confidence <= min_confidence: linear in time between the
+// nearest frames that have it, held at the ends; reported through warn(). Throws when a keypoint
+// is missing in every frame.
+inline void fill_coco_gaps(CocoSequence& s, double min_confidence, const std::string& source) {
+  const Eigen::Index T = s.keypoints.rows();
+  for (int k = 0; k < kNumCocoKeypoints; ++k) {
+    std::vector<Eigen::Index> have;
+    for (Eigen::Index f = 0; f < T; ++f)
+      if (s.confidence(f, k) > min_confidence) have.push_back(f);
+    if (have.empty())
+      throw std::runtime_error(source + ": COCO keypoint '" + coco_keypoint_names()[size_t(k)] + "' is missing in every frame");
+    if (Eigen::Index(have.size()) < T)
+      warn(source + ": COCO keypoint '" + coco_keypoint_names()[size_t(k)] + "' missing in " +
+           std::to_string(T - Eigen::Index(have.size())) + " of " + std::to_string(T) + " frames: interpolated in time");
+    size_t n = 0;
+    for (Eigen::Index f = 0; f < T; ++f) {
+      while (n + 1 < have.size() && have[n + 1] <= f) ++n;
+      const Eigen::Index a = have[n];
+      if (a == f) continue;
+      const Eigen::Index b = (f > a && n + 1 < have.size()) ? have[n + 1] : a;
+      const double w = b == a ? 0.0 : double(f - a) / double(b - a);
+      s.keypoints.block<1, 2>(f, 2 * k) = (1 - w) * s.keypoints.block<1, 2>(a, 2 * k) + w * s.keypoints.block<1, 2>(b, 2 * k);
+    }
+  }
+}
+
 // Parse COCO keypoint JSON (results or dataset format) into a per-frame COCO-17 sequence.
 inline CocoSequence coco_sequence_from_json(const nlohmann::json& j, const std::string& source,
                                             double min_confidence = 0.0) {
@@ -131,26 +158,7 @@ inline CocoSequence coco_sequence_from_json(const nlohmann::json& j, const std::
     s.image_ids.push_back(id);
     ++t;
   }
-  // Fill gaps in time per keypoint: linear between the nearest frames that have it, held at the ends.
-  for (int k = 0; k < kNumCocoKeypoints; ++k) {
-    std::vector<Eigen::Index> have;
-    for (Eigen::Index f = 0; f < T; ++f)
-      if (s.confidence(f, k) > min_confidence) have.push_back(f);
-    if (have.empty())
-      throw std::runtime_error(source + ": COCO keypoint '" + coco_keypoint_names()[size_t(k)] + "' is missing in every frame");
-    if (Eigen::Index(have.size()) < T)
-      warn(source + ": COCO keypoint '" + coco_keypoint_names()[size_t(k)] + "' missing in " +
-           std::to_string(T - Eigen::Index(have.size())) + " of " + std::to_string(T) + " frames: interpolated in time");
-    size_t n = 0;
-    for (Eigen::Index f = 0; f < T; ++f) {
-      while (n + 1 < have.size() && have[n + 1] <= f) ++n;
-      const Eigen::Index a = have[n];
-      if (a == f) continue;
-      const Eigen::Index b = (f > a && n + 1 < have.size()) ? have[n + 1] : a;
-      const double w = b == a ? 0.0 : double(f - a) / double(b - a);
-      s.keypoints.block<1, 2>(f, 2 * k) = (1 - w) * s.keypoints.block<1, 2>(a, 2 * k) + w * s.keypoints.block<1, 2>(b, 2 * k);
-    }
-  }
+  fill_coco_gaps(s, min_confidence, source);
   return s;
 }
 
@@ -169,6 +177,58 @@ inline CocoSequence read_coco_keypoints(const std::string& path, double min_conf
 // The 22 keypoints of a COCO file: T by 44, pixels.
 inline Eigen::MatrixXd read_coco_as_keypoints22(const std::string& path, double min_confidence = 0.0) {
   return coco17_to_keypoints22(read_coco_keypoints(path, min_confidence).keypoints, path);
+}
+
+// OpenPose's per-frame JSON ({"people": [{"pose_keypoints_2d": [x, y, c, ...]}]}), one file per
+// frame in the given order, BODY_25 (75 values) or COCO-18 (54 values) remapped to COCO-17;
+// the most confident person of each frame is kept; a frame with nobody has every keypoint missing.
+inline CocoSequence read_openpose_keypoints(const std::vector<std::string>& frame_files, double min_confidence = 0.0) {
+  // COCO-17 index -> OpenPose index, per layout.
+  static const int body25[kNumCocoKeypoints] = {0, 16, 15, 18, 17, 5, 2, 6, 3, 7, 4, 12, 9, 13, 10, 14, 11};
+  static const int coco18[kNumCocoKeypoints] = {0, 15, 14, 17, 16, 5, 2, 6, 3, 7, 4, 11, 8, 12, 9, 13, 10};
+  if (frame_files.empty()) throw std::invalid_argument("read_openpose_keypoints: no frame files");
+  const Eigen::Index T = Eigen::Index(frame_files.size());
+  CocoSequence s;
+  s.keypoints = Eigen::MatrixXd::Zero(T, 2 * kNumCocoKeypoints);
+  s.confidence = Eigen::MatrixXd::Zero(T, kNumCocoKeypoints);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const std::string& path = frame_files[size_t(t)];
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open OpenPose keypoint file");
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::parse_error& e) {
+      throw std::runtime_error(path + ": invalid JSON: " + e.what());
+    }
+    if (!j.is_object() || !j.contains("people") || !j["people"].is_array())
+      throw std::runtime_error(path + ": expected an OpenPose object with a \"people\" list");
+    s.image_ids.push_back(int64_t(t));
+    double best = -1;
+    for (size_t p = 0; p < j["people"].size(); ++p) {
+      const auto& person = j["people"][p];
+      if (!person.contains("pose_keypoints_2d") || !person["pose_keypoints_2d"].is_array())
+        throw std::runtime_error(path + ": person " + std::to_string(p) + " has no \"pose_keypoints_2d\" list");
+      const auto& kp = person["pose_keypoints_2d"];
+      const int* map = kp.size() == 75 ? body25 : kp.size() == 54 ? coco18 : nullptr;
+      if (!map)
+        throw std::runtime_error(path + ": person " + std::to_string(p) + " has " + std::to_string(kp.size()) +
+                                 " values; expected 75 (BODY_25) or 54 (COCO-18)");
+      for (const auto& v : kp)
+        if (!v.is_number()) throw std::runtime_error(path + ": person " + std::to_string(p) + ": a keypoint value is not a number");
+      double score = 0;
+      for (int k = 0; k < kNumCocoKeypoints; ++k) score += kp[size_t(3 * map[k] + 2)].get<double>();
+      if (score <= best) continue;
+      best = score;
+      for (int k = 0; k < kNumCocoKeypoints; ++k) {
+        s.keypoints(t, 2 * k) = kp[size_t(3 * map[k])].get<double>();
+        s.keypoints(t, 2 * k + 1) = kp[size_t(3 * map[k] + 1)].get<double>();
+        s.confidence(t, k) = kp[size_t(3 * map[k] + 2)].get<double>();
+      }
+    }
+  }
+  fill_coco_gaps(s, min_confidence, frame_files.front());
+  return s;
 }
 
 }  // namespace smf

@@ -13,6 +13,7 @@
 
 #include "smf/data/atomic_write.hpp"
 #include "smf/data/keypoints.hpp"
+#include "smf/geom/face_centroids.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {
@@ -91,6 +92,7 @@ inline void write_keypoint_annotation(const std::string& path, const KeypointAnn
 }
 
 namespace annotation_detail {
+// One face's centroid (keypoint_positions needs only the annotated faces, not face_centroids' all).
 inline Eigen::RowVector3d centroid(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int f) {
   return (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
 }
@@ -152,8 +154,7 @@ inline KeypointAnnotation annotation_from_joints(const Eigen::MatrixXd& V, const
   for (int k = 0; k < kNumKeypoints; ++k)
     if (!(radii[size_t(k)] >= 0))
       throw std::invalid_argument("annotation_from_joints: radius of '" + keypoint_names()[size_t(k)] + "' must be >= 0");
-  Eigen::MatrixXd C(F.rows(), 3);
-  for (int f = 0; f < F.rows(); ++f) C.row(f) = annotation_detail::centroid(V, F, f);
+  const Eigen::MatrixXd C = face_centroids(V, F);
   KeypointAnnotation a;
   for (int k = 0; k < kNumKeypoints; ++k) {
     const Eigen::RowVector3d j = joints.row(k);
