@@ -108,6 +108,15 @@ TEST_CASE("PoissonSolver: batches, float, adjoint and one factorization") {
   CHECK(solver.factorizations() == 1);
   CHECK(smf::PoissonSolver::total_factorizations() - before == 1);
   CHECK_THROWS_AS(solver.solve(Eigen::MatrixXd(nf, 8)), std::invalid_argument);
+  smf::Mesh bad = m;
+  bad.F(3, 1) = int(nv);
+  CHECK_THROWS_WITH_AS(smf::PoissonSolver{bad}, doctest::Contains("not valid"), std::invalid_argument);
+  bad = m;
+  bad.V(2, 2) = std::nan("");
+  CHECK_THROWS_AS(smf::PoissonSolver{bad}, std::invalid_argument);
+  bad = m;
+  bad.V.row(bad.F(0, 1)) = bad.V.row(bad.F(0, 0));  // a zero-area face
+  CHECK_THROWS_WITH_AS(smf::PoissonSolver{bad}, doctest::Contains("zero area"), std::invalid_argument);
 }
 
 TEST_CASE("PoissonSolver: every available backend gives the same solution") {

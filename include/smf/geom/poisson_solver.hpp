@@ -60,6 +60,9 @@ class PoissonSolver {
     if (nv_ < 3 || nf_ < 1) throw std::invalid_argument("PoissonSolver: mesh has " + std::to_string(nv_) + " vertices and " + std::to_string(nf_) + " faces");
     if (!poisson_backend_available(opt.backend)) throw std::invalid_argument("PoissonSolver: CHOLMOD backend requested but smf was built without CHOLMOD");
     backend_ = opt.backend == PoissonBackend::Auto ? PoissonBackend::Eigen : opt.backend;
+    if (rest.V.cols() != 3 || rest.F.cols() != 3 || !rest.V.allFinite() || rest.F.minCoeff() < 0 || rest.F.maxCoeff() >= nv_)
+      throw std::invalid_argument("PoissonSolver: the rest mesh is not valid (#V by 3 finite vertices, #F by 3 indices in range needed; "
+                                  "run validate_mesh first)");
     G_ = gradient_operator(rest.V, rest.F);
     A_ = face_areas(rest.V, rest.F);
     L_ = cotangent_laplacian(G_, A_);
