@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <filesystem>
+
 #include "smf/geom/primitives.hpp"
 #include "smf/model/losses.hpp"
 #include "smf/model/smf_model.hpp"
@@ -118,4 +120,20 @@ TEST_CASE("the config round-trips through JSON and rejects unknown fields") {
   CHECK_THROWS_WITH_AS(config_from_json({{"windw", 32}}), "SmfConfig: unknown field 'windw'", std::invalid_argument);
   CHECK_THROWS_AS(config_from_json({{"window", -1}}), std::invalid_argument);
   CHECK_THROWS_AS(SmfConfig::preset("huge"), std::invalid_argument);
+}
+
+TEST_CASE("prepare_mesh_inputs computes the WKS features, cached on disk") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  Mesh mesh = icosphere(2);
+  const std::string dir = std::filesystem::temp_directory_path() / "smf_test_wks_cache";
+  std::filesystem::remove_all(dir);
+  auto a = prepare_mesh_inputs<double>(mesh, c, dir);
+  CHECK(a.face_inputs.shape() == Shape{mesh.F.rows(), c.face_input_dim()});
+  CHECK(!std::filesystem::is_empty(dir));
+  auto b = prepare_mesh_inputs<double>(mesh, c, dir);  // from the cache
+  CHECK((a.face_inputs.value().array() == b.face_inputs.value().array()).all());
+  // The WKS part is not constant over faces.
+  auto in = a.face_inputs.value().matrix();
+  CHECK(in.col(6).maxCoeff() > in.col(6).minCoeff());
+  std::filesystem::remove_all(dir);
 }

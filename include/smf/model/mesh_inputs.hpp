@@ -12,6 +12,7 @@
 #include "smf/geom/face_normals.hpp"
 #include "smf/geom/jacobians.hpp"
 #include "smf/geom/poisson_solver.hpp"
+#include "smf/geom/wks.hpp"
 #include "smf/model/config.hpp"
 #include "smf/tensor.hpp"
 
@@ -61,6 +62,17 @@ MeshInputs<T> make_mesh_inputs(const Mesh& rest, const Eigen::MatrixXd& wks,
   in << centroids, face_normals(rest.V, rest.F), wks;
   m.face_inputs = Var<T>::constant(to_tensor<T>(in, {F, in.cols()}));
   return m;
+}
+
+// The same with the WKS computed for the config (k eigenpairs, E energies), cached on disk in
+// wks_cache_dir when it is not empty (keyed by a hash of the mesh).
+template <class T>
+MeshInputs<T> prepare_mesh_inputs(const Mesh& rest, const SmfConfig& config, const std::string& wks_cache_dir = "") {
+  WksOptions opt;
+  opt.k = config.wks_eigenpairs;
+  opt.energies = config.wks_energies;
+  opt.cache_dir = wks_cache_dir;
+  return make_mesh_inputs<T>(rest, face_wks(rest, opt));
 }
 
 }  // namespace smf
