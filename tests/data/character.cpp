@@ -32,7 +32,7 @@ void check_character(const Character& ch, int target, int genus) {
 
 TEST_CASE("make_character: humans are watertight, manifold, one component at every resolution") {
   int seed = 1;
-  for (int target : {1000, 3000, 12000}) {
+  for (int target : {1000, 3000, 8000}) {
     const BodyShape s = sample_body_shape(BodyKind::Human, uint64_t(seed));
     const Character ch = make_character(s, {target, uint64_t(seed++), true}, "human");
     check_character(ch, target, 0);

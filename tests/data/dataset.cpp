@@ -103,8 +103,12 @@ TEST_CASE("make_dataset: splits, byte-identical per seed, streamed back by the l
   }
   CHECK(files == 4 * calls + 1);
   o.seed = 43;
+  o.characters = 1;
+  o.holed = o.quadrupeds = 0;
+  o.bvh.clear();
   make_dataset(c.path.string(), o);
-  CHECK(bytes(a.path / "split.json") != bytes(c.path / "split.json"));
+  CHECK(bytes(a.path / "c0_human-walk" / "rest.obj") != bytes(c.path / "c0_human-walk" / "rest.obj"));
+  CHECK(bytes(a.path / "c0_human-walk" / "frames.npy") != bytes(c.path / "c0_human-walk" / "frames.npy"));
 }
 
 TEST_CASE("dataset loader: damaged files give clear errors") {
