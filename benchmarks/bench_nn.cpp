@@ -60,7 +60,10 @@ void bench_attention(int64_t B, int64_t Tn, int64_t d, int64_t H, int reps) {
 }
 }  // namespace
 
-int main() {
+// Usage: bench_nn [section...] with sections attention, pointnet, adam (default: all).
+int main(int argc, char** argv) {
+  std::vector<std::string> only(argv + 1, argv + argc);
+  auto want = [&](const char* s) { return only.empty() || std::find(only.begin(), only.end(), s) != only.end(); };
   std::printf("bench_nn (median times; OMP threads as set by the environment)\n");
   // --- checks at small sizes ---
   {
@@ -93,10 +96,12 @@ int main() {
     require(std::abs(p.value()[0] - (1.0 - 0.1 * 1.0 / (1.0 + 1e-8 / 0.5))) < 1e-12, "Adam first step == lr * g / (|g| + eps)");
   }
   // --- attention: the temporal encoders' hot path and the Kinetic Codes' long sequence ---
-  bench_attention(30000, 32, 32, 2, 5);
-  bench_attention(1, 512, 128, 4, 7);
+  if (want("attention")) {
+    bench_attention(30000, 32, 32, 2, 5);
+    bench_attention(1, 512, 128, 4, 7);
+  }
   // --- PointNet over 30k faces: [centroid 3, normal 3, WKS 16] -> 32 ---
-  {
+  if (want("pointnet")) {
     Rng rng(6);
     PointNet<float> pn(PointNetOptions(22, 32), rng);
     Tensor<float> x = Tensor<float>::randn({30000, 22}, rng);
@@ -111,7 +116,7 @@ int main() {
                 gflop / (tf * 1e-3));
   }
   // --- Adam over 1M parameters ---
-  {
+  if (want("adam")) {
     Rng rng(7);
     std::vector<std::pair<std::string, Var<float>>> params;
     for (int i = 0; i < 4; ++i) {

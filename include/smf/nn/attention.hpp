@@ -34,6 +34,9 @@ MatrixRM<T>& attention_scratch(int which, int64_t rows, int64_t cols) {
   if (m.rows() != rows || m.cols() != cols) m.resize(rows, cols);
   return m;
 }
+// Below this size a head's products run as Eigen's coefficient-wise (lazy) product, which skips
+// the GEMM's packing; above it the blocked GEMM wins.
+constexpr int64_t kSmallAttention = 64;
 }  // namespace detail
 
 template <class T>
@@ -55,6 +58,15 @@ Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t head
     if (key_mask.shape() != Shape(md)) shape_error("attention", s, key_mask.shape(), "key_mask must be q's shape without d; q and key_mask");
   }
   const T scale = T(1) / std::sqrt(T(dh));
+  const bool small = Tn <= detail::kSmallAttention && dh <= detail::kSmallAttention;
+  auto product = [small](auto&& dst, const auto& a, const auto& b) {
+    if (small) dst = a.lazyProduct(b);
+    else dst.noalias() = a * b;
+  };
+  auto add_product = [small](auto&& dst, const auto& a, const auto& b) {
+    if (small) dst += a.lazyProduct(b);
+    else dst.noalias() += a * b;
+  };
   const T neg_inf = -std::numeric_limits<T>::infinity();
 
   Tensor<T> out = Tensor<T>::empty(s);
@@ -69,32 +81,30 @@ Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t head
           V(pv + off, Tn, dh, Eigen::OuterStride<>(d));
       detail::HeadMap<T> O(po + off, Tn, dh, Eigen::OuterStride<>(d));
       MatrixRM<T>& S = detail::attention_scratch<T>(0, Tn, Tn);  // [T, T] scores, then probabilities
-      S.noalias() = (scale * Q) * K.transpose();
+      product(S, scale * Q, K.transpose());
       if (pm)
         for (int64_t j = 0; j < Tn; ++j)
           if (pm[b * Tn + j] == T(0)) S.col(j).setConstant(neg_inf);
       T* l = pl + bh * Tn;
       for (int64_t i = 0; i < Tn; ++i) {
-        T* row = S.data() + i * Tn;
-        T m = neg_inf;
-        for (int64_t j = 0; j < Tn; ++j) m = std::max(m, row[j]);
+        auto row = S.row(i).array();
+        const T m = row.maxCoeff();
         if (m == neg_inf) {  // every key masked: zero output, and lse = +inf zeroes P in the backward
-          std::fill(row, row + Tn, T(0));
+          row.setZero();
           l[i] = std::numeric_limits<T>::infinity();
           continue;
         }
-        T sum = 0;
-        for (int64_t j = 0; j < Tn; ++j) sum += (row[j] = std::exp(row[j] - m));
-        const T inv = T(1) / sum;
-        for (int64_t j = 0; j < Tn; ++j) row[j] *= inv;
+        row = (row - m).exp();  // Eigen's vectorized exp
+        const T sum = row.sum();
+        row *= T(1) / sum;
         l[i] = m + std::log(sum);
       }
-      O.noalias() = S * V;
+      product(O, S, V);
     });
   }
 
   return record_op("attention", std::move(out), {q, k, v},
-                   [q, k, v, heads, key_mask, lse = std::move(lse), B, Tn, d, dh, scale](const Tensor<T>& g,
+                   [q, k, v, heads, key_mask, lse = std::move(lse), B, Tn, d, dh, scale, product, add_product](const Tensor<T>& g,
                                                                                         const Tensor<T>& o) {
     const T *pq = q.value().data(), *pk = k.value().data(), *pv = v.value().data(), *pg = g.data(), *po = o.data();
     const T *pl = lse.data(), *pm = key_mask.defined() ? key_mask.data() : nullptr;
@@ -109,22 +119,31 @@ Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t head
           G(pg + off, Tn, dh, st), O(po + off, Tn, dh, st);
       MatrixRM<T>& P = detail::attention_scratch<T>(0, Tn, Tn);
       MatrixRM<T>& dS = detail::attention_scratch<T>(1, Tn, Tn);
-      P.noalias() = (scale * Q) * K.transpose();
-      const T* l = pl + bh * Tn;
-      for (int64_t i = 0; i < Tn; ++i) {
-        T* row = P.data() + i * Tn;
-        for (int64_t j = 0; j < Tn; ++j) row[j] = (pm && pm[b * Tn + j] == T(0)) ? T(0) : std::exp(row[j] - l[i]);
+      product(P, scale * Q, K.transpose());
+      P.array().colwise() -= Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>(pl + bh * Tn, Tn);
+      P.array() = P.array().exp();
+      if (pm)
+        for (int64_t j = 0; j < Tn; ++j)
+          if (pm[b * Tn + j] == T(0)) P.col(j).setZero();
+      if (gv) {
+        detail::HeadMap<T> dV(gv + off, Tn, dh, st);
+        add_product(dV, P.transpose(), G);
       }
-      if (gv) detail::HeadMap<T>(gv + off, Tn, dh, st).noalias() += P.transpose() * G;
       if (!gq && !gk) return;
-      dS.noalias() = G * V.transpose();  // dP
+      product(dS, G, V.transpose());  // dP
       for (int64_t i = 0; i < Tn; ++i) {
         const T Di = G.row(i).dot(O.row(i));
         T *ds = dS.data() + i * Tn, *p = P.data() + i * Tn;
         for (int64_t j = 0; j < Tn; ++j) ds[j] = p[j] * (ds[j] - Di) * scale;
       }
-      if (gq) detail::HeadMap<T>(gq + off, Tn, dh, st).noalias() += dS * K;
-      if (gk) detail::HeadMap<T>(gk + off, Tn, dh, st).noalias() += dS.transpose() * Q;
+      if (gq) {
+        detail::HeadMap<T> dQ(gq + off, Tn, dh, st);
+        add_product(dQ, dS, K);
+      }
+      if (gk) {
+        detail::HeadMap<T> dK(gk + off, Tn, dh, st);
+        add_product(dK, dS.transpose(), Q);
+      }
     });
   });
 }
