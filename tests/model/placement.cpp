@@ -1,0 +1,76 @@
+#include <doctest/doctest.h>
+
+#include "smf/geom/primitives.hpp"
+#include "smf/model/placement.hpp"
+
+using namespace smf;
+
+namespace {
+
+KeypointAnnotation spread_annotation(int num_faces) {
+  KeypointAnnotation a;
+  for (int k = 0; k < kNumKeypoints; ++k) a.faces[size_t(k)] = {(7 * k) % num_faces, (7 * k + 3) % num_faces};
+  return a;
+}
+
+// K keypoints all displaced by d from the origin in frame 1 (frame 0 at random positions).
+std::vector<double> two_frames(const Eigen::RowVector3d& d, int D) {
+  std::vector<double> g(size_t(2 * kNumKeypoints * D));
+  for (int k = 0; k < kNumKeypoints; ++k)
+    for (int c = 0; c < D; ++c) {
+      g[size_t(k * D + c)] = 0.1 * k - 0.3 * c;
+      g[size_t((kNumKeypoints + k) * D + c)] = g[size_t(k * D + c)] + d[c] + (k % 2 ? 0.05 : -0.05);  // mean is d
+    }
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("placement: the anchor is the mean of the keypoints' face centroids") {
+  Mesh m = torus(1.0, 0.3, 12, 8);
+  m.V.rowwise() += Eigen::RowVector3d(0.5, 2.0, -1.0);
+  KeypointAnnotation a = spread_annotation(int(m.F.rows()));
+  KeypointPlacement p(m, a, 3);
+  const Eigen::RowVector3d expected = keypoint_positions(m, a).colwise().mean();
+  CHECK((p.anchor(m.V) - expected).norm() < 1e-12);
+  CHECK((p.rest_anchor() - expected).norm() < 1e-12);
+}
+
+TEST_CASE("placement: a centred pose goes back to rest, then follows the keypoints' mean displacement (3D)") {
+  Mesh m = icosphere(2);
+  m.V.rowwise() += Eigen::RowVector3d(0.2, 0.9, 0.4);
+  KeypointPlacement p(m, spread_annotation(int(m.F.rows())), 3);
+  const Eigen::MatrixXd centred = m.V.rowwise() - m.V.colwise().mean();
+  const Eigen::RowVector3d d(0.3, -0.1, 0.7);
+  const std::vector<double> g = two_frames(d, 3);
+  // Frame 0: no displacement -> the rest mesh itself.
+  CHECK((p.place(centred, g.data(), g.data()) - m.V).cwiseAbs().maxCoeff() < 1e-12);
+  // Frame 1: the anchor moves by exactly d; a rigid pose moves by d.
+  const Eigen::MatrixXd X1 = p.place(centred, g.data() + kNumKeypoints * 3, g.data());
+  CHECK((p.anchor(X1) - p.rest_anchor() - d).norm() < 1e-12);
+  CHECK((X1.rowwise() - d - m.V).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("placement: 2D input moves x and y; the anchor keeps its rest depth") {
+  Mesh m = icosphere(1);
+  m.V.rowwise() += Eigen::RowVector3d(0.0, 1.0, 2.5);
+  KeypointPlacement p(m, spread_annotation(int(m.F.rows())), 2);
+  const std::vector<double> g = two_frames(Eigen::RowVector3d(0.4, 0.2, 0.0), 2);
+  Eigen::MatrixXd pose = m.V.rowwise() - m.V.colwise().mean();
+  pose.col(2) *= 0.5;  // a non-rigid pose
+  const Eigen::MatrixXd X1 = p.place(pose, g.data() + kNumKeypoints * 2, g.data());
+  const Eigen::RowVector3d moved = p.anchor(X1) - p.rest_anchor();
+  CHECK(moved.x() == doctest::Approx(0.4).epsilon(1e-12));
+  CHECK(moved.y() == doctest::Approx(0.2).epsilon(1e-12));
+  CHECK(std::abs(moved.z()) < 1e-12);
+}
+
+TEST_CASE("placement: bad input is refused") {
+  Mesh m = icosphere(1);
+  KeypointAnnotation a = spread_annotation(int(m.F.rows()));
+  CHECK_THROWS_AS(KeypointPlacement(m, a, 4), std::invalid_argument);
+  a.faces[3] = {int(m.F.rows())};  // out of range
+  CHECK_THROWS_WITH(KeypointPlacement(m, a, 3), doctest::Contains("out of range"));
+  KeypointPlacement p(m, spread_annotation(int(m.F.rows())), 3);
+  CHECK_THROWS_AS(p.anchor(Eigen::MatrixXd::Zero(5, 3)), std::invalid_argument);
+}

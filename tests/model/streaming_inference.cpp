@@ -1,0 +1,234 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+
+#include "smf/data/npy.hpp"
+#include "smf/geom/primitives.hpp"
+#include "smf/geom/read_obj.hpp"
+#include "smf/model/streaming_inference.hpp"
+#include "support/random_tensor.hpp"
+
+using namespace smf;
+namespace fs = std::filesystem;
+
+namespace {
+
+KeypointAnnotation spread_annotation(int num_faces) {
+  KeypointAnnotation a;
+  for (int k = 0; k < kNumKeypoints; ++k) a.faces[size_t(k)] = {(7 * k) % num_faces, (7 * k + 5) % num_faces};
+  return a;
+}
+
+// A squashed icosphere in centimetres, off the origin (80 faces), so that scaling and placement matter.
+Mesh target_mesh() {
+  Mesh m = icosphere(1);
+  m.V.col(1) *= 1.7;
+  m.V *= 60.0;
+  m.V.rowwise() += Eigen::RowVector3d(10, 100, -30);
+  return m;
+}
+
+// A tiny model whose every parameter is random (the zero-initialized last layers would make
+// J = J0 and hide any mistake).
+std::unique_ptr<SmfModel<double>> random_model(SmfConfig c) {
+  auto model = std::make_unique<SmfModel<double>>(c);
+  for (auto& np : model->named_parameters()) {
+    Tensor<double>& v = np.second.mutable_value();
+    v.array() += test::randn(v.shape(), 0.3).array();
+  }
+  return model;
+}
+
+Tensor<double> random_motion(int64_t n, int D) { return test::randn({n, kNumKeypoints, D}, 0.2); }
+
+// Collects the frames a sink gets.
+struct Collect {
+  std::vector<Eigen::MatrixXd> frames;
+  FrameSink sink() {
+    return [this](int64_t t, const Eigen::MatrixXd& V) {
+      REQUIRE(t == int64_t(frames.size()));
+      frames.push_back(V);
+    };
+  }
+};
+
+// The model's own path: forward_window per window (state carried), then placement and scaling back.
+std::vector<Eigen::MatrixXd> reference(const SmfModel<double>& model, const InferenceTarget<double>& t, const Tensor<double>& gamma,
+                                       int64_t window) {
+  NoGradGuard guard;
+  const int64_t n = gamma.size(0), KD = model.config.motion_dim(), V = t.num_vertices();
+  Var<double> z = Var<double>::constant(model.motion_codes(gamma));
+  MeshFeatures<double> mf = model.mesh_features(t.inputs);
+  TemporalState<double> state = model.initial_state(t.inputs);
+  std::vector<Eigen::MatrixXd> out;
+  for (int64_t s = 0; s < n; s += window) {
+    const int64_t w = std::min(window, n - s);
+    Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state).X.value();
+    for (int64_t f = 0; f < w; ++f) {
+      ConstMatrixMap<double> Xf(X.data() + f * V * 3, V, 3);
+      out.push_back(t.placement.place(Xf, gamma.data() + (s + f) * KD, gamma.data()) / t.scale);
+    }
+  }
+  return out;
+}
+
+double max_diff(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
+  REQUIRE(a.size() == b.size());
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).cwiseAbs().maxCoeff());
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("streaming inference: two windows streamed in face chunks equal forward_window window by window") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  auto model_ptr = random_model(c);
+  const SmfModel<double>& model = *model_ptr;
+  Mesh mesh = target_mesh();
+  const KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  for (int64_t n : {int64_t(2 * c.window), int64_t(2 * c.window - 1)}) {
+    CAPTURE(n);
+    const Tensor<double> gamma = random_motion(n, 3);
+    InferenceOptions opt;
+    opt.face_chunk = 7;  // 80 faces: 12 chunks, the last one short
+    StreamingInference<double> chunked(model, mesh, a, opt);
+    REQUIRE(chunked.target().fd_part.size() == 12);
+    Collect got;
+    chunked.run(gamma, got.sink());
+    const auto want = reference(model, chunked.target(), gamma, c.window);
+    CHECK(max_diff(got.frames, want) < 1e-9);
+    // The frames really move (the check above is not vacuous).
+    CHECK((got.frames.back() - got.frames.front()).cwiseAbs().maxCoeff() > 1.0);
+  }
+}
+
+TEST_CASE("streaming inference: without the temporal module, streaming equals one forward_window on the whole motion") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.use_temporal = false;
+  auto model_ptr = random_model(c);
+  const SmfModel<double>& model = *model_ptr;
+  Mesh mesh = target_mesh();
+  const Tensor<double> gamma = random_motion(2 * c.window + 1, 3);
+  StreamingInference<double> inf(model, mesh, spread_annotation(int(mesh.F.rows())));
+  Collect got;
+  inf.run(gamma, got.sink());
+  const auto want = reference(model, inf.target(), gamma, gamma.size(0));  // one piece
+  CHECK(max_diff(got.frames, want) < 1e-9);
+}
+
+TEST_CASE("streaming inference: an untrained model keeps the rest shape, scaled back and placed by the keypoints") {
+  // Zero-initialized last layers: J = J0, so every frame is the rest mesh, translated by the
+  // keypoints' mean displacement (metres) in units of the target (here centimetres, 1.7 m tall).
+  for (int D : {3, 2}) {
+    CAPTURE(D);
+    SmfConfig c = SmfConfig::preset("tiny");
+    c.keypoint_dim = D;
+    SmfModel<double> model(c);
+    Mesh mesh = target_mesh();
+    const double height = mesh.V.col(1).maxCoeff() - mesh.V.col(1).minCoeff();
+    Tensor<double> gamma = random_motion(5, D);
+    const Eigen::RowVector3d step(0.1, -0.05, 0.2);
+    for (int64_t t = 0; t < 5; ++t)
+      for (int k = 0; k < kNumKeypoints; ++k)
+        for (int d = 0; d < D; ++d) gamma[(t * kNumKeypoints + k) * D + d] = gamma[k * D + d] + double(t) * step[d];
+    StreamingInference<double> inf(model, mesh, spread_annotation(int(mesh.F.rows())));
+    CHECK(inf.target().scale == doctest::Approx(c.character_height / height));
+    Collect got;
+    inf.run(gamma, got.sink());
+    REQUIRE(got.frames.size() == 5);
+    for (int64_t t = 0; t < 5; ++t) {
+      Eigen::RowVector3d shift = double(t) * step * (height / c.character_height);
+      if (D == 2) shift.z() = 0;
+      CHECK((got.frames[size_t(t)].rowwise() - shift - mesh.V).cwiseAbs().maxCoeff() < 1e-6 * height);
+    }
+  }
+}
+
+TEST_CASE("streaming inference: float model, same result as double within float precision") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  auto md_ptr = random_model(c);
+  SmfModel<double>& md = *md_ptr;
+  SmfModel<float> mf(c);
+  auto pd = md.named_parameters();
+  auto pf = mf.named_parameters();
+  REQUIRE(pd.size() == pf.size());
+  for (size_t i = 0; i < pd.size(); ++i) pf[i].second.mutable_value() = pd[i].second.value().cast<float>();
+  Mesh mesh = target_mesh();
+  const KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  const Tensor<double> gamma = random_motion(2 * c.window, 3);
+  const Eigen::MatrixXd wks = Eigen::MatrixXd::Random(mesh.F.rows(), c.wks_energies);
+  StreamingInference<double> id(md, prepare_inference_target(md, mesh, a, {}, &wks));
+  StreamingInference<float> iff(mf, prepare_inference_target(mf, mesh, a, {}, &wks));
+  Collect gd, gf;
+  id.run(gamma, gd.sink());
+  iff.run(gamma.cast<float>(), gf.sink());
+  CHECK(max_diff(gd.frames, gf.frames) < 1e-3 * 100.0);  // centimetres
+}
+
+TEST_CASE("streaming inference: bad input is refused before any work") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  SmfModel<double> model(c);
+  Mesh mesh = target_mesh();
+  const KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  StreamingInference<double> inf(model, mesh, a);
+  int calls = 0;
+  FrameSink count = [&](int64_t, const Eigen::MatrixXd&) { ++calls; };
+  CHECK_THROWS_WITH_AS(inf.run(test::randn({4, 17, 3}), count), doctest::Contains("[T >= 1, 22, 3]"), std::invalid_argument);
+  CHECK_THROWS_AS(inf.run(test::randn({4, 22, 2}), count), std::invalid_argument);  // 2D motion, 3D model
+  CHECK_THROWS_AS(inf.run_codes(test::randn({3, 66}), test::randn({4, 22, 3}), count), std::invalid_argument);
+  CHECK(calls == 0);
+  KeypointAnnotation bad = a;
+  bad.faces[5] = {int(mesh.F.rows()) + 3};
+  CHECK_THROWS_WITH(StreamingInference<double>(model, mesh, bad), doctest::Contains("out of range"));
+  Mesh nan = mesh;
+  nan.V(3, 1) = std::nan("");
+  CHECK_THROWS_AS(StreamingInference<double>(model, nan, a), std::invalid_argument);
+}
+
+TEST_CASE("streaming inference: degenerate faces are dropped and the annotation follows them") {
+  Mesh mesh = target_mesh();
+  // Face 0 made degenerate (a repeated vertex): later faces move down by one.
+  mesh.F(0, 1) = mesh.F(0, 0);
+  KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  a.faces[0] = {0, 10};
+  SmfModel<double> model(SmfConfig::preset("tiny"));
+  StreamingInference<double> inf(model, mesh, a);
+  CHECK(inf.target().num_faces() == mesh.F.rows() - 1);
+  a.faces[0] = {0};  // only the dropped face
+  CHECK_THROWS_WITH_AS(StreamingInference<double>(model, mesh, a), doctest::Contains("pelvis"), std::invalid_argument);
+}
+
+TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when complete; OBJ per frame") {
+  const fs::path dir = fs::temp_directory_path() / "smf_test_frame_sinks";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "frames.npy").string();
+  Mesh m = icosphere(0);
+  {
+    NpyFrameSink npy(path, 3, m.V.rows());
+    ObjFrameSink obj(dir.string(), m.F);
+    for (int t = 0; t < 3; ++t) {
+      Eigen::MatrixXd V = m.V * double(t + 1);
+      npy(t, V);
+      obj(t, V);
+      CHECK_FALSE(fs::exists(path));  // still the temporary
+    }
+    CHECK_THROWS_AS(npy(3, m.V), std::logic_error);
+    npy.finish();
+  }
+  NpyArray arr = read_npy(path);
+  REQUIRE(arr.shape == std::vector<int64_t>{3, m.V.rows(), 3});
+  std::vector<double> vals = arr.values<double>();
+  CHECK(vals[size_t((2 * m.V.rows() + 4) * 3 + 1)] == doctest::Approx(3.0 * m.V(4, 1)).epsilon(1e-6));
+  Mesh back = read_obj((dir / "frame_0002.obj").string());
+  CHECK((back.V - 3.0 * m.V).cwiseAbs().maxCoeff() < 1e-6);
+  {
+    NpyFrameSink unfinished((dir / "partial.npy").string(), 4, m.V.rows());
+    unfinished(0, m.V);
+    CHECK_THROWS_AS(unfinished.finish(), std::logic_error);
+  }
+  CHECK_FALSE(fs::exists(dir / "partial.npy"));
+  CHECK_FALSE(fs::exists(dir / "partial.npy.tmp"));
+  fs::remove_all(dir);
+}
