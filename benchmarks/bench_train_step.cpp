@@ -52,12 +52,14 @@ int main(int argc, char** argv) {
     auto J = Tensor<float>::randn({c.window, m.num_faces(), 9}, rng);
     nn::Adam<float> adam(model.named_parameters());
     std::size_t tape_bytes = 0;
+    auto& pool = BufferPool::local();
     double t = bench::median_seconds([&] {
       model.zero_grad();
       Var<float> loss = window_loss(model, m, z, X, J);
       tape_bytes = tape<float>().bytes();
       backward(loss);
       adam.step();
+      std::printf("  pool: %zu fresh blocks, %.0f MB fresh so far\n", pool.fresh_allocations(), pool.fresh_bytes() / 1e6);
     }, 5, 1);
     std::printf("train step %-7s %ld faces, window %d: %.3f s (%.2f steps/s), tape %.0f MB, %ld parameters\n", preset,
                 long(m.num_faces()), c.window, t, 1 / t, tape_bytes / 1e6, long(model.num_parameters()));

@@ -21,15 +21,19 @@ Var<T> binary_op(const char* name, const Var<T>& a, const Var<T>& b) {
   return record_op(name, std::move(out), {a, b}, [a, b, plan](const Tensor<T>& g) {
     const T *pa = a.value().data(), *pb = b.value().data(), *pg = g.data();
     // An input of the output's own shape gets a parallel loop; a broadcast one accumulates serially.
+    // A broadcast input's gradient must start from zero (several outputs add into one element).
+    bool acc;
     if (a.requires_grad()) {
-      T* ga = a.grad().data();
-      for_each_broadcast(plan, a.shape() == plan.out,
-                         [=](int64_t o, int64_t i, int64_t j) { ga[i] += pg[o] * Op::da(pa[i], pb[j]); });
+      const bool full = a.shape() == plan.out;
+      T* ga = full ? a.grad_buffer(acc).data() : (acc = true, a.grad().data());
+      if (acc) for_each_broadcast(plan, full, [=](int64_t o, int64_t i, int64_t j) { ga[i] += pg[o] * Op::da(pa[i], pb[j]); });
+      else for_each_broadcast(plan, full, [=](int64_t o, int64_t i, int64_t j) { ga[i] = pg[o] * Op::da(pa[i], pb[j]); });
     }
     if (b.requires_grad()) {
-      T* gb = b.grad().data();
-      for_each_broadcast(plan, b.shape() == plan.out,
-                         [=](int64_t o, int64_t i, int64_t j) { gb[j] += pg[o] * Op::db(pa[i], pb[j]); });
+      const bool full = b.shape() == plan.out;
+      T* gb = full ? b.grad_buffer(acc).data() : (acc = true, b.grad().data());
+      if (acc) for_each_broadcast(plan, full, [=](int64_t o, int64_t i, int64_t j) { gb[j] += pg[o] * Op::db(pa[i], pb[j]); });
+      else for_each_broadcast(plan, full, [=](int64_t o, int64_t i, int64_t j) { gb[j] = pg[o] * Op::db(pa[i], pb[j]); });
     }
   });
 }

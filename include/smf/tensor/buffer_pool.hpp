@@ -34,6 +34,8 @@ class BufferPool {
     }
     void* p = std::aligned_alloc(kAlignment, class_bytes(size_class));
     if (!p) throw std::bad_alloc();
+    ++fresh_allocations_;
+    fresh_bytes_ += class_bytes(size_class);
     return p;
   }
 
@@ -57,6 +59,9 @@ class BufferPool {
   }
 
   std::size_t cached_bytes() const { return cached_bytes_; }
+  // Blocks and bytes taken from the system so far (a steady loop should stop adding to these).
+  std::size_t fresh_allocations() const { return fresh_allocations_; }
+  std::size_t fresh_bytes() const { return fresh_bytes_; }
   void set_max_cached_bytes(std::size_t b) { max_cached_bytes_ = b; }
 
  private:
@@ -69,6 +74,7 @@ class BufferPool {
 
   std::array<std::vector<void*>, 48> free_;
   std::size_t cached_bytes_ = 0;
+  std::size_t fresh_allocations_ = 0, fresh_bytes_ = 0;
   std::size_t max_cached_bytes_ = std::size_t(4) << 30;
 };
 

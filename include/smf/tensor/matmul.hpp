@@ -76,9 +76,22 @@ Var<T> linear(const Var<T>& x, const Var<T>& W, const Var<T>& b = Var<T>()) {
   if (has_bias) inputs.push_back(b);
   return record_op("linear", std::move(out), inputs, [=](const Tensor<T>& g) {
     auto G = g.matrix(rows, outf);
-    if (x.requires_grad()) x.grad().matrix(rows, in).noalias() += G * W.value().matrix();
-    if (W.requires_grad()) W.grad().matrix().noalias() += G.transpose() * x.value().matrix(rows, in);
-    if (has_bias && b.requires_grad()) b.grad().matrix(1, outf) += G.colwise().sum();
+    bool acc;
+    if (x.requires_grad()) {
+      auto gx = x.grad_buffer(acc).matrix(rows, in);
+      if (acc) gx.noalias() += G * W.value().matrix();
+      else gx.noalias() = G * W.value().matrix();
+    }
+    if (W.requires_grad()) {
+      auto gw = W.grad_buffer(acc).matrix();
+      if (acc) gw.noalias() += G.transpose() * x.value().matrix(rows, in);
+      else gw.noalias() = G.transpose() * x.value().matrix(rows, in);
+    }
+    if (has_bias && b.requires_grad()) {
+      auto gb = b.grad_buffer(acc).matrix(1, outf);
+      if (acc) gb += G.colwise().sum();
+      else gb = G.colwise().sum();
+    }
   });
 }
 

@@ -29,7 +29,7 @@ Var<T> reshape(const Var<T>& x, std::vector<int64_t> dims) {
   Shape s(dims);
   if (s.numel() != x.numel()) shape_error("reshape", x.shape(), s, "element count differs between");
   return record_op("reshape", x.value().reshaped(s), {x}, [x](const Tensor<T>& g) {
-    x.grad().array() += g.array();
+    x.accumulate_grad(g.reshaped(x.shape()));
   });
 }
 

@@ -18,8 +18,10 @@ Var<T> unary_op(const char* name, const Var<T>& x, F f, DF df) {
   parallel_for(n, 1, [=](int64_t i) { py[i] = f(px[i]); });
   return record_op(name, std::move(out), {x}, [x, df, n](const Tensor<T>& g, const Tensor<T>& y) {
     const T *px = x.value().data(), *py = y.data(), *pg = g.data();
-    T* gx = x.grad().data();
-    parallel_for(n, 1, [=](int64_t i) { gx[i] += pg[i] * df(px[i], py[i]); });
+    bool acc;
+    T* gx = x.grad_buffer(acc).data();
+    if (acc) parallel_for(n, 1, [=](int64_t i) { gx[i] += pg[i] * df(px[i], py[i]); });
+    else parallel_for(n, 1, [=](int64_t i) { gx[i] = pg[i] * df(px[i], py[i]); });
   });
 }
 }  // namespace detail

@@ -69,6 +69,14 @@ class Var {
     return node_->grad;
   }
   bool has_grad() const { return node_->grad.defined(); }
+  // The gradient buffer for a backward kernel that either writes or adds: on first use it is
+  // allocated uninitialized and `accumulate` is false (write it whole); afterwards, add into it.
+  // Saves zero-filling (and touching) every gradient once per step.
+  Tensor<T>& grad_buffer(bool& accumulate) const {
+    accumulate = node_->grad.defined();
+    if (!accumulate) node_->grad = Tensor<T>::empty(node_->value.shape());
+    return node_->grad;
+  }
   void zero_grad() const { node_->grad = Tensor<T>(); }
   // Adds g (same shape as value) into the gradient; takes it over when there is none yet.
   void accumulate_grad(Tensor<T>&& g) const {
