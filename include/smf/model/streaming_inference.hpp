@@ -77,6 +77,9 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
                                             const InferenceOptions& opt = {}, const Eigen::MatrixXd* wks = nullptr) {
   const SmfConfig& c = model.config;
   if (opt.face_chunk <= 0) throw std::invalid_argument("StreamingInference: face_chunk must be positive");
+  if (c.num_keypoints != kNumKeypoints)
+    throw std::invalid_argument("StreamingInference: the model takes " + std::to_string(c.num_keypoints) + " keypoints, annotations have " +
+                                std::to_string(kNumKeypoints));
   validate_keypoint_annotation(annotation, int(mesh.F.rows()), opt.source + " annotation");
   InferenceTarget<T> t;
   MeshReport report;
@@ -93,9 +96,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
                                   ", expected " + std::to_string(F) + " by " + std::to_string(c.wks_energies));
     t.inputs = make_mesh_inputs<T>(scaled, *wks);
   } else {
-    WksOptions w;
-    w.k = c.wks_eigenpairs, w.energies = c.wks_energies, w.cache_dir = opt.wks_cache_dir;
-    t.inputs = make_mesh_inputs<T>(scaled, face_wks(scaled, w));
+    t.inputs = prepare_mesh_inputs<T>(scaled, c, opt.wks_cache_dir);
   }
   t.placement = KeypointPlacement(scaled, a, c.keypoint_dim);
   NoGradGuard guard;
