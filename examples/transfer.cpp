@@ -1,0 +1,113 @@
+// transfer: animate a target mesh with a keypoint motion through a trained SMF checkpoint.
+//   transfer --checkpoint model.smf --mesh target.obj|.md2 --annotation keypoints.json
+//            --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]
+//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--no-obj] --out DIR
+// writes DIR/frame_0000.obj ... (one per frame, the target's units) and DIR/frames.npy
+// (T x V x 3 float32). Every input is checked (checkpoint config, motion's keypoint count and
+// dimension against the model's, mesh, annotation) before any network work.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/md2.hpp"
+#include "smf/geom/read_obj.hpp"
+#include "smf/model/model_checkpoint.hpp"
+#include "smf/model/motion_input.hpp"
+#include "smf/model/streaming_inference.hpp"
+
+namespace {
+
+[[noreturn]] void usage(const std::string& why) {
+  std::cerr << "transfer: " << why << "\n"
+            << "usage: transfer --checkpoint M --mesh target.obj|.md2 --annotation A.json\n"
+            << "                --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]\n"
+            << "                [--frames N] [--wks-cache DIR] [--face-chunk N] [--no-obj] --out DIR\n";
+  std::exit(2);
+}
+
+smf::Mesh load_target(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == ".obj") return smf::read_obj(path);
+  // MD2: frame 0 as read_md2 gives it (annotations index its faces); prepare_inference_target
+  // validates it and renumbers the annotation if degenerate faces are dropped.
+  if (ext == ".md2") return smf::read_md2(path).rest();
+  throw std::invalid_argument(path + ": unknown mesh format '" + ext + "' (.obj or .md2)");
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::map<std::string, std::string> a;
+  bool write_objs = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k == "--no-obj") { write_objs = false; continue; }
+    if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
+    a[k.substr(2)] = argv[++i];
+  }
+  for (const char* req : {"checkpoint", "mesh", "annotation", "motion", "out"})
+    if (!a.count(req)) usage(std::string("--") + req + " is required");
+  for (const auto& kv : a)
+    if (kv.first != "checkpoint" && kv.first != "mesh" && kv.first != "annotation" && kv.first != "motion" && kv.first != "out" &&
+        kv.first != "joint-map" && kv.first != "fps" && kv.first != "frames" && kv.first != "wks-cache" && kv.first != "face-chunk")
+      usage("unknown option --" + kv.first);
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    // 1. Cheap checks first: the checkpoint's config, the motion against it, the mesh and annotation.
+    const smf::SmfConfig config = smf::read_model_checkpoint_config(a["checkpoint"]);
+    smf::MotionOptions mo;
+    mo.joint_map = a.count("joint-map") ? a["joint-map"] : "";
+    mo.fps = a.count("fps") ? std::stod(a["fps"]) : 0.0;
+    mo.frames = a.count("frames") ? std::stoll(a["frames"]) : 0;
+    mo.height = config.character_height;
+    const smf::KeypointMotion motion = smf::read_keypoint_motion(a["motion"], mo);
+    if (motion.dim != config.keypoint_dim)
+      throw std::invalid_argument(a["motion"] + ": a " + std::to_string(motion.dim) + "D motion, but " + a["checkpoint"] +
+                                  " was trained on " + std::to_string(config.keypoint_dim) + "D keypoints");
+    if (motion.keypoints.cols() / motion.dim != config.num_keypoints)
+      throw std::invalid_argument(a["motion"] + ": " + std::to_string(motion.keypoints.cols() / motion.dim) + " keypoints, the model takes " +
+                                  std::to_string(config.num_keypoints));
+    const smf::Mesh mesh = load_target(a["mesh"]);
+    smf::ValidateOptions quiet;
+    quiet.quiet = true;
+    (void)smf::validate_mesh(mesh, a["mesh"], nullptr, quiet);  // throws now, before the model is loaded
+    const smf::KeypointAnnotation annotation = smf::read_keypoint_annotation(a["annotation"], int(mesh.F.rows()));
+    // 2. The model and the one-time preprocessing of the target.
+    auto model = smf::load_model_checkpoint(a["checkpoint"]);
+    smf::InferenceOptions io;
+    io.source = a["mesh"];
+    io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : "";
+    if (a.count("face-chunk")) io.face_chunk = std::stoll(a["face-chunk"]);
+    smf::StreamingInference<float> inference(*model, smf::prepare_inference_target(*model, mesh, annotation, io));
+    const double t_prep = seconds_since(t0);
+    std::cerr << "transfer: " << mesh.F.rows() << " faces, " << motion.num_frames() << " frames of " << motion.dim
+              << "D keypoints; preprocessing " << t_prep << " s\n";
+    // 3. Stream the frames.
+    const std::string out = a["out"];
+    std::filesystem::create_directories(out);
+    const auto& target = inference.target();
+    smf::NpyFrameSink npy((std::filesystem::path(out) / "frames.npy").string(), motion.num_frames(), target.num_vertices());
+    smf::ObjFrameSink obj(out, target.rest.F);
+    const int64_t n = motion.num_frames();
+    inference.run(smf::motion_tensor<float>(motion), [&](int64_t t, const Eigen::MatrixXd& V) {
+      npy(t, V);
+      if (write_objs) obj(t, V);
+      if ((t + 1) % 32 == 0 || t + 1 == n) std::cerr << "\rtransfer: frame " << t + 1 << " / " << n << std::flush;
+    });
+    npy.finish();
+    const double t_run = seconds_since(t0) - t_prep;
+    std::cerr << "\ntransfer: wrote " << n << " frames to " << out << " in " << t_run << " s (" << double(n) / t_run
+              << " frames/s, writing included)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "transfer: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
