@@ -1,0 +1,112 @@
+// train: the two SMF training stages on a dataset folder (make_dataset writes one).
+//   train --dataset DIR --out DIR [--preset default|fast|tiny] [--config JSON] [--kc-steps N]
+//         [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]
+//         [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]
+//         [--no-temporal] [--keypoint-dim 2] [--seed S]
+// --config is a JSON file (or inline JSON) of SmfConfig fields over the preset. --resume continues
+// OUT/model.smfc with its own config (unless --preset/--config say otherwise, which must match).
+// Writes OUT/model.smfc, OUT/train_log.csv and prints a summary; progress goes to stderr.
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "smf/model/trainer.hpp"
+
+namespace {
+void usage() {
+  std::cerr << "usage: train --dataset DIR --out DIR [--preset default|fast|tiny] [--config JSON] [--kc-steps N]\n"
+               "             [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]\n"
+               "             [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]\n"
+               "             [--no-temporal] [--keypoint-dim 2] [--seed S]\n";
+}
+nlohmann::json json_argument(const std::string& v) {
+  try {
+    if (!v.empty() && v[0] == '{') return nlohmann::json::parse(v);
+    std::ifstream in(v);
+    if (!in) throw std::invalid_argument("--config: cannot open '" + v + "'");
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("--config '" + v + "': not valid JSON (" + e.what() + ")");
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  smf::TrainerOptions o;
+  std::string preset;
+  nlohmann::json overrides = nlohmann::json::object();
+  bool seed_given = false;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--help" || a == "-h") return usage(), 0;
+      if (a == "--resume") { o.resume = true; continue; }
+      if (a == "--no-kinetic-codes") { overrides["use_kinetic_codes"] = false; continue; }
+      if (a == "--no-temporal") { overrides["use_temporal"] = false; continue; }
+      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
+      const std::string v = argv[++i];
+      if (a == "--dataset") o.dataset = v;
+      else if (a == "--out") o.out = v;
+      else if (a == "--preset") preset = v;
+      else if (a == "--config") overrides.update(json_argument(v));
+      else if (a == "--kc-steps") o.kc_steps = std::stoi(v);
+      else if (a == "--kc-batch") o.kc_batch = std::stoi(v);
+      else if (a == "--steps") o.steps = std::stoi(v);
+      else if (a == "--window-count") o.window_count = std::stoi(v);
+      else if (a == "--warmup-windows") o.warmup_windows = std::stoi(v);
+      else if (a == "--val-every") o.val_every = std::stoi(v);
+      else if (a == "--ckpt-every") o.ckpt_every = std::stoi(v);
+      else if (a == "--log-every") o.log_every = std::stoi(v);
+      else if (a == "--max-val") o.max_val_sequences = std::stoi(v);
+      else if (a == "--keypoint-dim") overrides["keypoint_dim"] = std::stoi(v);
+      else if (a == "--seed") o.seed = std::stoull(v), seed_given = true;
+      else throw std::invalid_argument("unknown option " + a);
+    }
+    if (o.dataset.empty() || o.out.empty()) throw std::invalid_argument("--dataset and --out are required");
+    if (o.kc_steps < 0 || o.steps < 0) throw std::invalid_argument("--kc-steps and --steps must be >= 0");
+    if (o.val_every < 1 || o.ckpt_every < 1 || o.log_every < 1 || o.kc_batch < 1 || o.window_count < 1)
+      throw std::invalid_argument("--val-every, --ckpt-every, --log-every, --kc-batch and --window-count must be >= 1");
+  } catch (const std::exception& e) {
+    std::cerr << "train: " << e.what() << "\n";
+    usage();
+    return 2;
+  }
+  try {
+    smf::SmfConfig config;
+    const std::string ckpt = o.out + "/model.smfc";
+    if (o.resume && preset.empty() && overrides.empty()) {
+      config = smf::read_model_checkpoint_config(ckpt);
+    } else {
+      nlohmann::json j = smf::config_to_json(smf::SmfConfig::preset(preset.empty() ? "default" : preset));
+      j.update(overrides);
+      if (seed_given) j["seed"] = o.seed;
+      config = smf::config_from_json(j);
+    }
+    if (!seed_given) o.seed = config.seed;
+    smf::Trainer trainer(config, o);
+    std::cerr << "train: " << trainer.train_set().size() << " training sequences, " << trainer.val_motion_set().size()
+              << " held-out motions, " << trainer.val_character_set().size() << " held-out characters; "
+              << trainer.model().num_parameters() << " parameters\n";
+    const smf::TrainingSummary s = trainer.run();
+    double last = 0;
+    const size_t n = std::min<size_t>(s.losses.size(), 50);
+    for (size_t i = s.losses.size() - n; i < s.losses.size(); ++i) last += s.losses[i] / double(n);
+    std::cout << "trained " << s.steps << " steps in " << s.seconds << " s; mean training loss of the last " << n
+              << " steps " << last << "\n";
+    auto report = [](const char* what, const smf::SequenceEvaluation& e) {
+      if (e.frames == 0) return;
+      std::cout << "  " << what << ": loss " << e.loss << ", vertex error " << e.vertex_cm << " cm (rest pose " << e.rest_cm
+                << " cm), " << e.frames << " frames\n";
+    };
+    report("unseen motions", s.val_motion);
+    report("unseen characters", s.val_character);
+    std::cout << "checkpoint " << trainer.checkpoint_path() << ", log " << o.out << "/train_log.csv\n";
+  } catch (const smf::TrainingError& e) {
+    std::cerr << "train: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "train: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,406 @@
+#pragma once
+// Trainer: the two SMF training stages over a dataset folder (paper Sec. 3.5).
+//   Trainer trainer(config, options);  TrainingSummary s = trainer.run();
+// Stage 1 trains the Kinetic Codes alone on the training sequences' keypoints (random crops of up
+// to kc_chunk frames, kc_batch per step), validated on the held-out sequences. Stage 2 freezes
+// them, caches every sequence's codes, and trains PointNet + f_D + the temporal module end to end
+// (motion_field_parameters()): per step one random training sequence and `window_count`
+// consecutive windows (the backprop horizon) aligned to multiples of W.
+//
+// The ANODE state before the sampled windows is the one inference would have: the preceding
+// windows are run from the sequence start without gradients (warmup_windows caps how many, for
+// long sequences; the state then starts at zero that many windows earlier). Training on
+// zero-started windows only would never show f_C the states it meets after the first window.
+//
+// Splits: training uses sequences in both by_motion.train and by_character.train; validation on
+// unseen motions uses by_motion.test of training characters, on unseen characters
+// by_character.test of training motions (both held out at once are left to evaluation).
+// Each step draws from Rng(derive(seed, step)), so the step alone is the RNG state: resuming from
+// a checkpoint (model, the running stage's Adam moments, step, log) continues the loss curve of
+// an uninterrupted run exactly. Adam with gradient-norm clipping and cosine decay lr -> lr_min.
+// A non-finite loss or gradient stops training with TrainingError naming the step and the first
+// parameter (its module path) with a non-finite gradient; the last good checkpoint stays.
+// Files in options.out: model.smfc (checkpoint, atomic), train_log.csv, wks_cache/.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "smf/data/atomic_write.hpp"
+#include "smf/data/rng.hpp"
+#include "smf/model/losses.hpp"
+#include "smf/model/model_checkpoint.hpp"
+#include "smf/model/training_data.hpp"
+#include "smf/nn/gradients.hpp"
+#include "smf/nn/lr_schedule.hpp"
+
+namespace smf {
+
+struct TrainerOptions {
+  std::string dataset, out;
+  int kc_steps = 1000, kc_batch = 8;   // stage 1 (ignored without Kinetic Codes)
+  int steps = 1000;                    // stage 2
+  int window_count = 1;                // backprop horizon, in windows
+  int warmup_windows = -1;             // preceding windows run without gradients; -1: from the start
+  int val_every = 100, ckpt_every = 200, log_every = 10;
+  int max_val_sequences = 8;           // per validation set, spread over it
+  uint64_t seed = 1;
+  bool resume = false;
+  bool verbose = true;                 // progress lines on stderr
+  int64_t stop_after = -1;             // stop (checkpointed) after this many steps of both stages
+  // Called after each backward pass, before the finiteness checks (inspection, tests).
+  std::function<void(int64_t step, SmfModel<float>&)> after_backward;
+};
+
+struct TrainingError : std::runtime_error {
+  TrainingError(const std::string& msg, int64_t step_, std::string parameter_)
+      : std::runtime_error(msg), step(step_), parameter(std::move(parameter_)) {}
+  int64_t step;
+  std::string parameter;  // first parameter with a non-finite gradient ("" if none)
+};
+
+struct LogRow {
+  std::string stage;
+  int64_t step = 0;  // over both stages, 1-based (steps done)
+  double train = NAN, val = NAN, val_motion = NAN, val_character = NAN, val_motion_cm = NAN, val_character_cm = NAN;
+  double lr = NAN, seconds = 0;
+};
+inline void to_json(nlohmann::json& j, const LogRow& r) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  j = {{"stage", r.stage}, {"step", r.step}, {"train", num(r.train)}, {"val", num(r.val)}, {"val_motion", num(r.val_motion)},
+       {"val_character", num(r.val_character)}, {"val_motion_cm", num(r.val_motion_cm)},
+       {"val_character_cm", num(r.val_character_cm)}, {"lr", num(r.lr)}, {"seconds", r.seconds}};
+}
+inline void from_json(const nlohmann::json& j, LogRow& r) {
+  auto num = [&](const char* k) { return j.at(k).is_null() ? NAN : j.at(k).get<double>(); };
+  r.stage = j.at("stage").get<std::string>(), r.step = j.at("step").get<int64_t>();
+  r.train = num("train"), r.val = num("val"), r.val_motion = num("val_motion"), r.val_character = num("val_character");
+  r.val_motion_cm = num("val_motion_cm"), r.val_character_cm = num("val_character_cm"), r.lr = num("lr");
+  r.seconds = j.at("seconds").get<double>();
+}
+
+// One sequence run window by window from its start, as inference does, without gradients.
+struct SequenceEvaluation {
+  double loss = 0;       // frame-weighted mean SMF loss
+  double vertex_cm = 0;  // mean vertex distance, cm (characters at 1.7 m)
+  double rest_cm = 0;    // the same for the rest pose held still (no motion)
+  int frames = 0;
+};
+
+inline SequenceEvaluation evaluate_sequence(const SmfModel<float>& model, const TrainingData& data, int i) {
+  NoGradGuard guard;
+  const TrainingSequence& s = data.sequence(i);
+  const MeshInputs<float>& m = data.inputs(i);
+  const int W = model.config.window;
+  const int64_t V = m.num_vertices();
+  const Eigen::MatrixXd rest = m.rest.V.rowwise() - m.rest.V.colwise().mean();
+  MeshFeatures<float> mf = model.mesh_features(m);
+  TemporalState<float> state = model.initial_state(m);
+  Var<float> z = Var<float>::constant(s.codes);
+  SequenceEvaluation e;
+  for (int t0 = 0; t0 < s.frames; t0 += W) {
+    const int n = std::min(W, s.frames - t0);
+    const WindowTargets gt = data.targets(i, t0, n);
+    auto out = model.forward_window(m, mf, slice(z, 0, t0, t0 + n), state);
+    Var<float> Xg = Var<float>::constant(gt.X);
+    e.loss += double(smf_loss(out.X, Xg, out.J, Var<float>::constant(gt.J), m.bases, model.config.jacobian_weight).value()[0]) * n;
+    const Tensor<float> Xc = centre_frames(Xg).value();
+    for (int t = 0; t < n; ++t) {
+      auto frame = [&](const Tensor<float>& X) {
+        return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(X.data() + int64_t(t) * V * 3, V, 3).cast<double>().eval();
+      };
+      const Eigen::MatrixXd g = frame(Xc);
+      e.vertex_cm += (frame(out.X.value()) - g).rowwise().norm().mean() * 100.0 * 1.7 / model.config.character_height;
+      e.rest_cm += (rest - g).rowwise().norm().mean() * 100.0 * 1.7 / model.config.character_height;
+    }
+  }
+  e.frames = s.frames;
+  e.loss /= s.frames, e.vertex_cm /= s.frames, e.rest_cm /= s.frames;
+  return e;
+}
+
+// Frame-weighted means over a set of sequences.
+inline SequenceEvaluation evaluate_sequences(const SmfModel<float>& model, const TrainingData& data, const std::vector<int>& set) {
+  SequenceEvaluation total;
+  for (int i : set) {
+    const SequenceEvaluation e = evaluate_sequence(model, data, i);
+    total.loss += e.loss * e.frames, total.vertex_cm += e.vertex_cm * e.frames, total.rest_cm += e.rest_cm * e.frames;
+    total.frames += e.frames;
+  }
+  if (total.frames > 0) total.loss /= total.frames, total.vertex_cm /= total.frames, total.rest_cm /= total.frames;
+  else total.loss = total.vertex_cm = total.rest_cm = NAN;
+  return total;
+}
+
+struct TrainingSummary {
+  int64_t steps = 0;                   // done over both stages
+  std::vector<double> losses;          // the training loss of every step this run took
+  SequenceEvaluation val_motion, val_character;  // at the end
+  std::vector<LogRow> log;
+  double seconds = 0;
+};
+
+class Trainer {
+ public:
+  Trainer(const SmfConfig& config, TrainerOptions options)
+      : options_(std::move(options)), model_(std::make_unique<SmfModel<float>>(config)), loader_(options_.dataset) {
+    if (options_.out.empty()) throw std::invalid_argument("Trainer: no output folder");
+    if (options_.window_count < 1) throw std::invalid_argument("Trainer: window_count must be >= 1");
+    if (!model_->codes) options_.kc_steps = 0;
+    std::filesystem::create_directories(options_.out);
+    auto names = [&](const char* split, const char* by) { return loader_.sequences(split, by); };
+    auto contains = [](const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); };
+    const auto mtrain = names("train", "motion"), mtest = names("test", "motion");
+    const auto ctrain = names("train", "character"), ctest = names("test", "character");
+    std::vector<std::string> all, train, vm, vc;
+    for (auto& s : mtrain)
+      if (contains(ctrain, s)) train.push_back(s);
+    for (auto& s : mtest)
+      if (contains(ctrain, s)) vm.push_back(s);
+    for (auto& s : ctest)
+      if (contains(mtrain, s)) vc.push_back(s);
+    if (train.empty()) throw std::runtime_error(loader_.root() + "/split.json: no sequence is in both training splits");
+    auto spread = [&](std::vector<std::string> v) {  // at most max_val_sequences, evenly spaced
+      const int n = int(v.size()), k = std::min(n, options_.max_val_sequences);
+      std::vector<std::string> out;
+      for (int j = 0; j < k; ++j) out.push_back(v[size_t(int64_t(j) * n / k)]);
+      return out;
+    };
+    vm = spread(vm), vc = spread(vc);
+    for (auto* v : {&train, &vm, &vc})
+      for (auto& s : *v) {
+        (v == &train ? train_ : v == &vm ? val_motion_ : val_character_).push_back(int(all.size()));
+        all.push_back(s);
+      }
+    data_ = std::make_unique<TrainingData>(loader_, all, config, options_.out + "/wks_cache");
+    data_->compute_codes(*model_);
+  }
+
+  SmfModel<float>& model() { return *model_; }
+  const TrainingData& data() const { return *data_; }
+  const std::vector<int>& train_set() const { return train_; }
+  const std::vector<int>& val_motion_set() const { return val_motion_; }
+  const std::vector<int>& val_character_set() const { return val_character_; }
+  std::string checkpoint_path() const { return options_.out + "/model.smfc"; }
+  int64_t total_steps() const { return int64_t(options_.kc_steps) + options_.steps; }
+
+  TrainingSummary run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    TrainingSummary summary;
+    int64_t step = 0;
+    double loss_sum = 0;  // training losses since the last log row
+    int loss_count = 0;
+    double seconds_before = 0;
+    std::unique_ptr<nn::Adam<float>> kc_adam, mf_adam;
+    if (options_.resume) {
+      const nlohmann::json st = nn::read_checkpoint_config(checkpoint_path()).value("training", nlohmann::json());
+      if (!st.is_object() || !st.contains("step"))
+        throw std::runtime_error(checkpoint_path() + ": holds no training state to resume from");
+      const bool kc = st.at("stage") == "kinetic_codes";
+      (kc ? kc_adam : mf_adam) = make_optimizer(kc);
+      load_model_checkpoint_into(checkpoint_path(), *model_, (kc ? kc_adam : mf_adam).get());
+      step = st.at("step").get<int64_t>();
+      seconds_before = st.at("seconds").get<double>();
+      summary.log = st.at("log").get<std::vector<LogRow>>();
+      loss_sum = st.at("loss_sum").get<double>(), loss_count = st.at("loss_count").get<int>();
+    }
+    auto seconds = [&] { return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    const int64_t total = total_steps();
+    const int64_t end = options_.stop_after >= 0 ? std::min(total, options_.stop_after) : total;
+    const int64_t first = step;
+    if (step >= options_.kc_steps) data_->compute_codes(*model_);
+    for (; step < end; ++step) {
+      const bool kc = step < options_.kc_steps;
+      auto& adam = kc ? kc_adam : mf_adam;
+      if (!adam) adam = make_optimizer(kc);
+      const int64_t local = kc ? step : step - options_.kc_steps;
+      nn::CosineSchedule sched{model_->config.lr, model_->config.lr_min, 0, kc ? options_.kc_steps : options_.steps};
+      adam->set_lr(sched(local));
+      const double loss = kc ? kinetic_codes_step(step, *adam) : motion_field_step(step, *adam);
+      summary.losses.push_back(loss);
+      loss_sum += loss, ++loss_count;
+      const int64_t done = step + 1;
+      const bool stage_end = done == options_.kc_steps || done == total;
+      if (kc && done == options_.kc_steps) data_->compute_codes(*model_);
+      const bool validate = (local + 1) % options_.val_every == 0 || stage_end;
+      if (validate || done % options_.log_every == 0) {
+        LogRow r;
+        r.stage = kc ? "kinetic_codes" : "motion_field";
+        r.step = done, r.train = loss_sum / loss_count, r.lr = adam->lr(), r.seconds = seconds();
+        loss_sum = 0, loss_count = 0;
+        if (validate) validate_into(r, kc);
+        summary.log.push_back(r);
+        write_log(summary.log);
+        if (options_.verbose) progress(r, done - first, end - first, seconds() - seconds_before);
+      }
+      if (done % options_.ckpt_every == 0 || stage_end || done == end)
+        save(done, kc ? "kinetic_codes" : "motion_field", adam.get(), seconds(), summary.log, loss_sum, loss_count);
+    }
+    summary.steps = step;
+    if (step >= options_.kc_steps) {
+      summary.val_motion = evaluate_sequences(*model_, *data_, val_motion_);
+      summary.val_character = evaluate_sequences(*model_, *data_, val_character_);
+    }
+    summary.seconds = seconds();
+    return summary;
+  }
+
+ private:
+  std::unique_ptr<nn::Adam<float>> make_optimizer(bool kc) const {
+    std::vector<std::pair<std::string, Var<float>>> p;
+    for (auto& np : model_->named_parameters())
+      if ((np.first.rfind("codes.", 0) == 0) == kc) p.push_back(np);
+    return std::make_unique<nn::Adam<float>>(p, nn::AdamOptions().with_lr(model_->config.lr));
+  }
+
+  // Backward is done; checks, clips and steps. Throws TrainingError on a non-finite value.
+  void finish_step(int64_t step, const Var<float>& loss, nn::Adam<float>& adam, const char* stage) {
+    if (options_.after_backward) options_.after_backward(step, *model_);
+    const double value = loss.value()[0];
+    const std::vector<std::string> bad = nn::nonfinite_gradients(*model_);
+    const std::vector<std::string> badp = nn::nonfinite_parameters(*model_);
+    if (!std::isfinite(value) || !bad.empty() || !badp.empty()) {
+      std::ostringstream msg;
+      msg << "training stopped at step " << step + 1 << " (" << stage << "): ";
+      if (!std::isfinite(value)) msg << "the loss is " << value << "; ";
+      if (!bad.empty()) msg << "first non-finite gradient in '" << bad.front() << "' (module " << bad.front().substr(0, bad.front().rfind('.')) << ")";
+      else msg << "no gradient is non-finite";
+      if (!badp.empty()) msg << "; non-finite parameter values in '" << badp.front() << "'";
+      msg << "; the last good checkpoint is " << checkpoint_path();
+      model_->zero_grad();
+      throw TrainingError(msg.str(), step + 1, bad.empty() ? "" : bad.front());
+    }
+    std::vector<Var<float>> params;
+    for (auto& np : adam.parameters()) params.push_back(np.second);
+    nn::clip_grad_norm(params, model_->config.grad_clip);
+    adam.step();
+    model_->zero_grad();
+  }
+
+  Rng step_rng(int64_t step) const { return Rng(Rng::derive(options_.seed, uint64_t(step))); }
+
+  double kinetic_codes_step(int64_t step, nn::Adam<float>& adam) {
+    tape<float>().clear();
+    Rng rng = step_rng(step);
+    const int B = options_.kc_batch, KD = model_->config.motion_dim();
+    std::vector<int> pick(static_cast<size_t>(B));
+    int L = model_->config.kc_chunk;
+    for (int& i : pick) {
+      i = train_[size_t(rng.below(int(train_.size())))];
+      L = std::min(L, data_->sequence(i).frames);
+    }
+    Tensor<float> batch({B, L, KD});  // [B, L, K*D] crops of gamma-delta (relative to frame 0)
+    for (int b = 0; b < B; ++b) {
+      const Tensor<float> delta = keypoint_displacements(data_->sequence(pick[size_t(b)]).gamma);
+      const int start = rng.below(int(delta.size(0)) - L + 1);
+      std::copy(delta.data() + int64_t(start) * KD, delta.data() + int64_t(start + L) * KD, batch.data() + int64_t(b) * L * KD);
+    }
+    Var<float> loss = model_->codes->loss(Var<float>::constant(batch));
+    backward(loss);
+    finish_step(step, loss, adam, "kinetic codes");
+    return loss.value()[0];
+  }
+
+  double motion_field_step(int64_t step, nn::Adam<float>& adam) {
+    tape<float>().clear();
+    Rng rng = step_rng(step);
+    const int i = train_[size_t(rng.below(int(train_.size())))];
+    const TrainingSequence& s = data_->sequence(i);
+    const MeshInputs<float>& m = data_->inputs(i);
+    const int W = model_->config.window, full = s.frames / W;
+    // Windows [first, first + h) of length len; a sequence shorter than W is one short window.
+    const int h = full == 0 ? 1 : std::min(options_.window_count, full), len = full == 0 ? s.frames : W;
+    const int first = full == 0 ? 0 : rng.below(full - h + 1);
+    const int warm = options_.warmup_windows < 0 ? first : std::min(first, options_.warmup_windows);
+    Var<float> z = Var<float>::constant(s.codes);
+    TemporalState<float> state = model_->initial_state(m);
+    if (model_->temporal && warm > 0) {
+      NoGradGuard guard;
+      MeshFeatures<float> mf0 = model_->mesh_features(m);
+      for (int w = first - warm; w < first; ++w) model_->forward_window(m, mf0, slice(z, 0, w * W, (w + 1) * W), state);
+      state.detach();
+    }
+    MeshFeatures<float> mf = model_->mesh_features(m);
+    const WindowTargets gt = data_->targets(i, first * len, h * len);
+    Var<float> Xg = Var<float>::constant(gt.X), Jg = Var<float>::constant(gt.J);
+    Var<float> total;
+    for (int w = 0; w < h; ++w) {
+      const int a = (first + w) * len;
+      auto out = model_->forward_window(m, mf, slice(z, 0, a, a + len), state);
+      Var<float> l = smf_loss(out.X, slice(Xg, 0, w * len, (w + 1) * len), out.J, slice(Jg, 0, w * len, (w + 1) * len),
+                              m.bases, model_->config.jacobian_weight);
+      total = total.defined() ? total + l : l;
+    }
+    total = total * (1.0f / float(h));
+    backward(total);
+    finish_step(step, total, adam, "motion field");
+    return total.value()[0];
+  }
+
+  void validate_into(LogRow& r, bool kc) const {
+    if (kc) {  // Kinetic Codes reconstruction of the whole held-out motions, as inference encodes them
+      double sum = 0;
+      int64_t frames = 0;
+      for (const auto* set : {&val_motion_, &val_character_})
+        for (int i : *set) {
+          const Tensor<float> delta = keypoint_displacements(data_->sequence(i).gamma);
+          const Tensor<float> rec = model_->codes->decode_sequence(model_->codes->encode_sequence(delta));
+          sum += double((rec.array() - delta.array()).square().sum());
+          frames += delta.size(0);
+        }
+      r.val = frames ? sum / double(frames) : NAN;
+      return;
+    }
+    const SequenceEvaluation a = evaluate_sequences(*model_, *data_, val_motion_);
+    const SequenceEvaluation b = evaluate_sequences(*model_, *data_, val_character_);
+    r.val_motion = a.loss, r.val_character = b.loss, r.val_motion_cm = a.vertex_cm, r.val_character_cm = b.vertex_cm;
+    const int n = a.frames + b.frames;
+    r.val = n ? ((a.frames ? a.loss * a.frames : 0) + (b.frames ? b.loss * b.frames : 0)) / n : NAN;
+  }
+
+  void save(int64_t done, const char* stage, const nn::Adam<float>* adam, double secs, const std::vector<LogRow>& log,
+            double loss_sum, int loss_count) const {
+    const nlohmann::json st = {{"stage", stage}, {"step", done}, {"seconds", secs}, {"seed", options_.seed},
+                               {"loss_sum", loss_sum}, {"loss_count", loss_count},
+                               {"kc_steps", options_.kc_steps}, {"steps", options_.steps},
+                               {"window_count", options_.window_count}, {"log", log}};
+    save_model_checkpoint(checkpoint_path(), *model_, st, adam);
+  }
+
+  void write_log(const std::vector<LogRow>& log) const {
+    write_file_atomic(options_.out + "/train_log.csv", [&](std::ostream& out) {
+      out << "stage,step,train_loss,val_loss,val_motion,val_character,val_motion_cm,val_character_cm,lr,seconds\n";
+      auto num = [&](double v) {
+        if (std::isfinite(v)) out << v;
+      };
+      for (const LogRow& r : log) {
+        out << r.stage << ',' << r.step << ',';
+        for (double v : {r.train, r.val, r.val_motion, r.val_character, r.val_motion_cm, r.val_character_cm, r.lr}) num(v), out << ',';
+        out << r.seconds << '\n';
+      }
+    });
+  }
+
+  void progress(const LogRow& r, int64_t done, int64_t todo, double secs) const {
+    const double rate = secs > 0 ? done / secs : 0, eta = rate > 0 ? (todo - done) / rate : 0;
+    std::fprintf(stderr, "[%s] step %lld/%lld loss %.4g", r.stage == "kinetic_codes" ? "codes" : "field", (long long)r.step,
+                 (long long)total_steps(), r.train);
+    if (std::isfinite(r.val)) std::fprintf(stderr, " val %.4g", r.val);
+    if (std::isfinite(r.val_motion_cm)) std::fprintf(stderr, " (motions %.2f cm", r.val_motion_cm);
+    if (std::isfinite(r.val_character_cm)) std::fprintf(stderr, "%s characters %.2f cm", std::isfinite(r.val_motion_cm) ? "," : " (", r.val_character_cm);
+    if (std::isfinite(r.val_motion_cm) || std::isfinite(r.val_character_cm)) std::fprintf(stderr, ")");
+    std::fprintf(stderr, " lr %.3g %.2f steps/s ETA %dm%02ds\n", r.lr, rate, int(eta) / 60, int(eta) % 60);
+  }
+
+  TrainerOptions options_;
+  std::unique_ptr<SmfModel<float>> model_;
+  DatasetLoader loader_;
+  std::unique_ptr<TrainingData> data_;
+  std::vector<int> train_, val_motion_, val_character_;
+};
+
+}  // namespace smf

@@ -1,0 +1,144 @@
+#pragma once
+// TrainingData: the sequences of a dataset folder (dataset.hpp layout) ready for SMF training:
+//   data = TrainingData(loader, sequence names, config, wks_cache_dir)
+//   data.sequence(i)                  name, character, frame count, keypoints gamma [T, K, D]
+//   data.character(c).inputs          MeshInputs, one per distinct rest mesh (one factorization)
+//   data.compute_codes(model)         z [T, K*D] per sequence from the frozen Kinetic Codes, cached
+//   data.targets(i, t0, n)            X_gt [n, V, 3] and J_gt [n, F, 9] of frames [t0, t0 + n),
+//                                     streamed from frames.npy (only those rows are read)
+// Every character is scaled to config.character_height (its rest bounding-box height along y),
+// with its frames and keypoints, so the network sees one scale and errors are in the metric's
+// 1.7 m convention. A non-finite frame or keypoint is reported naming the sequence and frame.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "smf/data/dataset_loader.hpp"
+#include "smf/data/projection.hpp"
+#include "smf/geom/mesh_hash.hpp"
+#include "smf/geom/wks.hpp"
+#include "smf/model/mesh_inputs.hpp"
+#include "smf/model/smf_model.hpp"
+
+namespace smf {
+
+struct TrainingCharacter {
+  std::string name;
+  double scale = 1;            // applied to the rest mesh, frames and keypoints
+  MeshInputs<float> inputs;    // of the scaled rest mesh
+};
+
+struct TrainingSequence {
+  std::string name;
+  int character = 0;      // index into TrainingData::character()
+  int frames = 0;         // T
+  Tensor<float> gamma;    // [T, K, D] keypoints (scaled; projected when D = 2)
+  Tensor<float> codes;    // [T, K*D] motion codes z (after compute_codes)
+};
+
+struct WindowTargets {
+  Tensor<float> X;  // [n, V, 3] scaled frames
+  Tensor<float> J;  // [n, F, 9] their Jacobians w.r.t. the rest mesh
+};
+
+// The height used for scaling: the rest mesh's extent along y.
+inline double rest_height(const Mesh& m) {
+  const double h = m.V.col(1).maxCoeff() - m.V.col(1).minCoeff();
+  if (!(h > 0)) throw std::invalid_argument("rest mesh has no extent along y");
+  return h;
+}
+
+class TrainingData {
+ public:
+  TrainingData(const DatasetLoader& loader, const std::vector<std::string>& names, const SmfConfig& config,
+               const std::string& wks_cache_dir = "")
+      : loader_(loader), config_(config) {
+    std::map<uint64_t, int> by_hash;
+    for (const std::string& name : names) {
+      const std::string where = loader.root() + "/" + name;
+      TrainingSequence s;
+      s.name = name;
+      const nlohmann::json meta = loader.meta(name);
+      s.frames = meta["frames"].get<int>();
+      Mesh rest = loader.rest(name);
+      const uint64_t h = mesh_hash(rest);
+      auto it = by_hash.find(h);
+      if (it == by_hash.end()) {
+        it = by_hash.emplace(h, int(characters_.size())).first;
+        characters_.push_back(make_character(meta["character"].get<std::string>(), rest, wks_cache_dir, where));
+      }
+      s.character = it->second;
+      const double scale = characters_[size_t(s.character)].scale;
+      int D = 0;
+      Eigen::MatrixXd S = read_keypoints_npy(where + "/keypoints.npy", &D);
+      if (S.rows() != s.frames || D != 3)
+        throw std::runtime_error(where + "/keypoints.npy: expected " + std::to_string(s.frames) + " frames of 3D keypoints");
+      for (Eigen::Index t = 0; t < S.rows(); ++t)
+        if (!S.row(t).allFinite())
+          throw std::runtime_error(where + "/keypoints.npy: frame " + std::to_string(t) + " holds NaN or Inf");
+      S *= scale;
+      if (config.keypoint_dim == 2) S = project_orthographic(S);
+      if (config.num_keypoints * config.keypoint_dim != S.cols())
+        throw std::runtime_error(where + ": " + std::to_string(S.cols()) + " keypoint values per frame, the model takes " +
+                                 std::to_string(config.motion_dim()));
+      s.gamma = to_tensor<float>(S, {S.rows(), config.num_keypoints, config.keypoint_dim});
+      sequences_.push_back(std::move(s));
+    }
+  }
+
+  int size() const { return int(sequences_.size()); }
+  const TrainingSequence& sequence(int i) const { return sequences_.at(size_t(i)); }
+  int num_characters() const { return int(characters_.size()); }
+  const TrainingCharacter& character(int c) const { return characters_.at(size_t(c)); }
+  const MeshInputs<float>& inputs(int i) const { return character(sequence(i).character).inputs; }
+
+  // z of every sequence from the model's (frozen) Kinetic Codes, or gamma-delta without them.
+  void compute_codes(const SmfModel<float>& model) {
+    for (auto& s : sequences_) s.codes = model.motion_codes(s.gamma);
+  }
+
+  WindowTargets targets(int i, int t0, int n) const {
+    const TrainingSequence& s = sequence(i);
+    const TrainingCharacter& ch = character(s.character);
+    const SequenceWindow w = loader_.window(s.name, t0, n);
+    const int64_t V = ch.inputs.num_vertices(), F = ch.inputs.num_faces();
+    WindowTargets out{Tensor<float>::empty({n, V, 3}), Tensor<float>::empty({n, F, 9})};
+    for (int t = 0; t < n; ++t) {
+      const Eigen::MatrixXd X = w.frames[size_t(t)] * ch.scale;
+      if (!X.allFinite())
+        throw std::runtime_error(loader_.root() + "/" + s.name + "/frames.npy: frame " + std::to_string(t0 + t) + " holds NaN or Inf");
+      const Eigen::MatrixXd J = jacobians(ch.inputs.solver->gradient(), X);  // F x 9
+      for (int64_t v = 0; v < V; ++v)
+        for (int c = 0; c < 3; ++c) out.X[(t * V + v) * 3 + c] = float(X(v, c));
+      for (int64_t f = 0; f < F; ++f)
+        for (int c = 0; c < 9; ++c) out.J[(t * F + f) * 9 + c] = float(J(f, c));
+    }
+    return out;
+  }
+
+ private:
+  TrainingCharacter make_character(const std::string& name, Mesh rest, const std::string& cache_dir, const std::string& where) const {
+    TrainingCharacter ch;
+    ch.name = name;
+    try {
+      ch.scale = config_.character_height / rest_height(rest);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(where + "/rest.obj: " + e.what());
+    }
+    rest.V *= ch.scale;
+    WksOptions wo;
+    wo.k = config_.wks_eigenpairs;
+    wo.energies = config_.wks_energies;
+    wo.cache_dir = cache_dir;
+    if (!cache_dir.empty()) std::filesystem::create_directories(cache_dir);
+    ch.inputs = make_mesh_inputs<float>(rest, face_wks(rest, wo));
+    return ch;
+  }
+
+  DatasetLoader loader_;
+  SmfConfig config_;
+  std::vector<TrainingCharacter> characters_;
+  std::vector<TrainingSequence> sequences_;
+};
+
+}  // namespace smf

@@ -1,0 +1,219 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "smf/geom/primitives.hpp"
+#include "smf/model/trainer.hpp"
+
+using namespace smf;
+
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("smf_trainer_" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+// A stretched icosphere (320 faces, 1.7 high) and 22 keypoints, each the 3 faces nearest a direction.
+Sequence blob() {
+  Sequence s;
+  s.rest = icosphere(2);
+  s.rest.V.col(1) *= 1.7 / 2;
+  s.rest.V.col(0) *= 0.5, s.rest.V.col(2) *= 0.5;
+  const Eigen::MatrixXd C = face_centroids(s.rest.V, s.rest.F);
+  for (int k = 0; k < kNumKeypoints; ++k) {  // a Fibonacci spiral of directions
+    const double y = 1 - 2 * (k + 0.5) / kNumKeypoints, r = std::sqrt(1 - y * y), a = 2.39996323 * k;
+    const Eigen::RowVector3d d(0.5 * r * std::cos(a), 0.85 * y, 0.5 * r * std::sin(a));
+    std::vector<std::pair<double, int>> dist;
+    for (int f = 0; f < C.rows(); ++f) dist.push_back({(C.row(f) - d).squaredNorm(), f});
+    std::partial_sort(dist.begin(), dist.begin() + 3, dist.end());
+    for (int j = 0; j < 3; ++j) s.annotation.faces[size_t(k)].push_back(dist[size_t(j)].second);
+  }
+  s.character = "blob";
+  return s;
+}
+
+// A smooth bend and twist over T frames: rotation about y by twist * y, then x += bend * y^2.
+Sequence moving_blob(const std::string& motion, int T, double twist, double bend, double freq, double phase) {
+  Sequence s = blob();
+  s.category = motion;
+  s.source = "test";
+  for (int t = 0; t < T; ++t) {
+    const double u = std::sin(2 * M_PI * freq * t / T + phase) - std::sin(phase);
+    Eigen::MatrixXd X = s.rest.V;
+    for (int v = 0; v < X.rows(); ++v) {
+      const double y = X(v, 1), a = twist * u * y, c = std::cos(a), sn = std::sin(a);
+      const double x = X(v, 0), z = X(v, 2);
+      X(v, 0) = c * x + sn * z + bend * u * y * y;
+      X(v, 2) = -sn * x + c * z;
+    }
+    s.frames.push_back(X);
+  }
+  s.keypoints = keypoint_sequence(s.frames, s.rest.F, s.annotation);
+  return s;
+}
+
+// A dataset of blob motions: names of the training and held-out motion sequences.
+std::string blob_dataset(const std::string& name, const std::vector<Sequence>& train, const std::vector<Sequence>& test) {
+  const std::string dir = temp_dir(name);
+  nlohmann::json split = {{"seed", 0}, {"characters", {{"blob", "test"}}}, {"test_characters", nlohmann::json::array()}};
+  split["by_motion"] = {{"train", nlohmann::json::array()}, {"test", nlohmann::json::array()}};
+  split["by_character"] = {{"train", nlohmann::json::array()}, {"test", nlohmann::json::array()}};
+  for (auto* set : {&train, &test})
+    for (const Sequence& s : *set) {
+      write_sequence(dir + "/" + s.category, s);
+      split["by_motion"][set == &train ? "train" : "test"].push_back(s.category);
+      split["by_character"]["train"].push_back(s.category);
+    }
+  std::ofstream(dir + "/split.json") << split.dump(1);
+  return dir;
+}
+
+SmfConfig small_config() {
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.fd_hidden = {32, 32};
+  c.face_feature_dim = 8, c.pn_local = 16, c.pn_global = 16, c.pn_hidden = 16;
+  c.lr = 3e-3;
+  return c;
+}
+
+TrainerOptions quick_options(const std::string& dataset, const std::string& out, int kc_steps, int steps) {
+  TrainerOptions o;
+  o.dataset = dataset, o.out = out, o.kc_steps = kc_steps, o.steps = steps, o.kc_batch = 2;
+  o.val_every = 1000000, o.ckpt_every = 1000000, o.log_every = 1000000;
+  o.verbose = false;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("training overfits one short sequence to under 1% of the character's height") {
+  const std::string data = blob_dataset("overfit", {moving_blob("bend", 16, 0.8, 0.3, 1.0, 0.3)}, {});
+  TrainerOptions o = quick_options(data, temp_dir("overfit_out"), 20, 2000);
+  Trainer trainer(small_config(), o);
+  const int seq = trainer.train_set().at(0);
+  const SequenceEvaluation before = evaluate_sequence(trainer.model(), trainer.data(), seq);
+  TrainingSummary s = trainer.run();
+  const SequenceEvaluation after = evaluate_sequence(trainer.model(), trainer.data(), seq);
+  MESSAGE("rest pose " << before.rest_cm << " cm, before " << before.vertex_cm << " cm, after " << after.vertex_cm << " cm");
+  CHECK(before.rest_cm > 5.0);                 // the motion is not trivial
+  CHECK(after.vertex_cm < 0.01 * 170.0);       // 1% of 1.7 m, in cm
+  CHECK(s.losses.back() < 0.1 * s.losses[size_t(o.kc_steps)]);
+}
+
+TEST_CASE("a briefly trained model beats the rest pose and the untrained model on an unseen motion") {
+  std::vector<Sequence> train;
+  int k = 0;
+  for (double twist : {0.4, 1.0})
+    for (double bend : {-0.3, 0.3}) {
+      train.push_back(moving_blob("m" + std::to_string(k), 16, twist, bend, 1.0, 0.2 * k));
+      ++k;
+    }
+  const std::string data = blob_dataset("heldout", train, {moving_blob("unseen", 16, 0.7, 0.15, 1.0, 0.5)});
+  TrainerOptions o = quick_options(data, temp_dir("heldout_out"), 30, 1500);
+  Trainer trainer(small_config(), o);
+  REQUIRE(trainer.val_motion_set().size() == 1);
+  const SequenceEvaluation untrained = evaluate_sequences(trainer.model(), trainer.data(), trainer.val_motion_set());
+  TrainingSummary s = trainer.run();
+  MESSAGE("held out: rest " << s.val_motion.rest_cm << " cm, untrained " << untrained.vertex_cm << " cm (loss "
+                            << untrained.loss << "), trained " << s.val_motion.vertex_cm << " cm (loss " << s.val_motion.loss << ")");
+  CHECK(s.val_motion.vertex_cm < 0.6 * s.val_motion.rest_cm);
+  CHECK(s.val_motion.vertex_cm < 0.6 * untrained.vertex_cm);
+  CHECK(s.val_motion.loss < 0.5 * untrained.loss);
+}
+
+TEST_CASE("same seed, same loss curve; resuming continues it exactly; the log and checkpoint hold the state") {
+  const std::string data = blob_dataset("resume", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1), moving_blob("b", 16, -0.5, 0.3, 1.0, 0.4)},
+                                        {moving_blob("c", 16, 0.3, -0.2, 1.0, 0.7)});
+  SmfConfig c = SmfConfig::preset("tiny");
+  auto run = [&](const std::string& out, int64_t stop_after, bool resume) {
+    TrainerOptions o = quick_options(data, out, 6, 14);
+    o.window_count = 2, o.val_every = 5, o.ckpt_every = 4, o.log_every = 2;
+    o.stop_after = stop_after, o.resume = resume, o.seed = 9;
+    Trainer t(c, o);
+    return t.run();
+  };
+  const std::string a = temp_dir("resume_a"), b = temp_dir("resume_b"), d = temp_dir("resume_d");
+  const TrainingSummary full = run(a, -1, false);
+  const TrainingSummary again = run(d, -1, false);
+  REQUIRE(full.losses.size() == 20);
+  CHECK(full.losses == again.losses);  // bit-identical
+  // Interrupted inside stage 1 and again inside stage 2, then resumed to the end.
+  std::vector<double> pieces;
+  for (int64_t stop : {3, 11, -1}) {
+    const TrainingSummary part = run(b, stop, stop != 3);
+    pieces.insert(pieces.end(), part.losses.begin(), part.losses.end());
+  }
+  CHECK(pieces == full.losses);
+  // The final models are identical too, and the log was carried over the resumes.
+  auto ma = load_model_checkpoint(a + "/model.smfc"), mb = load_model_checkpoint(b + "/model.smfc");
+  auto pa = ma->named_parameters(), pb = mb->named_parameters();
+  for (std::size_t i = 0; i < pa.size(); ++i) CHECK(pa[i].second.value().array().isApprox(pb[i].second.value().array(), 0.0f));
+  nlohmann::json st;
+  load_model_checkpoint(b + "/model.smfc", &st);
+  CHECK(st["step"] == 20);
+  CHECK(st["log"].size() == full.log.size());
+  std::ifstream csv(b + "/train_log.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  CHECK(lines == int(full.log.size()) + 1);
+  // A different seed gives a different curve.
+  TrainerOptions o = quick_options(data, temp_dir("resume_e"), 6, 14);
+  o.seed = 10;
+  CHECK(Trainer(c, o).run().losses != full.losses);
+}
+
+TEST_CASE("a non-finite gradient or loss stops training naming the step and the module; the last checkpoint stays") {
+  const std::string data = blob_dataset("nan", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1)}, {});
+  SmfConfig c = SmfConfig::preset("tiny");
+  SUBCASE("gradient") {
+    TrainerOptions o = quick_options(data, temp_dir("nan_grad"), 2, 10);
+    o.ckpt_every = 3;
+    o.after_backward = [](int64_t step, SmfModel<float>& m) {
+      if (step == 6) m.temporal->project.weight.grad()[1] = std::numeric_limits<float>::quiet_NaN();
+    };
+    Trainer t(c, o);
+    try {
+      t.run();
+      FAIL("training must stop");
+    } catch (const TrainingError& e) {
+      const std::string msg = e.what();
+      MESSAGE(msg);
+      CHECK(e.step == 7);
+      CHECK(e.parameter == "temporal.project.weight");
+      CHECK(msg.find("step 7") != std::string::npos);
+      CHECK(msg.find("module temporal.project") != std::string::npos);
+    }
+    nlohmann::json st;
+    auto m = load_model_checkpoint(t.checkpoint_path(), &st);
+    CHECK(st["step"] == 6);  // the last checkpoint before the failure
+    CHECK(nn::nonfinite_parameters(*m).empty());
+  }
+  SUBCASE("loss") {
+    TrainerOptions o = quick_options(data, temp_dir("nan_loss"), 0, 10);
+    o.after_backward = [](int64_t step, SmfModel<float>& m) {
+      if (step == 3) m.temporal->project.weight.mutable_value()[0] = std::numeric_limits<float>::quiet_NaN();
+    };
+    Trainer t(c, o);
+    CHECK_THROWS_WITH_AS(t.run(), doctest::Contains("step 4 (motion field)"), TrainingError);
+    try {
+      t.run();
+    } catch (const TrainingError& e) {
+      CHECK(std::string(e.what()).find("non-finite parameter values in 'temporal.project.weight'") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("bad training input is reported naming the file") {
+  std::vector<Sequence> one{moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1)};
+  one[0].frames[5](3, 1) = std::numeric_limits<double>::quiet_NaN();
+  const std::string data = blob_dataset("bad", one, {});
+  TrainerOptions o = quick_options(data, temp_dir("bad_out"), 0, 50);
+  Trainer t(SmfConfig::preset("tiny"), o);
+  CHECK_THROWS_WITH_AS(t.run(), doctest::Contains("frame 5"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(Trainer(SmfConfig::preset("tiny"), quick_options(temp_dir("empty"), temp_dir("empty_out"), 0, 1)),
+                       doctest::Contains("split.json"), std::runtime_error);
+}
