@@ -1,6 +1,7 @@
 # One doctest binary per layer (tests mirror include/smf/<layer>/); each layer's .cpp files are
 # globbed, so adding a test file needs no CMake change.
 find_package(doctest REQUIRED)
+option(SMF_UNITY_BUILD "Compile each test binary's files in batches (faster builds)" ON)
 
 add_library(smf_test_main OBJECT main.cpp)
 target_link_libraries(smf_test_main PUBLIC smf::smf doctest::doctest smf_project_options)
@@ -10,6 +11,9 @@ foreach(layer tensor nn geom ode data model)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(layer_sources)
     add_executable(smf_test_${layer} ${layer_sources})
+    # One translation unit per batch of test files: the Eigen and tape templates are compiled
+    # once per batch instead of once per file, which is most of the suite's build time.
+    set_target_properties(smf_test_${layer} PROPERTIES UNITY_BUILD ${SMF_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
     target_link_libraries(smf_test_${layer} PRIVATE smf_test_main)
     target_compile_definitions(smf_test_${layer} PRIVATE
       SMF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
