@@ -4,7 +4,8 @@
 // zlib "stored" (uncompressed) deflate blocks, which every PNG reader accepts. 8-bit palette
 // indices keep a 960x480 plot near 460 KB.
 //   write_line_plot_png(path, {{"SMF", x, y}, ...}, options)   written atomically
-// The y axis starts at 0 when every value is >= 0 (errors); ticks at 1, 2, 5 x 10^k.
+// The y axis starts at 0 when every value is >= 0 (errors); ticks at 1, 2, 5 x 10^k. The y label
+// is written above the axis, horizontally.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -26,6 +27,7 @@ struct PlotSeries {
 struct PlotOptions {
   int width = 960, height = 480;
   std::string title, x_label, y_label;
+  double y_max = NAN;  // finite: the axis stops there and larger values are drawn at the top edge
 };
 
 namespace png_plot_detail {
@@ -96,7 +98,7 @@ struct Canvas {
     }
   }
   // Text with its top-left corner at (x, y), glyphs scaled by s; returns the width drawn.
-  int text(int x, int y, const std::string& str, uint8_t c, int s = 2, bool vertical = false) {
+  int text(int x, int y, const std::string& str, uint8_t c, int s = 2) {
     int pen = 0;
     for (char ch : str) {
       const char u = char(std::toupper(static_cast<unsigned char>(ch)));
@@ -108,11 +110,7 @@ struct Canvas {
           for (int col = 0; col < 5; ++col)
             if (g->rows[r] >> (4 - col) & 1)
               for (int a = 0; a < s; ++a)
-                for (int b = 0; b < s; ++b) {
-                  const int gx = pen + col * s + a, gy = r * s + b;
-                  if (vertical) set(x + gy, y - gx, c);  // rotated a quarter turn counter-clockwise
-                  else set(x + gx, y + gy, c);
-                }
+                for (int b = 0; b < s; ++b) set(x + pen + col * s + a, y + r * s + b, c);
       pen += 6 * s;
     }
     return pen;
@@ -187,6 +185,10 @@ inline double nice_step(double lo, double hi, int target = 5) {
 
 inline std::string tick_label(double v, double step) {
   char buf[32];
+  if (std::abs(v) >= 1e6) {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+  }
   const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
   std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < step * 1e-6 ? 0.0 : v);
   return buf;
@@ -210,15 +212,16 @@ inline void write_line_plot_png(const std::string& path, const std::vector<PlotS
   }
   if (!(x0 <= x1)) throw std::invalid_argument(path + ": no finite point to plot");
   if (y0 >= 0) y0 = 0;
+  if (std::isfinite(opt.y_max) && opt.y_max > y0) y1 = std::min(y1, opt.y_max);
   if (x1 == x0) x1 = x0 + 1;
   if (y1 == y0) y1 = y0 + 1;
   const double xs = nice_step(x0, x1), ys = nice_step(y0, y1);
   y1 = std::ceil(y1 / ys) * ys;
   Canvas c(opt.width, opt.height);
-  const int left = 100, right = 20, top = opt.title.empty() ? 20 : 44, bottom = opt.x_label.empty() ? 40 : 64;
+  const int left = 100, right = 20, top = opt.title.empty() && opt.y_label.empty() ? 20 : 50, bottom = opt.x_label.empty() ? 40 : 64;
   const int pw = opt.width - left - right, ph = opt.height - top - bottom;
   auto X = [&](double x) { return left + int(std::lround((x - x0) / (x1 - x0) * (pw - 1))); };
-  auto Y = [&](double y) { return top + ph - 1 - int(std::lround((y - y0) / (y1 - y0) * (ph - 1))); };
+  auto Y = [&](double y) { return top + ph - 1 - int(std::lround((std::min(y, y1) - y0) / (y1 - y0) * (ph - 1))); };
   for (double t = std::ceil(y0 / ys) * ys; t <= y1 + ys * 1e-6; t += ys) {
     c.line(left, Y(t), left + pw - 1, Y(t), kGrey);
     const std::string l = tick_label(t, ys);
@@ -255,7 +258,7 @@ inline void write_line_plot_png(const std::string& path, const std::vector<PlotS
   }
   if (!opt.title.empty()) c.text((opt.width - text_width(opt.title)) / 2, 12, opt.title, kBlack);
   if (!opt.x_label.empty()) c.text(left + (pw - text_width(opt.x_label)) / 2, opt.height - 24, opt.x_label, kBlack);
-  if (!opt.y_label.empty()) c.text(10, top + (ph + text_width(opt.y_label)) / 2, opt.y_label, kBlack, 2, true);
+  if (!opt.y_label.empty()) c.text(8, top - 30, opt.y_label, kBlack);
   write_file_atomic(path, [&](std::ostream& out) { write_png(out, c); });
 }
 
