@@ -1,9 +1,11 @@
 // evaluate: the paper's quantitative evaluation (Tables 1-3, Figure 9) of SMF checkpoints.
 //   evaluate --dataset DIR --model NAME=checkpoint [--model NAME=checkpoint ...] [--rest-pose]
 //            [--md2 sydney.md2 --md2-annotation sydney.json]
-//            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-frames N] [--drift-models A,B]
-//             [--drift-faces N] [--drift-seed S]]
+//            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
+//             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
 //            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] --out DIR
+//   evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]
+//            redraws drift curves (several runs in one plot); scripts/plot_drift wraps it
 // Every sequence is driven exactly as in training: its keypoints (keypoints.npy, extracted from
 // its meshes through its annotation; for MD2 extracted here the same way), scaled to the model's
 // character height, projected orthographically for 2D models, run through StreamingInference from
@@ -11,7 +13,10 @@
 // degrees, characters scaled to 1.7 m). Writes, each atomically:
 //   OUT/metrics.csv, metrics.md    per evaluation set (Table 1), per motion category, per sequence
 //   OUT/kinetic_codes.csv, .md     Kinetic Codes reconstruction error, seen vs unseen motions (Table 3)
-//   OUT/drift.csv, drift.md, drift.png   per-frame L2-V over a whole BVH clip (Figure 9)
+//   OUT/drift.csv, drift.md, drift.png   per-frame L2-V over a whole BVH clip (Figure 9), from
+//                                  --drift-start (default 1: CMU clips open with a T-pose frame
+//                                  the motion leaves in one frame) at the clip's own rate unless
+//                                  --drift-fps resamples it, on a new procedural human
 // Sets (split.json; "trained" = in both training splits, as the trainer uses):
 //   unseen_motion     by_motion.test sequences of training characters (humans)
 //   unseen_character  by_character.test humans (genus 0) performing training motions
@@ -21,6 +26,7 @@
 //   md2               sydney.md2 on its own MD2 animations
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -48,9 +54,10 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
   std::cerr << "evaluate: " << why << "\n"
             << "usage: evaluate --dataset DIR --model NAME=checkpoint [--model ...] [--rest-pose]\n"
             << "                [--md2 sydney.md2 --md2-annotation sydney.json]\n"
-            << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-frames N] [--drift-models A,B]\n"
+            << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-start N] [--drift-frames N] [--drift-models A,B]\n"
             << "                 [--drift-faces N] [--drift-seed S]]\n"
-            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] --out DIR\n";
+            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] --out DIR\n"
+            << "       evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]\n";
   std::exit(2);
 }
 
@@ -155,10 +162,12 @@ std::vector<std::string> spread(const std::vector<std::string>& v, int n) {
   return out;
 }
 
+// Non-finite values are written as nan / inf (a diverged model must show, not vanish).
 std::string fmt(double v, const char* f = "%.2f") {
-  if (!std::isfinite(v)) return "";
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
+  std::snprintf(buf, sizeof buf, std::abs(v) >= 1e6 ? "%.3g" : f, v);
   return buf;
 }
 
@@ -172,6 +181,86 @@ std::vector<std::string> split_list(const std::string& s) {
 
 void require_file(const std::string& path, const std::string& option) {
   if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(option + " " + path + ": no such file");
+}
+
+// First-quarter median of a curve's finite values (NaN when none).
+double first_quarter_median(const std::vector<double>& y) {
+  std::vector<double> head;
+  for (size_t t = 0; t < std::max<size_t>(1, y.size() / 4) && t < y.size(); ++t)
+    if (std::isfinite(y[t])) head.push_back(y[t]);
+  if (head.empty()) return NAN;
+  std::nth_element(head.begin(), head.begin() + ptrdiff_t(head.size() / 2), head.end());
+  return head[head.size() / 2];
+}
+
+// The drift plot. Without y_max the axis stops at 4x the smallest first-quarter median when a
+// curve goes above it, so that a diverging model does not flatten the others (its line leaves
+// through the top; non-finite values are drawn there too). Returns the cap used, NaN if none.
+double draw_drift(std::vector<smf::PlotSeries> series, const std::string& png, const std::string& title, double y_max = NAN) {
+  double cap = INFINITY, highest = 0;
+  for (smf::PlotSeries& s : series) {
+    const double m = first_quarter_median(s.y);
+    if (std::isfinite(m)) cap = std::min(cap, 4 * m);
+    for (double& y : s.y) {
+      highest = std::max(highest, std::isfinite(y) ? y : INFINITY);
+      if (!std::isfinite(y)) y = 1e300;
+    }
+  }
+  if (std::isfinite(y_max)) cap = y_max;
+  else if (!(std::isfinite(cap) && cap > 0 && highest > cap)) cap = NAN;
+  smf::PlotOptions po;
+  po.title = title, po.x_label = "frame", po.y_label = "L2-V (cm)", po.y_max = cap;
+  smf::write_line_plot_png(png, series, po);
+  return cap;
+}
+
+// drift.csv (frame,model,l2_v_cm; model quoted) back into one series per model, in file order.
+std::vector<smf::PlotSeries> read_drift_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open drift CSV");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("frame,model,l2_v_cm", 0) != 0)
+    throw std::runtime_error(path + ": expected the header 'frame,model,l2_v_cm' (a drift.csv written by evaluate)");
+  std::vector<smf::PlotSeries> out;
+  for (int n = 2; std::getline(in, line); ++n) {
+    const size_t c1 = line.find(','), q0 = c1 + 1, q1 = line.find('"', q0 + 1);
+    if (c1 == std::string::npos || q0 >= line.size() || line[q0] != '"' || q1 == std::string::npos || q1 + 1 >= line.size() || line[q1 + 1] != ',')
+      throw std::runtime_error(path + ": line " + std::to_string(n) + " is not 'frame,\"model\",value'");
+    const std::string model = line.substr(q0 + 1, q1 - q0 - 1);
+    double frame, value;
+    try {
+      frame = std::stod(line.substr(0, c1)), value = std::stod(line.substr(q1 + 2));
+    } catch (const std::exception&) {
+      throw std::runtime_error(path + ": line " + std::to_string(n) + " holds a value that is not a number");
+    }
+    if (out.empty() || out.back().name != model) out.push_back(smf::PlotSeries{model, {}, {}});
+    out.back().x.push_back(frame), out.back().y.push_back(value);
+  }
+  if (out.empty()) throw std::runtime_error(path + ": no rows");
+  return out;
+}
+
+// evaluate --plot-drift a.csv[,b.csv] --png OUT.png [--y-max CM] [--title T]: several runs in one plot.
+int plot_drift_only(std::map<std::string, std::string>& a) {
+  if (!a.count("png")) usage("--plot-drift needs --png OUT.png");
+  std::vector<smf::PlotSeries> all;
+  const auto files = split_list(a["plot-drift"]);
+  for (const std::string& f : files)
+    for (smf::PlotSeries& s : read_drift_csv(f)) {
+      if (files.size() > 1) s.name = std::filesystem::path(f).parent_path().filename().string() + ": " + s.name;
+      all.push_back(std::move(s));
+    }
+  const double y_max = a.count("y-max") ? std::stod(a["y-max"]) : NAN;
+  const double cap = draw_drift(all, a["png"], a.count("title") ? a["title"] : "Per-frame L2-V", y_max);
+  for (const smf::PlotSeries& s : all) {
+    const size_t q = std::max<size_t>(1, s.y.size() / 4);
+    double first = 0, last = 0;
+    for (size_t t = 0; t < q; ++t) first += s.y[t], last += s.y[s.y.size() - q + t];
+    std::fprintf(stderr, "plot_drift: %s: %zu frames, first quarter %s cm, last quarter %s cm\n", s.name.c_str(), s.y.size(),
+                 fmt(first / double(q)).c_str(), fmt(last / double(q)).c_str());
+  }
+  std::fprintf(stderr, "plot_drift: wrote %s%s\n", a["png"].c_str(), std::isfinite(cap) ? (" (y axis up to " + fmt(cap) + " cm)").c_str() : "");
+  return 0;
 }
 
 }  // namespace
@@ -190,7 +279,17 @@ int main(int argc, char** argv) {
     if (k == "--model") { model_args.push_back(argv[++i]); continue; }
     a[k.substr(2)] = argv[++i];
   }
-  static const std::set<std::string> known = {"dataset", "out", "md2", "md2-annotation", "drift-bvh", "drift-fps", "drift-frames",
+  if (a.count("plot-drift")) {
+    for (const auto& kv : a)
+      if (kv.first != "plot-drift" && kv.first != "png" && kv.first != "y-max" && kv.first != "title") usage("--plot-drift takes only --png, --y-max and --title, not --" + kv.first);
+    try {
+      return plot_drift_only(a);
+    } catch (const std::exception& e) {
+      std::cerr << "evaluate: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  static const std::set<std::string> known = {"dataset", "out", "md2", "md2-annotation", "drift-bvh", "drift-fps", "drift-start", "drift-frames",
                                               "drift-models", "drift-faces", "drift-seed", "max-sequences", "face-chunk", "wks-cache"};
   for (const auto& kv : a)
     if (!known.count(kv.first)) usage("unknown option --" + kv.first);
@@ -224,6 +323,7 @@ int main(int argc, char** argv) {
       if (eq == std::string::npos || eq == 0 || eq + 1 == m.size()) usage("--model takes NAME=checkpoint, got '" + m + "'");
       Predictor p;
       p.name = m.substr(0, eq), p.path = m.substr(eq + 1);
+      if (p.name.find('"') != std::string::npos) usage("model names cannot hold '\"': " + p.name);
       for (const Predictor& q : preds)
         if (q.name == p.name) usage("two models are called '" + p.name + "'");
       require_file(p.path, "--model " + p.name + "=");
@@ -540,9 +640,12 @@ int main(int argc, char** argv) {
       if (num("drift-fps", 0) > 0) clip = smf::resample(clip, num("drift-fps", 0));
       const smf::Character ch = smf::make_character(smf::sample_body_shape(smf::BodyKind::Human, seed), {faces, seed + 1, true}, "drift_human");
       const smf::KeypointAnnotation ann = smf::character_annotation(ch);
+      const int start = int(num("drift-start", 1));
+      if (start < 0 || start >= clip.num_frames())
+        throw std::invalid_argument("--drift-start " + std::to_string(start) + " outside " + a["drift-bvh"] + "'s " + std::to_string(clip.num_frames()) + " frames");
       int frames = int(num("drift-frames", 0));
-      if (frames <= 0 || frames > clip.num_frames()) frames = clip.num_frames();
-      const smf::Motion motion = smf::retarget_bvh(clip, smf::cmu_joint_map(), ch.skeleton, 0, frames);
+      if (frames <= 0 || frames > clip.num_frames() - start) frames = clip.num_frames() - start;
+      const smf::Motion motion = smf::retarget_bvh(clip, smf::cmu_joint_map(), ch.skeleton, start, frames);
       auto gt_frame = [&](int64_t t) {
         return smf::linear_blend_skinning(ch.rest.V, ch.weights, ch.skeleton, smf::forward_kinematics(ch.skeleton, motion.poses[size_t(t)]));
       };
@@ -552,8 +655,8 @@ int main(int argc, char** argv) {
         for (int k = 0; k < smf::kNumKeypoints; ++k) S.block<1, 3>(t, 3 * k) = K.row(k);
       }
       const Target target = make_target("drift_human (seed " + std::to_string(seed) + ")", ch.rest, ann);
-      std::fprintf(stderr, "evaluate: drift: %d frames of %s at %.0f fps on a new %lld-face human\n", frames, a["drift-bvh"].c_str(),
-                   clip.fps(), (long long)target.rest.F.rows());
+      std::fprintf(stderr, "evaluate: drift: frames %d-%d of %s at %.0f fps on a new %lld-face human\n", start, start + frames - 1,
+                   a["drift-bvh"].c_str(), clip.fps(), (long long)target.rest.F.rows());
       std::vector<smf::SequenceMetrics> dm;
       for (size_t p : which) {
         const auto t1 = Clock::now();
@@ -564,38 +667,40 @@ int main(int argc, char** argv) {
           if ((t + 1) % 500 == 0) std::fprintf(stderr, "\revaluate: drift %s frame %lld/%d", preds[p].name.c_str(), (long long)t + 1, frames);
         });
         dm.push_back(m.result());
-        std::fprintf(stderr, "\revaluate: drift %s: mean L2-V %.2f cm (%.1f s)          \n", preds[p].name.c_str(), dm.back().mean_v, since(t1));
+        std::fprintf(stderr, "\revaluate: drift %s: mean L2-V %s cm (%.1f s)          \n", preds[p].name.c_str(), fmt(dm.back().mean_v).c_str(), since(t1));
       }
       smf::write_file_atomic(out + "/drift.csv", [&](std::ostream& o) {
         o << "frame,model,l2_v_cm\n";
         for (size_t i = 0; i < which.size(); ++i)
-          for (int t = 0; t < frames; ++t) o << t << ",\"" << preds[which[i]].name << "\"," << fmt(dm[i].v[t], "%.6g") << '\n';
+          for (int t = 0; t < frames; ++t) o << start + t << ",\"" << preds[which[i]].name << "\"," << fmt(dm[i].v[t], "%.6g") << '\n';
       });
+      std::vector<smf::PlotSeries> series;
+      std::vector<int> finite(dm.size(), 0);
+      for (size_t i = 0; i < which.size(); ++i) {
+        smf::PlotSeries s{preds[which[i]].name, {}, {}};
+        for (int t = 0; t < frames; ++t) s.x.push_back(start + t), s.y.push_back(dm[i].v[t]), finite[i] += std::isfinite(dm[i].v[t]);
+        series.push_back(std::move(s));
+      }
+      const double cap = draw_drift(series, out + "/drift.png", "Per-frame L2-V on " + std::filesystem::path(a["drift-bvh"]).stem().string());
       const int q = std::max(1, frames / 4);
       smf::write_file_atomic(out + "/drift.md", [&](std::ostream& o) {
-        o << "# Drift over a long motion (Figure 9)\n\n`" << a["drift-bvh"] << "`, all " << frames << " frames at " << fmt(clip.fps(), "%.0f")
-          << " fps, retargeted onto a procedural human not in the dataset (seed " << seed << ", " << target.rest.F.rows()
-          << " faces); its keypoints drive each model from frame 0 in one stream. L2-V in cm (1.7 m figure).\n\n"
-          << "| Method | mean L2-V | first quarter | last quarter | last / first | L2-δV | L2-J | L2-N |\n|---|---|---|---|---|---|---|---|\n";
+        o << "# Drift over a long motion (Figure 9)\n\n`" << a["drift-bvh"] << "` frames " << start << "-" << start + frames - 1 << " ("
+          << frames << ") at " << fmt(clip.fps(), "%.0f") << " fps, retargeted onto a procedural human not in the dataset (seed " << seed
+          << ", " << target.rest.F.rows() << " faces); its keypoints drive each model in one stream from the first frame. "
+          << "L2-V in cm (1.7 m figure); quarters of " << q << " frames.\n\n"
+          << "| Method | mean L2-V | first quarter | last quarter | last / first | max L2-V | finite frames | L2-δV | L2-J | L2-N |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|\n";
         for (size_t i = 0; i < which.size(); ++i) {
           const double first = dm[i].v.head(q).mean(), last = dm[i].v.tail(q).mean();
           o << "| " << preds[which[i]].name << " | " << fmt(dm[i].mean_v) << " | " << fmt(first) << " | " << fmt(last) << " | "
-            << fmt(last / first) << " | " << fmt(dm[i].mean_dv) << " | " << fmt(dm[i].mean_j, "%.3f") << " | " << fmt(dm[i].mean_n) << " |\n";
+            << fmt(last / first) << " | " << fmt(dm[i].v.allFinite() ? dm[i].v.maxCoeff() : NAN) << " | " << finite[i] << " | " << fmt(dm[i].mean_dv) << " | " << fmt(dm[i].mean_j, "%.3f")
+            << " | " << fmt(dm[i].mean_n) << " |\n";
         }
+        if (std::isfinite(cap)) o << "\ndrift.png's y axis stops at " << fmt(cap) << " cm (4x the smallest first-quarter median); larger and non-finite values are drawn at the top.\n";
       });
-      std::vector<smf::PlotSeries> series;
-      for (size_t i = 0; i < which.size(); ++i) {
-        smf::PlotSeries s{preds[which[i]].name, {}, {}};
-        for (int t = 0; t < frames; ++t) s.x.push_back(t), s.y.push_back(dm[i].v[t]);
-        series.push_back(std::move(s));
-      }
-      smf::PlotOptions po;
-      po.title = "Per-frame L2-V on " + std::filesystem::path(a["drift-bvh"]).stem().string();
-      po.x_label = "frame", po.y_label = "L2-V (cm)";
-      smf::write_line_plot_png(out + "/drift.png", series, po);
       for (size_t i = 0; i < which.size(); ++i)
-        std::fprintf(stderr, "evaluate: drift %s: first quarter %.2f cm, last quarter %.2f cm\n", preds[which[i]].name.c_str(),
-                     dm[i].v.head(q).mean(), dm[i].v.tail(q).mean());
+        std::fprintf(stderr, "evaluate: drift %s: first quarter %s cm, last quarter %s cm, %d of %d frames finite\n", preds[which[i]].name.c_str(),
+                     fmt(dm[i].v.head(q).mean()).c_str(), fmt(dm[i].v.tail(q).mean()).c_str(), finite[i], frames);
       std::fprintf(stderr, "evaluate: wrote %s/drift.csv, drift.md and drift.png (%.0f s)\n", out.c_str(), since(t0));
     }
     std::fprintf(stderr, "evaluate: done in %.0f s\n", since(t_start));
