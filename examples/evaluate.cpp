@@ -179,8 +179,9 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
+// option: how the command line named it ("--md2 ", "--model NAME=")
 void require_file(const std::string& path, const std::string& option) {
-  if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(option + " " + path + ": no such file");
+  if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(option + path + ": no such file");
 }
 
 // First-quarter median of a curve's finite values (NaN when none).
@@ -330,8 +331,15 @@ int main(int argc, char** argv) {
       (void)smf::read_model_checkpoint_config(p.path);  // throws naming the file
       preds.push_back(std::move(p));
     }
-    if (a.count("md2")) require_file(a["md2"], "--md2"), require_file(a["md2-annotation"], "--md2-annotation");
-    if (a.count("drift-bvh")) require_file(a["drift-bvh"], "--drift-bvh");
+    if (a.count("md2")) require_file(a["md2"], "--md2 "), require_file(a["md2-annotation"], "--md2-annotation ");
+    if (a.count("drift-bvh")) require_file(a["drift-bvh"], "--drift-bvh ");
+    for (const char* key : {"drift-fps", "drift-start", "drift-frames", "drift-faces", "drift-seed"}) (void)num(key, 0);  // fail now
+    if (a.count("drift-models"))
+      for (const std::string& n : split_list(a["drift-models"])) {
+        bool found = n == "rest pose (no motion)" && rest_pose;
+        for (const Predictor& p : preds) found |= p.name == n;
+        if (!found) throw std::invalid_argument("--drift-models: no model called '" + n + "'");
+      }
     const smf::DatasetLoader loader(a["dataset"]);
     std::filesystem::create_directories(out);
     for (Predictor& p : preds) p.model = smf::load_model_checkpoint(p.path);
