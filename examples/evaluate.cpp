@@ -3,7 +3,8 @@
 //            [--md2 sydney.md2 --md2-annotation sydney.json]
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
-//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] --out DIR
+//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] --out DIR
+//   --centred compares frames moved to their vertex means (placement errors left out)
 //   evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]
 //            redraws drift curves (several runs in one plot); scripts/plot_drift wraps it
 // Every sequence is driven exactly as in training: its keypoints (keypoints.npy, extracted from
@@ -56,7 +57,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
             << "                [--md2 sydney.md2 --md2-annotation sydney.json]\n"
             << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-start N] [--drift-frames N] [--drift-models A,B]\n"
             << "                 [--drift-faces N] [--drift-seed S]]\n"
-            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] --out DIR\n"
+            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] --out DIR\n"
             << "       evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]\n";
   std::exit(2);
 }
@@ -108,6 +109,13 @@ Eigen::MatrixXd map_frame(const Target& t, const Eigen::MatrixXd& X, const std::
   for (size_t i = 0; i < t.vertex_map.size(); ++i)
     if (t.vertex_map[i] >= 0) Y.row(t.vertex_map[i]) = X.row(Eigen::Index(i));
   return Y;
+}
+
+// centred: both frames moved to their vertex mean first (placement left out of L2-V and L2-dV,
+// as the trainer's validation measures; L2-J and L2-N do not see translation).
+void add_frame(smf::StreamingMetrics& m, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& gt, bool centred) {
+  if (!centred) return m.add(pred, gt);
+  m.add(pred.rowwise() - pred.colwise().mean(), gt.rowwise() - gt.colwise().mean());
 }
 
 // One predictor made ready for one target.
@@ -269,12 +277,13 @@ int plot_drift_only(std::map<std::string, std::string>& a) {
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a;
   std::vector<std::string> model_args;
-  bool rest_pose = false, no_sets = false, no_codes = false;
+  bool rest_pose = false, no_sets = false, no_codes = false, centred = false;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--rest-pose") { rest_pose = true; continue; }
     if (k == "--no-sets") { no_sets = true; continue; }
     if (k == "--no-codes") { no_codes = true; continue; }
+    if (k == "--centred") { centred = true; continue; }
     if (k == "--help" || k == "-h") usage("help");
     if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
     if (k == "--model") { model_args.push_back(argv[++i]); continue; }
@@ -464,7 +473,7 @@ int main(int argc, char** argv) {
         std::string line;
         for (size_t p = 0; p < P; ++p) {
           smf::StreamingMetrics m(target.rest, target.cm);
-          run(runners[p], S, [&](int64_t t, const Eigen::MatrixXd& V) { m.add(V, gt.at(size_t(t))); });
+          run(runners[p], S, [&](int64_t t, const Eigen::MatrixXd& V) { add_frame(m, V, gt.at(size_t(t)), centred); });
           result[j][p].add(m.result());
           line += "  " + preds[p].name + " " + fmt(result[j][p].v()) + " cm";
         }
@@ -523,6 +532,7 @@ int main(int argc, char** argv) {
         o << "# SMF evaluation\n\nDataset `" << loader.root() << "`. Errors are frame-weighted means over each set's frames: L2-V and "
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
           << "driven by its own keypoints from its first frame and compared with its ground-truth meshes"
+          << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : " as placed")
           << (max_seq > 0 ? " (at most " + std::to_string(max_seq) + " sequences per set, evenly spread)" : "") << ".\n\n";
         o << "Methods:\n\n";
         for (const Predictor& p : preds) o << "- **" << p.name << "**: " << p.describe() << "\n";
@@ -671,7 +681,7 @@ int main(int argc, char** argv) {
         const Runner r = make_runner(preds[p], target, io);
         smf::StreamingMetrics m(target.rest, target.cm);
         run(r, S, [&](int64_t t, const Eigen::MatrixXd& V) {
-          m.add(V, map_frame(target, gt_frame(t), "drift"));
+          add_frame(m, V, map_frame(target, gt_frame(t), "drift"), centred);
           if ((t + 1) % 500 == 0) std::fprintf(stderr, "\revaluate: drift %s frame %lld/%d", preds[p].name.c_str(), (long long)t + 1, frames);
         });
         dm.push_back(m.result());
@@ -695,7 +705,7 @@ int main(int argc, char** argv) {
         o << "# Drift over a long motion (Figure 9)\n\n`" << a["drift-bvh"] << "` frames " << start << "-" << start + frames - 1 << " ("
           << frames << ") at " << fmt(clip.fps(), "%.0f") << " fps, retargeted onto a procedural human not in the dataset (seed " << seed
           << ", " << target.rest.F.rows() << " faces); its keypoints drive each model in one stream from the first frame. "
-          << "L2-V in cm (1.7 m figure); quarters of " << q << " frames.\n\n"
+          << "L2-V in cm (1.7 m figure)" << (centred ? ", frames centred" : "") << "; quarters of " << q << " frames.\n\n"
           << "| Method | mean L2-V | first quarter | last quarter | last / first | max L2-V | finite frames | L2-δV | L2-J | L2-N |\n"
           << "|---|---|---|---|---|---|---|---|---|---|\n";
         for (size_t i = 0; i < which.size(); ++i) {
