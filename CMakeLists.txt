@@ -15,7 +15,6 @@ option(SMF_INSTALL "Generate the install target" ${SMF_MAIN_PROJECT})
 option(SMF_USE_OPENMP "Parallel loops and Eigen GEMM through OpenMP" ON)
 option(SMF_USE_CHOLMOD "Use SuiteSparse CHOLMOD for the Poisson factorization when found" ON)
 option(SMF_USE_ASSIMP "Read rigged assets (FBX, glTF, ...) through assimp when found" ON)
-option(SMF_USE_BLAS "Let Eigen call an external BLAS (OpenBLAS) for products" OFF)
 option(SMF_NATIVE "Compile the project's own programs with -march=native" ${SMF_MAIN_PROJECT})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND SMF_MAIN_PROJECT)

@@ -1,7 +1,8 @@
 include(smfPrograms)
 smf_add_programs()
 
-# The engine benchmark again with Eigen's products sent to OpenBLAS, to measure SMF_USE_BLAS.
+# The engine benchmark again with Eigen's products sent to OpenBLAS (EIGEN_USE_BLAS). It measured no
+# gain over Eigen's own GEMM here, so smf has no BLAS option; this binary is kept to re-measure.
 find_package(BLAS QUIET)
 if(BLAS_FOUND AND TARGET bench_tensor)
   add_executable(bench_tensor_blas bench_tensor.cpp)

@@ -27,16 +27,6 @@ if(SMF_USE_ASSIMP AND NOT TARGET assimp::assimp)
   find_package(assimp QUIET)
 endif()
 
-if(SMF_USE_BLAS AND NOT TARGET smf_blas)
-  find_package(BLAS)
-  if(BLAS_FOUND)
-    add_library(smf_blas INTERFACE IMPORTED)
-    set_target_properties(smf_blas PROPERTIES
-      INTERFACE_LINK_LIBRARIES "${BLAS_LIBRARIES}"
-      INTERFACE_COMPILE_DEFINITIONS "EIGEN_USE_BLAS")
-  endif()
-endif()
-
 function(smf_link_dependencies target)
   target_link_libraries(${target} INTERFACE Eigen3::Eigen tinyobjloader::tinyobjloader
                         nlohmann_json::nlohmann_json Spectra::Spectra)
@@ -49,8 +39,5 @@ function(smf_link_dependencies target)
   if(TARGET assimp::assimp)
     target_link_libraries(${target} INTERFACE assimp::assimp)
     target_compile_definitions(${target} INTERFACE SMF_HAVE_ASSIMP=1)
-  endif()
-  if(TARGET smf_blas)
-    target_link_libraries(${target} INTERFACE smf_blas)
   endif()
 endfunction()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds everything and runs the whole test suite through ctest.
+# Builds the test binaries and the example programs, then runs the whole test suite through ctest.
+# (Benchmarks are built by scripts/build.sh with no arguments; they are never part of the tests.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+SMF_CMAKE_ARGS="-DSMF_BUILD_BENCHMARKS=OFF" bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j1

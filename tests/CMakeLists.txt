@@ -13,7 +13,10 @@ foreach(layer tensor nn geom ode data model)
     add_executable(smf_test_${layer} ${layer_sources})
     # One translation unit per batch of test files: the Eigen and tape templates are compiled
     # once per batch instead of once per file, which is most of the suite's build time.
-    set_target_properties(smf_test_${layer} PROPERTIES UNITY_BUILD ${SMF_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+    # (geom, data and model tests keep file-local helpers of the same names: file by file.)
+    if(layer STREQUAL "tensor" OR layer STREQUAL "nn" OR layer STREQUAL "ode")
+      set_target_properties(smf_test_${layer} PROPERTIES UNITY_BUILD ${SMF_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+    endif()
     target_link_libraries(smf_test_${layer} PRIVATE smf_test_main)
     target_compile_definitions(smf_test_${layer} PRIVATE
       SMF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

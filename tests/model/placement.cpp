@@ -1,17 +1,13 @@
 #include <doctest/doctest.h>
 
+#include "support/annotations.hpp"
+
 #include "smf/geom/primitives.hpp"
 #include "smf/model/placement.hpp"
 
 using namespace smf;
 
 namespace {
-
-KeypointAnnotation spread_annotation(int num_faces) {
-  KeypointAnnotation a;
-  for (int k = 0; k < kNumKeypoints; ++k) a.faces[size_t(k)] = {(7 * k) % num_faces, (7 * k + 3) % num_faces};
-  return a;
-}
 
 // K keypoints all displaced by d from the origin in frame 1 (frame 0 at random positions).
 std::vector<double> two_frames(const Eigen::RowVector3d& d, int D) {
@@ -29,7 +25,7 @@ std::vector<double> two_frames(const Eigen::RowVector3d& d, int D) {
 TEST_CASE("placement: the anchor is the mean of the keypoints' face centroids") {
   Mesh m = torus(1.0, 0.3, 12, 8);
   m.V.rowwise() += Eigen::RowVector3d(0.5, 2.0, -1.0);
-  KeypointAnnotation a = spread_annotation(int(m.F.rows()));
+  KeypointAnnotation a = test::spread_annotation(int(m.F.rows()));
   KeypointPlacement p(m, a, 3);
   const Eigen::RowVector3d expected = keypoint_positions(m, a).colwise().mean();
   CHECK((p.anchor(m.V) - expected).norm() < 1e-12);
@@ -39,7 +35,7 @@ TEST_CASE("placement: the anchor is the mean of the keypoints' face centroids") 
 TEST_CASE("placement: a centred pose goes back to rest, then follows the keypoints' mean displacement (3D)") {
   Mesh m = icosphere(2);
   m.V.rowwise() += Eigen::RowVector3d(0.2, 0.9, 0.4);
-  KeypointPlacement p(m, spread_annotation(int(m.F.rows())), 3);
+  KeypointPlacement p(m, test::spread_annotation(int(m.F.rows())), 3);
   const Eigen::MatrixXd centred = m.V.rowwise() - m.V.colwise().mean();
   const Eigen::RowVector3d d(0.3, -0.1, 0.7);
   const std::vector<double> g = two_frames(d, 3);
@@ -54,7 +50,7 @@ TEST_CASE("placement: a centred pose goes back to rest, then follows the keypoin
 TEST_CASE("placement: 2D input moves x and y; the anchor keeps its rest depth") {
   Mesh m = icosphere(1);
   m.V.rowwise() += Eigen::RowVector3d(0.0, 1.0, 2.5);
-  KeypointPlacement p(m, spread_annotation(int(m.F.rows())), 2);
+  KeypointPlacement p(m, test::spread_annotation(int(m.F.rows())), 2);
   const std::vector<double> g = two_frames(Eigen::RowVector3d(0.4, 0.2, 0.0), 2);
   Eigen::MatrixXd pose = m.V.rowwise() - m.V.colwise().mean();
   pose.col(2) *= 0.5;  // a non-rigid pose
@@ -67,10 +63,10 @@ TEST_CASE("placement: 2D input moves x and y; the anchor keeps its rest depth") 
 
 TEST_CASE("placement: bad input is refused") {
   Mesh m = icosphere(1);
-  KeypointAnnotation a = spread_annotation(int(m.F.rows()));
+  KeypointAnnotation a = test::spread_annotation(int(m.F.rows()));
   CHECK_THROWS_AS(KeypointPlacement(m, a, 4), std::invalid_argument);
   a.faces[3] = {int(m.F.rows())};  // out of range
   CHECK_THROWS_WITH(KeypointPlacement(m, a, 3), doctest::Contains("out of range"));
-  KeypointPlacement p(m, spread_annotation(int(m.F.rows())), 3);
+  KeypointPlacement p(m, test::spread_annotation(int(m.F.rows())), 3);
   CHECK_THROWS_AS(p.anchor(Eigen::MatrixXd::Zero(5, 3)), std::invalid_argument);
 }

@@ -137,3 +137,31 @@ TEST_CASE("prepare_mesh_inputs computes the WKS features, cached on disk") {
   CHECK(in.col(6).maxCoeff() > in.col(6).minCoeff());
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("window_state reset starts every window's ODE state from zero; carry runs it on") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  for (const char* mode : {"carry", "reset"}) {
+    c.window_state = mode;
+    SmfModel<double> model(c);
+    for (auto& np : model.named_parameters()) np.second.mutable_value().array() += smf::test::randn(np.second.shape(), 0.3).array();
+    MeshInputs<double> m = tiny_inputs(c);
+    auto z = Var<double>::constant(smf::test::randn({c.window, c.motion_dim()}));
+    auto mf = model.mesh_features(m);
+    // The second window after a first one, against the same window given only the first one's
+    // correctives (h = 0): identical under reset, different under carry.
+    auto state = model.initial_state(m);
+    model.forward_window(m, mf, z, state);
+    auto second = model.forward_window(m, mf, z, state);
+    auto s2 = model.initial_state(m);
+    model.forward_window(m, mf, z, s2);     // s2 now equals the state before `second`
+    TemporalState<double> only_ec = model.initial_state(m);
+    only_ec.correctives = s2.correctives;   // the same E_C input, but h = 0
+    auto again = model.forward_window(m, mf, z, only_ec);
+    const double diff = (second.X.value().array() - again.X.value().array()).abs().maxCoeff();
+    CAPTURE(mode);
+    if (std::string(mode) == "reset") CHECK(diff == 0.0);
+    else CHECK(diff > 1e-9);
+  }
+  c.window_state = "sometimes";
+  CHECK_THROWS_AS(c.validate(), std::invalid_argument);
+}

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include "support/annotations.hpp"
+
 #include <filesystem>
 
 #include "smf/data/npy.hpp"
@@ -12,12 +14,6 @@ using namespace smf;
 namespace fs = std::filesystem;
 
 namespace {
-
-KeypointAnnotation spread_annotation(int num_faces) {
-  KeypointAnnotation a;
-  for (int k = 0; k < kNumKeypoints; ++k) a.faces[size_t(k)] = {(7 * k) % num_faces, (7 * k + 5) % num_faces};
-  return a;
-}
 
 // A squashed icosphere in centimetres, off the origin (80 faces), so that scaling and placement matter.
 Mesh target_mesh() {
@@ -86,7 +82,7 @@ TEST_CASE("streaming inference: two windows streamed in face chunks equal forwar
   auto model_ptr = random_model(c);
   const SmfModel<double>& model = *model_ptr;
   Mesh mesh = target_mesh();
-  const KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
   for (int64_t n : {int64_t(2 * c.window), int64_t(2 * c.window - 1)}) {
     CAPTURE(n);
     const Tensor<double> gamma = random_motion(n, 3);
@@ -110,7 +106,7 @@ TEST_CASE("streaming inference: without the temporal module, streaming equals on
   const SmfModel<double>& model = *model_ptr;
   Mesh mesh = target_mesh();
   const Tensor<double> gamma = random_motion(2 * c.window + 1, 3);
-  StreamingInference<double> inf(model, mesh, spread_annotation(int(mesh.F.rows())));
+  StreamingInference<double> inf(model, mesh, test::spread_annotation(int(mesh.F.rows()), 5));
   Collect got;
   inf.run(gamma, got.sink());
   const auto want = reference(model, inf.target(), gamma, gamma.size(0));  // one piece
@@ -132,7 +128,7 @@ TEST_CASE("streaming inference: an untrained model keeps the rest shape, scaled 
     for (int64_t t = 0; t < 5; ++t)
       for (int k = 0; k < kNumKeypoints; ++k)
         for (int d = 0; d < D; ++d) gamma[(t * kNumKeypoints + k) * D + d] = gamma[k * D + d] + double(t) * step[d];
-    StreamingInference<double> inf(model, mesh, spread_annotation(int(mesh.F.rows())));
+    StreamingInference<double> inf(model, mesh, test::spread_annotation(int(mesh.F.rows()), 5));
     CHECK(inf.target().scale == doctest::Approx(c.character_height / height));
     Collect got;
     inf.run(gamma, got.sink());
@@ -155,7 +151,7 @@ TEST_CASE("streaming inference: float model, same result as double within float 
   REQUIRE(pd.size() == pf.size());
   for (size_t i = 0; i < pd.size(); ++i) pf[i].second.mutable_value() = pd[i].second.value().cast<float>();
   Mesh mesh = target_mesh();
-  const KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
   const Tensor<double> gamma = random_motion(2 * c.window, 3);
   const Eigen::MatrixXd wks = Eigen::MatrixXd::Random(mesh.F.rows(), c.wks_energies);
   StreamingInference<double> id(md, prepare_inference_target(md, mesh, a, {}, &wks));
@@ -170,7 +166,7 @@ TEST_CASE("streaming inference: bad input is refused before any work") {
   SmfConfig c = SmfConfig::preset("tiny");
   SmfModel<double> model(c);
   Mesh mesh = target_mesh();
-  const KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
   StreamingInference<double> inf(model, mesh, a);
   int calls = 0;
   FrameSink count = [&](int64_t, const Eigen::MatrixXd&) { ++calls; };
@@ -190,7 +186,7 @@ TEST_CASE("streaming inference: degenerate faces are dropped and the annotation 
   Mesh mesh = target_mesh();
   // Face 0 made degenerate (a repeated vertex): later faces move down by one.
   mesh.F(0, 1) = mesh.F(0, 0);
-  KeypointAnnotation a = spread_annotation(int(mesh.F.rows()));
+  KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
   a.faces[0] = {0, 10};
   SmfModel<double> model(SmfConfig::preset("tiny"));
   StreamingInference<double> inf(model, mesh, a);

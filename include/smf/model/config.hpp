@@ -36,6 +36,11 @@ struct SmfConfig {
   std::vector<int> fc_hidden{256, 256};
   int time_dim = 16;                             // PE(t) fed to f_C and the encoders
   std::string ode_method = "euler";
+  // "carry": the ODE state h runs on across windows (DESIGN.md); "reset": every window starts from
+  // h = 0 and the past reaches it only through E_C (the paper's Eq. 8 read per window). A model
+  // trained on short sequences carries a state it never saw on long ones; "reset" keeps every
+  // window in the state range of training, so it is the safe choice for long motions.
+  std::string window_state = "carry";
 
   // Loss and optimization.
   double jacobian_weight = 0.05;
@@ -62,6 +67,8 @@ struct SmfConfig {
     if (augment < 0) throw std::invalid_argument("SmfConfig: augment must be >= 0");
     if (kc_overlap < 0 || kc_overlap * 2 >= kc_chunk)
       throw std::invalid_argument("SmfConfig: kc_overlap must be in [0, kc_chunk / 2)");
+    if (window_state != "carry" && window_state != "reset")
+      throw std::invalid_argument("SmfConfig: window_state must be carry or reset, got '" + window_state + "'");
     if (fd_hidden.empty() || fc_hidden.empty()) throw std::invalid_argument("SmfConfig: fd_hidden and fc_hidden need at least one width");
   }
 
@@ -93,7 +100,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoi
                                                 use_temporal, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
-                                                enc_ff, augment, fc_hidden, time_dim, ode_method, jacobian_weight,
+                                                enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,
+                                                jacobian_weight,
                                                 lr, lr_min, grad_clip, character_height, seed)
 
 inline nlohmann::json config_to_json(const SmfConfig& c) { return nlohmann::json(c); }

@@ -4,6 +4,7 @@
 //   e_P = E_P(J of this window, PE(t))            per face, [F, enc]
 //   e_C = E_C(J^C of the previous window, PE(t))  per face, [F, enc] (zeros before the first)
 //   h' = f_C([h, vec(J0), e_P, e_C, PE(t)])       h [F, 9 + A], carried across windows from 0
+//                                                 (or restarted at 0 per window: window_state)
 //   h_k by Euler (or midpoint/RK4), one step per frame, dt = 1 / W
 //   J^C_k = W_p h_k                               (Linear 9 + A -> 9, zero at init)
 // and the window's final Jacobians are J + J^C. Each encoder is Linear([9, PE]) -> a 1-layer
@@ -100,7 +101,8 @@ class TemporalModule : public nn::Module<T> {
       auto p = split_linear_parts(field.layer(0), {h, Var<T>(), Var<T>(), Var<T>(), pe}, widths, 5);
       return field.forward_from(1, p[0] + window_part + p[4]);  // [F, 9 + A]
     };
-    std::vector<Var<T>> states = ode::integrate(method_, rate, state.h, T(0), T(1) / T(W_full()), int(W));
+    Var<T> h0 = config_.window_state == "reset" ? Var<T>::constant(Tensor<T>(state.h.shape())) : state.h;
+    std::vector<Var<T>> states = ode::integrate(method_, rate, h0, T(0), T(1) / T(W_full()), int(W));
     std::vector<Var<T>> corr;
     for (const Var<T>& h : states) corr.push_back(project(h));  // [F, 9] each
     Var<T> correctives = stack(corr, 0);                         // [W, F, 9]
