@@ -15,17 +15,8 @@
 
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/md2.hpp"
+#include "smf/data/read_mesh.hpp"
 #include "smf/geom/read_obj.hpp"
-
-namespace {
-
-smf::Mesh load(const std::string& path) {
-  const std::string ext = path.size() > 4 ? path.substr(path.size() - 4) : "";
-  if (ext == ".md2" || ext == ".MD2") return smf::read_md2(path).rest();
-  return smf::read_obj(path);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
@@ -36,7 +27,7 @@ int main(int argc, char** argv) {
   for (int i = 4; i + 1 < argc; i += 2)
     if (std::string(argv[i]) == "--radius") default_radius = std::atof(argv[i + 1]);
   try {
-    const smf::Mesh mesh = load(argv[1]);
+    const smf::Mesh mesh = smf::read_mesh(argv[1]);
     const smf::KeypointJoints kj = smf::read_keypoint_joints(argv[2], default_radius);
     const Eigen::MatrixXd& joints = kj.positions;
     const smf::KeypointAnnotation a = smf::annotation_from_joints(mesh.V, mesh.F, joints, kj.radii);

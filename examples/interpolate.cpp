@@ -17,6 +17,7 @@
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/motion_input.hpp"
+#include "smf/data/read_mesh.hpp"
 #include "smf/model/streaming_inference.hpp"
 
 namespace {
@@ -26,16 +27,6 @@ namespace {
             << "usage: interpolate --checkpoint M --motion-a A --motion-b B --mesh target.obj|.md2 --annotation A.json\n"
             << "                   [--alpha 0.5 | --ramp] [--frames N] [--fps F] [--wks-cache DIR] --out DIR\n";
   std::exit(2);
-}
-
-smf::Mesh load_target(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  if (ext == ".obj") return smf::read_obj(path);
-  // MD2: frame 0 as read_md2 gives it (annotations index its faces); prepare_inference_target
-  // validates it and renumbers the annotation if degenerate faces are dropped.
-  if (ext == ".md2") return smf::read_md2(path).rest();
-  throw std::invalid_argument(path + ": unknown mesh format '" + ext + "' (.obj or .md2)");
 }
 
 // Rows of S (T by n) resampled linearly to N rows over the same duration.
@@ -81,7 +72,7 @@ int main(int argc, char** argv) {
                                     std::to_string(config.keypoint_dim) + "D keypoints");
     const int64_t N = a.count("frames") ? std::stoll(a["frames"]) : std::max(ma.num_frames(), mb.num_frames());
     if (N < 1) usage("--frames must be >= 1");
-    const smf::Mesh mesh = load_target(a["mesh"]);
+    const smf::Mesh mesh = smf::read_mesh(a["mesh"]);
     const smf::KeypointAnnotation annotation = smf::read_keypoint_annotation(a["annotation"], int(mesh.F.rows()));
     auto model = smf::load_model_checkpoint(a["checkpoint"]);
     smf::NoGradGuard guard;

@@ -15,6 +15,7 @@
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/motion_input.hpp"
+#include "smf/data/read_mesh.hpp"
 #include "smf/model/streaming_inference.hpp"
 
 namespace {
@@ -25,16 +26,6 @@ namespace {
             << "                --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]\n"
             << "                [--frames N] [--wks-cache DIR] [--face-chunk N] [--no-obj] --out DIR\n";
   std::exit(2);
-}
-
-smf::Mesh load_target(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  if (ext == ".obj") return smf::read_obj(path);
-  // MD2: frame 0 as read_md2 gives it (annotations index its faces); prepare_inference_target
-  // validates it and renumbers the annotation if degenerate faces are dropped.
-  if (ext == ".md2") return smf::read_md2(path).rest();
-  throw std::invalid_argument(path + ": unknown mesh format '" + ext + "' (.obj or .md2)");
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -74,7 +65,7 @@ int main(int argc, char** argv) {
     if (motion.keypoints.cols() / motion.dim != config.num_keypoints)
       throw std::invalid_argument(a["motion"] + ": " + std::to_string(motion.keypoints.cols() / motion.dim) + " keypoints, the model takes " +
                                   std::to_string(config.num_keypoints));
-    const smf::Mesh mesh = load_target(a["mesh"]);
+    const smf::Mesh mesh = smf::read_mesh(a["mesh"]);
     smf::ValidateOptions quiet;
     quiet.quiet = true;
     (void)smf::validate_mesh(mesh, a["mesh"], nullptr, quiet);  // throws now, before the model is loaded

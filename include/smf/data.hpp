@@ -8,6 +8,7 @@
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/data/md2.hpp"
+#include "smf/data/read_mesh.hpp"
 #include "smf/data/npy.hpp"
 #include "smf/data/projection.hpp"
 #include "smf/data/smoothing.hpp"
