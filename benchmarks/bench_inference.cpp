@@ -2,12 +2,13 @@
 // does not depend on training) on torus targets of 1k..30k faces.
 //   bench_inference [--presets fast,default] [--faces 1000,5000,15000,30000] [--frames 32]
 //                   [--memory-faces 30000] [--memory-preset fast] [--short 100] [--long 10000]
-//                   [--save-checkpoint PATH]
+//                   [--save-checkpoint PATH]          (--faces "": memory only; --memory-faces 0: speed only)
 // Reports per preset and size: one-time preprocessing (validation, WKS, Poisson factorization,
 // PointNet, f_D's per-face part) separately from streaming frames/s (no-op sink), the model FLOPs
 // per frame (f_D after its first layer, f_C and W_p per Euler step, E_P and E_C per window, counted
 // from the config; the Poisson solve is not counted) and their rate as a fraction of the machine's
-// ~400 GFLOP/s fp32 roofline. Then peak memory (VmHWM) of a short and a long motion, each in its
+// ~400 GFLOP/s fp32 roofline and of raw Eigen GEMM timed in the same run (the peer: the model's
+// layers are GEMMs of [2048 faces, 256] by [256, 256], so this is what they could reach). Then peak memory (VmHWM) of a short and a long motion, each in its
 // own process (this program re-run with --memory-run). Before timing: a gradient check of the
 // pipeline at small size, and the streamed result against forward_window.
 #include <cstdio>
@@ -139,7 +140,18 @@ double cpu_seconds() {
 
 std::string wks_cache() { return (std::filesystem::temp_directory_path() / "smf_bench_inference_wks").string(); }
 
-void speed(const std::string& preset, int64_t faces, int64_t frames) {
+// Raw Eigen GEMM of one f_D/f_C layer's shape over a face chunk, GFLOP/s: the peer of the rates below.
+double gemm_gflops() {
+  using M = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const M X = M::Random(2048, 256), W = M::Random(256, 256);
+  M Y(2048, 256);
+  const double s = bench::median_seconds([&] { Y.noalias() = X * W; }, 15, 3);
+  std::printf("peer        raw Eigen GEMM 2048x256 by 256x256: %.1f GFLOP/s (checksum %.3g)\n", 2.0 * 2048 * 256 * 256 / s * 1e-9,
+              double(Y.sum()));
+  return 2.0 * 2048 * 256 * 256 / s * 1e-9;
+}
+
+void speed(const std::string& preset, int64_t faces, int64_t frames, double peer) {
   SmfConfig c = SmfConfig::preset(preset);
   SmfModel<float> model(c);
   const Mesh mesh = target_of(faces);
@@ -160,14 +172,14 @@ void speed(const std::string& preset, int64_t faces, int64_t frames) {
   double sum = 0;
   const FrameSink sink = [&](int64_t, const Eigen::MatrixXd& V) { sum += V(0, 0); };
   const double c0 = cpu_seconds();
-  const double s = bench::median_seconds([&] { inf.run(g, sink); }, 3, 0);
-  const double cpu = (cpu_seconds() - c0) / 3.0;
+  const double s = bench::median_seconds([&] { inf.run(g, sink); }, 3, 1);  // one warm-up: first-touch pages out
+  const double cpu = (cpu_seconds() - c0) / 4.0;
   const double fps = double(frames) / s;
   const double gflop = flops_per_face_frame(c) * double(mesh.F.rows()) * 1e-9;
   std::printf("%-8s %6lld faces | prep %6.2f s%s | %7.2f frames/s wall (%lld frames, median of 3), %7.2f per CPU-second | "
-              "%5.2f GFLOP/frame: %5.1f GFLOP/s wall = %4.1f%% of 400, %5.1f per CPU-second\n",
+              "%5.2f GFLOP/frame: %5.1f GFLOP/s wall = %4.1f%% of 400 = %4.1f%% of the GEMM peer, %5.1f per CPU-second\n",
               preset.c_str(), (long long)mesh.F.rows(), prep, cached ? " (WKS cached)" : "", fps, (long long)frames,
-              double(frames) / cpu, gflop, gflop * fps, 100.0 * gflop * fps / 400.0, gflop * double(frames) / cpu);
+              double(frames) / cpu, gflop, gflop * fps, 100.0 * gflop * fps / 400.0, 100.0 * gflop * fps / peer, gflop * double(frames) / cpu);
   std::fflush(stdout);
 }
 
@@ -206,8 +218,10 @@ int main(int argc, char** argv) {
   std::printf("bench_inference (OMP_NUM_THREADS=%s)\n", threads ? threads : "unset");
   check_pipeline();
   std::filesystem::remove_all(wks_cache());  // the first preset's preprocessing computes the WKS
+  const double peer = gemm_gflops();
   for (const std::string& p : parse_names(a["presets"]))
-    for (int64_t f : parse_list(a["faces"])) speed(p, f, std::stoll(a["frames"]));
+    for (int64_t f : parse_list(a["faces"])) speed(p, f, std::stoll(a["frames"]), peer);
+  if (std::stoll(a["memory-faces"]) <= 0) return 0;  // --memory-faces 0: speed only
   std::printf("peak memory, each motion in its own process:\n");
   std::fflush(stdout);
   for (const char* len : {"short", "long"}) {

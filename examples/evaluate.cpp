@@ -3,8 +3,10 @@
 //            [--md2 sydney.md2 --md2-annotation sydney.json]
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
-//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] --out DIR
+//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred]
+//            [--placement absolute|relative] [--genus1-seed S] --out DIR
 //   --centred compares frames moved to their vertex means (placement errors left out)
+//   --placement how predictions (and the rest pose) are placed, placement.hpp (default absolute)
 //   evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]
 //            redraws drift curves (several runs in one plot); scripts/plot_drift wraps it
 // Every sequence is driven exactly as in training: its keypoints (keypoints.npy, extracted from
@@ -22,7 +24,9 @@
 //   unseen_motion     by_motion.test sequences of training characters (humans)
 //   unseen_character  by_character.test humans (genus 0) performing training motions
 //   unseen_both       by_character.test humans (genus 0) performing held-out motions
-//   unseen_genus1     by_character.test sequences of the holed (genus-1) human
+//   unseen_genus1     by_character.test sequences of the holed (genus-1) human; when the dataset
+//                     holds out none, a holed human generated here (--genus1-seed, default 20252)
+//                     performing the seen human motion categories
 //   quadruped         quadruped sequences not trained on
 //   md2               sydney.md2 on its own MD2 animations
 #include <chrono>
@@ -57,7 +61,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
             << "                [--md2 sydney.md2 --md2-annotation sydney.json]\n"
             << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-start N] [--drift-frames N] [--drift-models A,B]\n"
             << "                 [--drift-faces N] [--drift-seed S]]\n"
-            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] --out DIR\n"
+            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--placement absolute|relative] [--genus1-seed S] --out DIR\n"
             << "       evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]\n";
   std::exit(2);
 }
@@ -138,7 +142,7 @@ Runner make_runner(const Predictor& p, const Target& t, const smf::InferenceOpti
     r.inference = std::make_unique<smf::StreamingInference<float>>(*p.model, std::move(target));
   } else {
     r.scale = 1.7 / (t.rest.V.col(1).maxCoeff() - t.rest.V.col(1).minCoeff());
-    r.rest = std::make_unique<smf::RestPoseMotion>(t.rest, t.annotation, r.scale, 3);
+    r.rest = std::make_unique<smf::RestPoseMotion>(t.rest, t.annotation, r.scale, 3, io.placement);
   }
   return r;
 }
@@ -155,6 +159,7 @@ struct Job {
   std::string set, sequence, category;
   int target = 0;
   int md2_first = -1, md2_count = 0;  // MD2 animation frames; -1: a dataset sequence
+  int generated = -1;                 // index into the generated sequences; -1: none
 };
 
 struct SetInfo {
@@ -300,7 +305,7 @@ int main(int argc, char** argv) {
     }
   }
   static const std::set<std::string> known = {"dataset", "out", "md2", "md2-annotation", "drift-bvh", "drift-fps", "drift-start", "drift-frames",
-                                              "drift-models", "drift-faces", "drift-seed", "max-sequences", "face-chunk", "wks-cache"};
+                                              "drift-models", "drift-faces", "drift-seed", "max-sequences", "face-chunk", "wks-cache", "placement", "genus1-seed"};
   for (const auto& kv : a)
     if (!known.count(kv.first)) usage("unknown option --" + kv.first);
   for (const char* req : {"dataset", "out"})
@@ -324,6 +329,7 @@ int main(int argc, char** argv) {
     const int max_seq = int(num("max-sequences", 0));
     smf::InferenceOptions io;
     io.face_chunk = int64_t(num("face-chunk", 2048));
+    if (a.count("placement")) io.placement = smf::parse_placement(a["placement"]);
     io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : out + "/wks_cache";
 
     // 1. Every input checked before any network work: checkpoints' configs, files, the dataset.
@@ -427,6 +433,35 @@ int main(int argc, char** argv) {
         }
       }
     }
+    // A genus-1 human the model never saw, when the dataset holds out none: generated here with the
+    // seen human motion categories, at the dataset's frame count and rate.
+    std::vector<smf::Sequence> generated;
+    bool holed_held_out = false;
+    for (const std::string& c : ctest) holed_held_out |= info.at(c).kind == "human_hole";
+    if (!no_sets && !holed_held_out && !info.empty()) {
+      const uint64_t seed = uint64_t(num("genus1-seed", 20252));
+      const nlohmann::json m0 = loader.meta(*all_seqs.begin());
+      const int frames = loader.num_frames(*all_seqs.begin());
+      const double fps = m0.value("fps", 30.0);
+      int faces = 1500;
+      for (const std::string& c : ctest) if (info.at(c).kind == "human") { faces = loader.meta(c)["faces"].get<int>(); break; }
+      const smf::Character ch = smf::make_character(smf::sample_body_shape(smf::BodyKind::HumanWithHole, seed), {faces, seed + 1, true}, "genus1_human");
+      const smf::KeypointAnnotation ann = smf::character_annotation(ch);
+      const int t = int(targets.size());
+      targets.push_back(make_target("genus1_human (generated, seed " + std::to_string(seed) + ")", ch.rest, ann));
+      const auto held_out = loader.split().value("test_motions", std::vector<std::string>());
+      std::vector<std::string> cats;
+      for (const std::string& c : smf::motion_categories(smf::BodyKind::HumanWithHole))
+        if (std::count(held_out.begin(), held_out.end(), c) == 0) cats.push_back(c);
+      for (const std::string& c : spread(cats, max_seq)) {
+        generated.push_back(smf::animate(ch, smf::procedural_motion(c, ch.skeleton, frames, fps, seed + 2 + generated.size()), ann));
+        jobs.push_back(Job{"unseen_genus1", "genus1_human-" + c, c, t, -1, 0, int(generated.size()) - 1});
+      }
+      for (SetInfo& si : sets)
+        if (si.id == "unseen_genus1")
+          si.note = "the dataset holds out no genus-1 character: one generated by evaluate (seed " + std::to_string(seed) + ", " +
+                    std::to_string(ch.rest.F.rows()) + " faces), seen motion categories";
+    }
     smf::Md2Model md2;
     smf::KeypointAnnotation md2_ann;
     if (a.count("md2") && !no_sets) {
@@ -459,7 +494,11 @@ int main(int argc, char** argv) {
         const auto t1 = Clock::now();
         std::vector<Eigen::MatrixXd> gt;
         Eigen::MatrixXd S;
-        if (job.md2_first < 0) {
+        if (job.generated >= 0) {
+          const smf::Sequence& g = generated[size_t(job.generated)];
+          for (const auto& X : g.frames) gt.push_back(map_frame(target, X, job.sequence));
+          S = g.keypoints;
+        } else if (job.md2_first < 0) {
           const int T = loader.num_frames(job.sequence);
           smf::SequenceWindow w = loader.window(job.sequence, 0, T);
           for (auto& X : w.frames) gt.push_back(map_frame(target, X, loader.root() + "/" + job.sequence + "/frames.npy"));
@@ -532,7 +571,7 @@ int main(int argc, char** argv) {
         o << "# SMF evaluation\n\nDataset `" << loader.root() << "`. Errors are frame-weighted means over each set's frames: L2-V and "
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
           << "driven by its own keypoints from its first frame and compared with its ground-truth meshes"
-          << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : " as placed")
+          << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : std::string(" as placed (") + smf::placement_name(io.placement) + " placement, placement.hpp)")
           << (max_seq > 0 ? " (at most " + std::to_string(max_seq) + " sequences per set, evenly spread)" : "") << ".\n\n";
         o << "Methods:\n\n";
         for (const Predictor& p : preds) o << "- **" << p.name << "**: " << p.describe() << "\n";

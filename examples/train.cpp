@@ -3,13 +3,19 @@
 //         [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]
 //         [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]
 //         [--no-temporal] [--keypoint-dim 2] [--seed S]
+//   train --plot-log OUT/train_log.csv --png OUT.png     redraws a log's loss curves
 // --config is a JSON file (or inline JSON) of SmfConfig fields over the preset. --resume continues
 // OUT/model.smfc with its own config (unless --preset/--config say otherwise, which must match).
-// Writes OUT/model.smfc, OUT/train_log.csv and prints a summary; progress goes to stderr.
+// Writes OUT/model.smfc, OUT/train_log.csv, OUT/train_log.png and train_log_cm.png (the motion-
+// field stage's loss and validation-error curves) and prints a summary; progress goes to stderr.
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
+#include "smf/data/png_plot.hpp"
 #include "smf/model/trainer.hpp"
 
 namespace {
@@ -17,7 +23,46 @@ void usage() {
   std::cerr << "usage: train --dataset DIR --out DIR [--preset default|fast|tiny] [--config JSON] [--kc-steps N]\n"
                "             [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]\n"
                "             [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]\n"
-               "             [--no-temporal] [--keypoint-dim 2] [--seed S]\n";
+               "             [--no-temporal] [--keypoint-dim 2] [--seed S]\n"
+               "       train --plot-log OUT/train_log.csv --png OUT.png\n";
+}
+
+// A train_log.csv's motion-field rows as two PNGs: PNG the training loss (mean since the previous
+// row) and the validation losses on the held-out motions and characters; PNG with "_cm" before
+// its extension the validation vertex errors (cm, centred) of the same sets. Against the step.
+void plot_log(const std::string& csv, const std::string& png) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error(csv + ": cannot open training log");
+  const std::string header = "stage,step,train_loss,val_loss,val_motion,val_character,val_motion_cm,val_character_cm";
+  std::string line;
+  if (!std::getline(in, line) || line.rfind(header, 0) != 0)
+    throw std::runtime_error(csv + ": expected the header '" + header + ",...' (a train_log.csv written by train)");
+  std::vector<smf::PlotSeries> series{{"training loss", {}, {}},          {"validation: unseen motions", {}, {}},
+                                      {"validation: unseen characters", {}, {}}, {"unseen motions", {}, {}},
+                                      {"unseen characters", {}, {}}};
+  const size_t column[] = {2, 4, 5, 6, 7};
+  for (int n = 2; std::getline(in, line); ++n) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    f.resize(std::max<size_t>(f.size(), 8));  // trailing empty fields
+    if (f[0] != "motion_field") continue;
+    try {
+      const double step = std::stod(f[1]);
+      for (size_t k = 0; k < series.size(); ++k)
+        if (!f[column[k]].empty()) series[k].x.push_back(step), series[k].y.push_back(std::stod(f[column[k]]));
+    } catch (const std::exception&) {
+      throw std::runtime_error(csv + ": line " + std::to_string(n) + " holds a value that is not a number");
+    }
+  }
+  if (series[0].x.empty()) throw std::runtime_error(csv + ": no motion_field rows to plot");
+  smf::PlotOptions po;
+  po.title = "SMF training, motion field stage", po.x_label = "step", po.y_label = "loss";
+  smf::write_line_plot_png(png, {series[0], series[1], series[2]}, po);
+  if (series[3].x.empty()) return;
+  po.title = "SMF validation vertex error (centred)", po.y_label = "cm";
+  const std::filesystem::path p(png);
+  smf::write_line_plot_png((p.parent_path() / (p.stem().string() + "_cm" + p.extension().string())).string(), {series[3], series[4]}, po);
 }
 nlohmann::json json_argument(const std::string& v) {
   try {
@@ -44,6 +89,12 @@ int main(int argc, char** argv) {
       if (a == "--no-kinetic-codes") { overrides["use_kinetic_codes"] = false; continue; }
       if (a == "--no-temporal") { overrides["use_temporal"] = false; continue; }
       if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
+      if (a == "--plot-log") {
+        if (i != 1 || argc != 5 || std::string(argv[3]) != "--png") throw std::invalid_argument("--plot-log takes only --png OUT.png");
+        plot_log(argv[2], argv[4]);
+        std::cerr << "train: wrote " << argv[4] << "\n";
+        return 0;
+      }
       const std::string v = argv[++i];
       if (a == "--dataset") o.dataset = v;
       else if (a == "--out") o.out = v;
@@ -100,7 +151,9 @@ int main(int argc, char** argv) {
     };
     report("unseen motions", s.val_motion);
     report("unseen characters", s.val_character);
-    std::cout << "checkpoint " << trainer.checkpoint_path() << ", log " << o.out << "/train_log.csv\n";
+    const bool field_rows = std::any_of(s.log.begin(), s.log.end(), [](const smf::LogRow& r) { return r.stage == "motion_field"; });
+    if (field_rows) plot_log(o.out + "/train_log.csv", o.out + "/train_log.png");
+    std::cout << "checkpoint " << trainer.checkpoint_path() << ", log " << o.out << "/train_log.csv and .png\n";
   } catch (const smf::TrainingError& e) {
     std::cerr << "train: " << e.what() << "\n";
     return 3;

@@ -1,7 +1,7 @@
 // transfer: animate a target mesh with a keypoint motion through a trained SMF checkpoint.
 //   transfer --checkpoint model.smf --mesh target.obj|.md2 --annotation keypoints.json
 //            --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]
-//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--no-obj] --out DIR
+//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-obj] --out DIR
 // writes DIR/frame_0000.obj ... (one per frame, the target's units) and DIR/frames.npy
 // (T x V x 3 float32). Every input is checked (checkpoint config, motion's keypoint count and
 // dimension against the model's, mesh, annotation) before any network work.
@@ -24,7 +24,7 @@ namespace {
   std::cerr << "transfer: " << why << "\n"
             << "usage: transfer --checkpoint M --mesh target.obj|.md2 --annotation A.json\n"
             << "                --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]\n"
-            << "                [--frames N] [--wks-cache DIR] [--face-chunk N] [--no-obj] --out DIR\n";
+            << "                [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-obj] --out DIR\n";
   std::exit(2);
 }
 
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     if (!a.count(req)) usage(std::string("--") + req + " is required");
   for (const auto& kv : a)
     if (kv.first != "checkpoint" && kv.first != "mesh" && kv.first != "annotation" && kv.first != "motion" && kv.first != "out" &&
-        kv.first != "joint-map" && kv.first != "fps" && kv.first != "frames" && kv.first != "wks-cache" && kv.first != "face-chunk")
+        kv.first != "joint-map" && kv.first != "fps" && kv.first != "frames" && kv.first != "wks-cache" && kv.first != "face-chunk" && kv.first != "placement")
       usage("unknown option --" + kv.first);
   try {
     const auto t0 = std::chrono::steady_clock::now();
@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
     smf::MotionOptions mo;
     mo.joint_map = a.count("joint-map") ? a["joint-map"] : "";
     mo.fps = a.count("fps") ? std::stod(a["fps"]) : 0.0;
+    const smf::Placement placement = smf::parse_placement(a.count("placement") ? a["placement"] : "absolute");
     mo.frames = a.count("frames") ? std::stoll(a["frames"]) : 0;
     mo.height = config.character_height;
     const smf::KeypointMotion motion = smf::read_keypoint_motion(a["motion"], mo);
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
     auto model = smf::load_model_checkpoint(a["checkpoint"]);
     smf::InferenceOptions io;
     io.source = a["mesh"];
+    io.placement = placement;
     io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : "";
     if (a.count("face-chunk")) io.face_chunk = std::stoll(a["face-chunk"]);
     smf::StreamingInference<float> inference(*model, smf::prepare_inference_target(*model, mesh, annotation, io));

@@ -10,17 +10,13 @@
 
 #include "smf/data/dataset_loader.hpp"
 
+#include "support/temp_dir.hpp"
+
 using namespace smf;
 namespace fs = std::filesystem;
 
 namespace {
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("smf_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using smf_test::TempDir;
 DatasetOptions small_options(uint64_t seed) {
   DatasetOptions o;
   o.seed = seed;

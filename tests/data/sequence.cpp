@@ -6,18 +6,13 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "support/temp_dir.hpp"
+
 using namespace smf;
 namespace fs = std::filesystem;
 
 namespace {
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("smf_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using smf_test::TempDir;
 const Character& test_character() {
   static const Character ch = make_character(sample_body_shape(BodyKind::Human, 21), {1200, 21, true}, "human_21");
   return ch;
@@ -46,7 +41,7 @@ TEST_CASE("animate: frames follow the skeleton and keypoints come from the annot
 }
 
 TEST_CASE("a sequence round-trips through disk") {
-  TempDir dir("sequence_roundtrip");
+  TempDir dir("sequence_roundtrip", true);
   const Character& ch = test_character();
   const Sequence s = animate(ch, procedural_motion("walk", ch.skeleton, 12, 24, 3), character_annotation(ch));
   write_sequence(dir.path.string() + "/seq", s);
@@ -66,7 +61,7 @@ TEST_CASE("a sequence round-trips through disk") {
 }
 
 TEST_CASE("damaged sequence files give clear errors") {
-  TempDir dir("sequence_damaged");
+  TempDir dir("sequence_damaged", true);
   const Character& ch = test_character();
   const Sequence s = animate(ch, procedural_motion("squat", ch.skeleton, 6, 30, 3), character_annotation(ch));
   const std::string seq = dir.path.string() + "/seq";

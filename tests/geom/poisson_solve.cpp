@@ -13,12 +13,7 @@ namespace {
 smf::Mesh two_tori() {
   smf::Mesh a = smf::torus(1.0, 0.4, 8, 6), b = smf::torus(0.5, 0.2, 6, 4);
   b.V.col(0).array() += 2.0;
-  smf::Mesh m;
-  m.V.resize(a.V.rows() + b.V.rows(), 3);
-  m.V << a.V, b.V;
-  m.F.resize(a.F.rows() + b.F.rows(), 3);
-  m.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
-  return m;
+  return smf_test::join_meshes(a, b);
 }
 }  // namespace
 

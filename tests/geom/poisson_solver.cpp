@@ -34,12 +34,7 @@ smf::Mesh open_cap() {  // a sphere with a hole: boundary loop around z = 0.6
 smf::Mesh body_and_piece() {
   smf::Mesh a = smf::icosphere(3), b = smf::icosphere(1);
   b.V = (b.V * 0.25).rowwise() + Eigen::RowVector3d(1.4, 0.2, 0.1);
-  smf::Mesh m;
-  m.V.resize(a.V.rows() + b.V.rows(), 3);
-  m.V << a.V, b.V;
-  m.F.resize(a.F.rows() + b.F.rows(), 3);
-  m.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
-  return m;
+  return smf_test::join_meshes(a, b);
 }
 }  // namespace
 

@@ -11,6 +11,16 @@
 
 namespace smf_test {
 
+// b's vertices and faces after a's: one mesh of two components.
+inline smf::Mesh join_meshes(const smf::Mesh& a, const smf::Mesh& b) {
+  smf::Mesh m;
+  m.V.resize(a.V.rows() + b.V.rows(), 3);
+  m.V << a.V, b.V;
+  m.F.resize(a.F.rows() + b.F.rows(), 3);
+  m.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  return m;
+}
+
 // V - E + F
 inline int euler_characteristic(const smf::Mesh& m) {
   std::set<std::pair<int, int>> edges;

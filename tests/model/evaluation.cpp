@@ -85,12 +85,24 @@ TEST_CASE("evaluation: the rest-pose baseline moves the rest mesh with the keypo
   const Mesh m = icosphere(2);
   const KeypointAnnotation a = spread_annotation(int(m.F.rows()));
   for (int D : {3, 2}) {
+    // absolute (the default): each frame's anchor on the keypoints' mean (rest depth for 2D)
+    const Eigen::MatrixXd ga = Eigen::MatrixXd::Random(2, kNumKeypoints * D);
+    const KeypointPlacement anchor_of(m, a, D);
+    RestPoseMotion(m, a, 4.0, D).run(ga, [&](int64_t t, const Eigen::MatrixXd& V) {
+      const Eigen::Matrix<double, 1, Eigen::Dynamic> row = ga.row(t);
+      Eigen::RowVector3d want = anchor_of.keypoint_mean(row.data()) / 4.0;
+      if (D == 2) want.z() = anchor_of.rest_anchor().z();
+      CHECK((anchor_of.anchor(V) - want).norm() < 1e-12);
+      const Eigen::MatrixXd e = V.rowwise() - V.row(0);
+      CHECK((e - (m.V.rowwise() - m.V.row(0))).cwiseAbs().maxCoeff() < 1e-12);  // rigidly translated
+    });
+    // relative: frame 0 at rest, then the keypoints' mean displacement
     Eigen::MatrixXd g = Eigen::MatrixXd::Random(3, kNumKeypoints * D);
     const Eigen::RowVector3d d(0.3, -0.2, 0.5);
     for (int k = 0; k < kNumKeypoints; ++k)
       for (int c = 0; c < D; ++c) g(1, k * D + c) = g(0, k * D + c) + d[c];
     std::vector<Eigen::MatrixXd> frames;
-    RestPoseMotion(m, a, 4.0, D).run(g, [&](int64_t t, const Eigen::MatrixXd& V) {
+    RestPoseMotion(m, a, 4.0, D, Placement::relative).run(g, [&](int64_t t, const Eigen::MatrixXd& V) {
       CHECK(t == int64_t(frames.size()));
       frames.push_back(V);
     });

@@ -7,6 +7,8 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/model/model_checkpoint.hpp"
 
+#include "ablations.hpp"
+
 using namespace smf;
 
 namespace {
@@ -71,11 +73,9 @@ TEST_CASE("a model checkpoint round-trips: same config, bit-identical outputs, t
 }
 
 TEST_CASE("the ablation configs round-trip too") {
-  for (int variant = 0; variant < 3; ++variant) {
-    SmfConfig c = SmfConfig::preset("tiny");
-    if (variant == 0) c.use_kinetic_codes = false;
-    if (variant == 1) c.use_temporal = false;
-    if (variant == 2) c.keypoint_dim = 2;
+  const std::vector<SmfConfig> ablations = smf_test::tiny_ablations();
+  for (int variant = 0; variant < int(ablations.size()); ++variant) {
+    const SmfConfig& c = ablations[size_t(variant)];
     SmfModel<float> model(c);
     randomize(model, 5 + variant);
     const std::string path = temp_path("ablation.smfc");

@@ -7,6 +7,8 @@
 #include "smf/model/smf_model.hpp"
 #include "support/random_tensor.hpp"
 
+#include "ablations.hpp"
+
 using namespace smf;
 using V = std::vector<Var<double>>;
 
@@ -92,11 +94,9 @@ TEST_CASE("at initialization f_D and W_p are zero: the pipeline reproduces the r
 }
 
 TEST_CASE("ablations build and run; shape errors are named") {
-  for (int variant = 0; variant < 3; ++variant) {
-    SmfConfig c = SmfConfig::preset("tiny");
-    if (variant == 0) c.use_kinetic_codes = false;
-    if (variant == 1) c.use_temporal = false;
-    if (variant == 2) c.keypoint_dim = 2;
+  const std::vector<SmfConfig> ablations = smf_test::tiny_ablations();
+  for (int variant = 0; variant < int(ablations.size()); ++variant) {
+    const SmfConfig& c = ablations[size_t(variant)];
     SmfModel<float> model(c);
     CHECK((model.codes != nullptr) == c.use_kinetic_codes);
     CHECK((model.temporal != nullptr) == c.use_temporal);

@@ -114,8 +114,9 @@ TEST_CASE("streaming inference: without the temporal module, streaming equals on
 }
 
 TEST_CASE("streaming inference: an untrained model keeps the rest shape, scaled back and placed by the keypoints") {
-  // Zero-initialized last layers: J = J0, so every frame is the rest mesh, translated by the
-  // keypoints' mean displacement (metres) in units of the target (here centimetres, 1.7 m tall).
+  // Zero-initialized last layers: J = J0, so every frame is the rest mesh, translated (relative
+  // placement) by the keypoints' mean displacement (metres) in units of the target (here
+  // centimetres, 1.7 m tall), or (absolute) with its anchor on the keypoints' mean.
   for (int D : {3, 2}) {
     CAPTURE(D);
     SmfConfig c = SmfConfig::preset("tiny");
@@ -128,7 +129,9 @@ TEST_CASE("streaming inference: an untrained model keeps the rest shape, scaled 
     for (int64_t t = 0; t < 5; ++t)
       for (int k = 0; k < kNumKeypoints; ++k)
         for (int d = 0; d < D; ++d) gamma[(t * kNumKeypoints + k) * D + d] = gamma[k * D + d] + double(t) * step[d];
-    StreamingInference<double> inf(model, mesh, test::spread_annotation(int(mesh.F.rows()), 5));
+    InferenceOptions relative;
+    relative.placement = Placement::relative;
+    StreamingInference<double> inf(model, mesh, test::spread_annotation(int(mesh.F.rows()), 5), relative);
     CHECK(inf.target().scale == doctest::Approx(c.character_height / height));
     Collect got;
     inf.run(gamma, got.sink());
@@ -137,6 +140,18 @@ TEST_CASE("streaming inference: an untrained model keeps the rest shape, scaled 
       Eigen::RowVector3d shift = double(t) * step * (height / c.character_height);
       if (D == 2) shift.z() = 0;
       CHECK((got.frames[size_t(t)].rowwise() - shift - mesh.V).cwiseAbs().maxCoeff() < 1e-6 * height);
+    }
+    StreamingInference<double> absolute(model, mesh, test::spread_annotation(int(mesh.F.rows()), 5));
+    const KeypointPlacement& p = absolute.target().placement;
+    Collect abs_got;
+    absolute.run(gamma, abs_got.sink());
+    for (int64_t t = 0; t < 5; ++t) {
+      const Eigen::MatrixXd X = abs_got.frames[size_t(t)] * absolute.target().scale;  // network units
+      Eigen::RowVector3d want = p.keypoint_mean(gamma.data() + t * kNumKeypoints * D);
+      if (D == 2) want.z() = p.rest_anchor().z();
+      CHECK((p.anchor(X) - want).norm() < 1e-6);
+      CHECK((abs_got.frames[size_t(t)] - got.frames[size_t(t)]).rowwise().norm().maxCoeff() -
+                (abs_got.frames[size_t(t)] - got.frames[size_t(t)]).rowwise().norm().minCoeff() < 1e-6 * height);  // a translation apart
     }
   }
 }

@@ -9,7 +9,7 @@
 //   model_keypoints(S, scale, D)     T by 66 keypoints (mesh units) -> T by K*D in network units,
 //                                    scaled, and projected orthographically for D = 2: the same
 //                                    input TrainingData builds
-//   RestPoseMotion(rest, annotation, scale, D).run(gamma, sink)
+//   RestPoseMotion(rest, annotation, scale, D, placement).run(gamma, sink)
 //                                    the "no motion" floor: the rest mesh, placed in every frame
 //                                    exactly as StreamingInference places its predictions
 //   codes_reconstruction(codes, gamma) -> mean keypoint distance |decode(encode(gd)) - gd|
@@ -99,8 +99,8 @@ inline Eigen::MatrixXd model_keypoints(const Eigen::MatrixXd& S, double scale, i
 class RestPoseMotion {
  public:
   // rest, annotation  the target (validated); scale  network units per target unit; D  of gamma
-  RestPoseMotion(const Mesh& rest, const KeypointAnnotation& a, double scale, int D)
-      : rest_(rest), scale_(scale), placement_(Mesh{rest.V * scale, rest.F}, a, D) {}
+  RestPoseMotion(const Mesh& rest, const KeypointAnnotation& a, double scale, int D, Placement mode = Placement::absolute)
+      : rest_(rest), scale_(scale), placement_(Mesh{rest.V * scale, rest.F}, a, D, mode) {}
 
   // gamma  T by K*D keypoints in network units
   void run(const Eigen::MatrixXd& gamma, const FrameSink& sink) const {

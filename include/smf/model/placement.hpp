@@ -1,12 +1,17 @@
 #pragma once
 // KeypointPlacement: where a centred Poisson solution goes in the world (DESIGN.md, "Placement").
 // The anchor of a pose is the mean, over the K keypoints, of the mean centroid of each keypoint's
-// annotated faces. Frame t is translated so that its anchor moves from the rest anchor exactly as
-// the input keypoints' mean moves from their first frame:
-//   anchor(X_t + tau_t) = anchor(rest) + mean_k (gamma_t,k - gamma_0,k)
-// With 2D input (x, y) the motion says nothing about depth, so its depth displacement is taken as
-// zero: the anchor keeps its rest depth (z).
-//   KeypointPlacement p(rest, annotation, D);
+// annotated faces. Two ways to place frame t (X_t + tau_t):
+//   absolute (default): anchor(X_t + tau_t) = mean_k gamma_t,k
+//     the anchor sits on the keypoints' mean. Exact for keypoints measured on the target itself
+//     (the data sets' keypoints are those face centroids), and a mocap skeleton's joints lie inside
+//     the faces annotated around them, so the character goes where the skeleton goes.
+//   relative: anchor(X_t + tau_t) = anchor(rest) + mean_k (gamma_t,k - gamma_0,k)
+//     frame 0 stays where the rest mesh is; for keypoints in a frame unrelated to the mesh (pixels).
+//     Off by the keypoints' mean shift between the rest pose and frame 0: measured 0.4-33 cm on
+//     the generated data set, whose first frames are not the rest pose.
+// With 2D input (x, y) the motion says nothing about depth: the anchor keeps its rest depth (z).
+//   KeypointPlacement p(rest, annotation, D, Placement::absolute);
 //   p.anchor(X)                         -> 1 by 3, X #V by 3 (any Eigen expression)
 //   p.translation(X, gamma_t, gamma_0)  -> 1 by 3 tau_t; gamma_* point at K * D values
 //   p.place(X, gamma_t, gamma_0)        -> X + tau_t
@@ -22,10 +27,20 @@
 
 namespace smf {
 
+enum class Placement { absolute, relative };
+
+inline Placement parse_placement(const std::string& name) {
+  if (name == "absolute") return Placement::absolute;
+  if (name == "relative") return Placement::relative;
+  throw std::invalid_argument("placement must be 'absolute' or 'relative', got '" + name + "'");
+}
+inline const char* placement_name(Placement p) { return p == Placement::absolute ? "absolute" : "relative"; }
+
 class KeypointPlacement {
  public:
   KeypointPlacement() = default;
-  KeypointPlacement(const Mesh& rest, const KeypointAnnotation& a, int keypoint_dim) : dim_(keypoint_dim) {
+  KeypointPlacement(const Mesh& rest, const KeypointAnnotation& a, int keypoint_dim, Placement mode = Placement::absolute)
+      : dim_(keypoint_dim), mode_(mode) {
     if (keypoint_dim != 2 && keypoint_dim != 3)
       throw std::invalid_argument("KeypointPlacement: keypoint dimension must be 2 or 3, got " + std::to_string(keypoint_dim));
     validate_keypoint_annotation(a, int(rest.F.rows()), "KeypointPlacement");
@@ -52,18 +67,27 @@ class KeypointPlacement {
     return s;
   }
 
-  // Mean over the keypoints of gamma_t - gamma_0 (K * D values each), as a 3-vector (z = 0 for 2D).
+  // Mean over the keypoints of gamma (K * D values), as a 3-vector (z = 0 for 2D).
   template <class S>
-  Eigen::RowVector3d motion_displacement(const S* gamma_t, const S* gamma_0) const {
-    Eigen::RowVector3d d = Eigen::RowVector3d::Zero();
+  Eigen::RowVector3d keypoint_mean(const S* gamma) const {
+    Eigen::RowVector3d m = Eigen::RowVector3d::Zero();
     for (int k = 0; k < kNumKeypoints; ++k)
-      for (int c = 0; c < dim_; ++c) d[c] += double(gamma_t[k * dim_ + c]) - double(gamma_0[k * dim_ + c]);
-    return d / double(kNumKeypoints);
+      for (int c = 0; c < dim_; ++c) m[c] += double(gamma[k * dim_ + c]);
+    return m / double(kNumKeypoints);
+  }
+
+  // Where the anchor of frame t goes.
+  template <class S>
+  Eigen::RowVector3d target_anchor(const S* gamma_t, const S* gamma_0) const {
+    Eigen::RowVector3d a = mode_ == Placement::absolute ? keypoint_mean(gamma_t)
+                                                        : Eigen::RowVector3d(rest_anchor_ + keypoint_mean(gamma_t) - keypoint_mean(gamma_0));
+    if (dim_ == 2) a.z() = rest_anchor_.z();
+    return a;
   }
 
   template <class Derived, class S>
   Eigen::RowVector3d translation(const Eigen::MatrixBase<Derived>& X, const S* gamma_t, const S* gamma_0) const {
-    return rest_anchor_ + motion_displacement(gamma_t, gamma_0) - anchor(X);
+    return target_anchor(gamma_t, gamma_0) - anchor(X);
   }
 
   template <class Derived, class S>
@@ -74,9 +98,11 @@ class KeypointPlacement {
 
   const Eigen::RowVector3d& rest_anchor() const { return rest_anchor_; }
   int keypoint_dim() const { return dim_; }
+  Placement mode() const { return mode_; }
 
  private:
   int dim_ = 3;
+  Placement mode_ = Placement::absolute;
   Eigen::Index num_vertices_ = 0;
   std::vector<int> vertices_;
   std::vector<double> weights_;

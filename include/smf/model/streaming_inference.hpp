@@ -38,6 +38,7 @@ struct InferenceOptions {
   int64_t face_chunk = 2048;  // faces per f_D / temporal pass (bounds the activations)
   std::string wks_cache_dir;  // empty: WKS not cached
   std::string source = "target mesh";  // names the mesh in error messages
+  Placement placement = Placement::absolute;  // placement.hpp
 };
 
 template <class T>
@@ -98,7 +99,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   } else {
     t.inputs = prepare_mesh_inputs<T>(scaled, c, opt.wks_cache_dir);
   }
-  t.placement = KeypointPlacement(scaled, a, c.keypoint_dim);
+  t.placement = KeypointPlacement(scaled, a, c.keypoint_dim, opt.placement);
   NoGradGuard guard;
   MeshFeatures<T> mf = model.mesh_features(t.inputs);
   for (int64_t b = 0; b < F; b += opt.face_chunk) t.chunk_begin.push_back(b);

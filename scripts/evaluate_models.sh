@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The evaluation in eval/default_model/ (Tables 1-3 and the drift of Figure 9), after
+# scripts/train_models.sh:
+#   scripts/evaluate_models.sh [DATA_DIR] [RUNS_DIR] [OUT_DIR]   (defaults /work/data/smf_v2, runs/, eval/default_model)
+# OUT_DIR/metrics.{md,csv}     L2-V, L2-dV, L2-J, L2-N per set and per motion category: SMF 3D and 2D,
+#                              no Kinetic Codes, per-frame, SMF 3D with window_state carry, rest pose
+# OUT_DIR/kinetic_codes.{md,csv}  Kinetic Codes reconstruction error, seen vs unseen motions
+# OUT_DIR/drift.{md,csv,png}   per-frame L2-V over all 4511 frames of CMU 01_03 (120 fps, as recorded)
+# OUT_DIR/drift_30fps/         the same clip resampled to the training data's 30 fps (1128 frames)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+data="${1:-/work/data/smf_v2}"
+runs="${2:-runs}"
+out="${3:-eval/default_model}"
+bash scripts/build.sh evaluate
+models=(--model "SMF (3D)=models/smf_3d.smfc" --model "SMF (2D)=models/smf_2d.smfc"
+        --model "no Kinetic Codes=$runs/nokc.smfc" --model "per-frame (no temporal)=$runs/perframe.smfc"
+        --model "SMF (3D, window_state carry)=$runs/smf3d_carry.smfc" --rest-pose)
+bvh=/usr/share/assimp/models/BVH/01_03.bvh
+OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --md2 /usr/share/assimp/models/MD2/sydney.md2 \
+  --md2-annotation data/annotations/sydney.json --max-sequences 8 --drift-bvh "$bvh" --out "$out" &
+a=$!
+OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --no-sets --no-codes --drift-bvh "$bvh" \
+  --drift-fps 30 --out "$out/drift_30fps" &
+b=$!
+wait $a && wait $b
+echo "evaluate_models: wrote $out/{metrics,kinetic_codes,drift}.md and $out/drift_30fps/drift.md"

@@ -1,0 +1,24 @@
+#pragma once
+// A scratch folder under the system's temporary directory, named per test and process, emptied
+// when made and removed when the test ends.
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+namespace smf_test {
+
+struct TempDir {
+  std::filesystem::path path;
+  // create: make the (empty) folder; otherwise only make sure nothing is there
+  explicit TempDir(const std::string& name, bool create = false)
+      : path(std::filesystem::temp_directory_path() / ("smf_test_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path);
+    if (create) std::filesystem::create_directories(path);
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
+}  // namespace smf_test
