@@ -7,8 +7,8 @@
 // PointNet, f_D's per-face part) separately from streaming frames/s (no-op sink), the model FLOPs
 // per frame (f_D after its first layer, f_C and W_p per Euler step, E_P and E_C per window, counted
 // from the config; the Poisson solve is not counted) and their rate as a fraction of the machine's
-// ~400 GFLOP/s fp32 roofline and of raw Eigen GEMM timed in the same run (the peer: the model's
-// layers are GEMMs of [2048 faces, 256] by [256, 256], so this is what they could reach). Then peak memory (VmHWM) of a short and a long motion, each in its
+// ~400 GFLOP/s fp32 roofline and of raw Eigen GEMM timed in the same run (the peer: f_D's layers
+// are GEMMs of [32 frames x 2048 faces, 256] by [256, 256], so this is what they could reach). Then peak memory (VmHWM) of a short and a long motion, each in its
 // own process (this program re-run with --memory-run). Before timing: a gradient check of the
 // pipeline at small size, and the streamed result against forward_window.
 #include <cstdio>
@@ -140,15 +140,17 @@ double cpu_seconds() {
 
 std::string wks_cache() { return (std::filesystem::temp_directory_path() / "smf_bench_inference_wks").string(); }
 
-// Raw Eigen GEMM of one f_D/f_C layer's shape over a face chunk, GFLOP/s: the peer of the rates below.
+// Raw Eigen GEMM of one f_D layer's shape over a window and a face chunk, GFLOP/s: the peer of
+// the rates below.
 double gemm_gflops() {
   using M = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const M X = M::Random(2048, 256), W = M::Random(256, 256);
-  M Y(2048, 256);
-  const double s = bench::median_seconds([&] { Y.noalias() = X * W; }, 15, 3);
-  std::printf("peer        raw Eigen GEMM 2048x256 by 256x256: %.1f GFLOP/s (checksum %.3g)\n", 2.0 * 2048 * 256 * 256 / s * 1e-9,
-              double(Y.sum()));
-  return 2.0 * 2048 * 256 * 256 / s * 1e-9;
+  const int64_t rows = 32 * 2048;
+  const M X = M::Random(rows, 256), W = M::Random(256, 256);
+  M Y(rows, 256);
+  const double s = bench::median_seconds([&] { Y.noalias() = X * W; }, 9, 2);
+  const double gflops = 2.0 * double(rows) * 256 * 256 / s * 1e-9;
+  std::printf("peer        raw Eigen GEMM %lldx256 by 256x256: %.1f GFLOP/s (checksum %.3g)\n", (long long)rows, gflops, double(Y.sum()));
+  return gflops;
 }
 
 void speed(const std::string& preset, int64_t faces, int64_t frames, double peer) {

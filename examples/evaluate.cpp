@@ -541,8 +541,10 @@ int main(int argc, char** argv) {
         if (s.empty()) s.resize(P);
         if (c.empty()) c.resize(P), cats.push_back(job.category);
         for (size_t p = 0; p < P; ++p) s[p].add(result[j][p]), c[p].add(result[j][p]);
-        set_chars[job.set].insert(job.md2_first < 0 ? info.at(job.sequence).character : "sydney");
-        set_motions[job.set].insert(job.md2_first < 0 ? info.at(job.sequence).motion : job.category.substr(4));
+        const bool from_dataset = job.md2_first < 0 && job.generated < 0;
+        set_chars[job.set].insert(from_dataset ? info.at(job.sequence).character
+                                  : job.generated >= 0 ? generated[size_t(job.generated)].character : "sydney");
+        set_motions[job.set].insert(from_dataset ? info.at(job.sequence).motion : job.generated >= 0 ? job.category : job.category.substr(4));
       }
       const auto test_motions = loader.split().value("test_motions", std::vector<std::string>());
       auto unseen_cat = [&](const std::string& c) {

@@ -23,5 +23,6 @@ a=$!
 OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --no-sets --no-codes --drift-bvh "$bvh" \
   --drift-fps 30 --out "$out/drift_30fps" &
 b=$!
-wait $a && wait $b
+wait $a
+wait $b
 echo "evaluate_models: wrote $out/{metrics,kinetic_codes,drift}.md and $out/drift_30fps/drift.md"
