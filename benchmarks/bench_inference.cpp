@@ -2,7 +2,8 @@
 // does not depend on training) on torus targets of 1k..30k faces.
 //   bench_inference [--presets fast,default] [--faces 1000,5000,15000,30000] [--frames 32]
 //                   [--memory-faces 30000] [--memory-preset fast] [--short 100] [--long 10000]
-//                   [--save-checkpoint PATH]          (--faces "": memory only; --memory-faces 0: speed only)
+//                   [--face-chunk N] [--save-checkpoint PATH]
+//   (--faces "": memory only; --memory-faces 0: speed only; --face-chunk 0: InferenceOptions' default)
 // Reports per preset and size: one-time preprocessing (validation, WKS, Poisson factorization,
 // PointNet, f_D's per-face part) separately from streaming frames/s (no-op sink), the model FLOPs
 // per frame (f_D after its first layer, f_C and W_p per Euler step, E_P and E_C per window, counted
@@ -11,6 +12,7 @@
 // are GEMMs of [32 frames x 2048 faces, 256] by [256, 256], so this is what they could reach). Then peak memory (VmHWM) of a short and a long motion, each in its
 // own process (this program re-run with --memory-run). Before timing: a gradient check of the
 // pipeline at small size, and the streamed result against forward_window.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -153,11 +155,12 @@ double gemm_gflops() {
   return gflops;
 }
 
-void speed(const std::string& preset, int64_t faces, int64_t frames, double peer) {
+void speed(const std::string& preset, int64_t faces, int64_t frames, double peer, int64_t face_chunk) {
   SmfConfig c = SmfConfig::preset(preset);
   SmfModel<float> model(c);
   const Mesh mesh = target_of(faces);
   InferenceOptions opt;
+  if (face_chunk > 0) opt.face_chunk = face_chunk;
   opt.wks_cache_dir = wks_cache();
   auto cache_files = [&] {
     std::error_code ec;
@@ -185,11 +188,13 @@ void speed(const std::string& preset, int64_t faces, int64_t frames, double peer
   std::fflush(stdout);
 }
 
-int memory_run(const std::string& preset, int64_t faces, int64_t frames) {
+int memory_run(const std::string& preset, int64_t faces, int64_t frames, int64_t face_chunk) {
   SmfConfig c = SmfConfig::preset(preset);
+  c.window_state = "reset";  // as the bundled models: a random model's carried state overflows over thousands of windows
   SmfModel<float> model(c);
   const Mesh mesh = target_of(faces);
   InferenceOptions opt;
+  if (face_chunk > 0) opt.face_chunk = face_chunk;
   opt.wks_cache_dir = wks_cache();
   StreamingInference<float> inf(model, prepare_inference_target(model, mesh, spread_annotation(mesh.F.rows()), opt));
   const double after_prep = peak_mb();
@@ -199,17 +204,21 @@ int memory_run(const std::string& preset, int64_t faces, int64_t frames) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%-8s %7lld faces %6lld frames | peak %7.1f MB (after preprocessing %7.1f MB) | %.1f s, %.2f frames/s\n", preset.c_str(),
               (long long)mesh.F.rows(), (long long)frames, peak_mb(), after_prep, s, double(frames) / s);
-  return sum == sum ? 0 : 1;
+  if (!std::isfinite(sum)) {
+    std::fprintf(stderr, "memory run: the output is not finite (%g)\n", sum);
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a{{"presets", "fast,default"}, {"faces", "1000,5000,15000,30000"}, {"frames", "32"},
-                                       {"memory-faces", "30000"}, {"memory-preset", "fast"}, {"short", "100"}, {"long", "10000"}};
+                                       {"memory-faces", "30000"}, {"memory-preset", "fast"}, {"short", "100"}, {"long", "10000"}, {"face-chunk", "0"}};
   for (int i = 1; i + 1 < argc; i += 2) a[std::string(argv[i]).substr(2)] = argv[i + 1];
   if (a.count("memory-run"))
-    return memory_run(a["memory-preset"], std::stoll(a["memory-faces"]), std::stoll(a["memory-run"]));
+    return memory_run(a["memory-preset"], std::stoll(a["memory-faces"]), std::stoll(a["memory-run"]), std::stoll(a["face-chunk"]));
   if (a.count("save-checkpoint")) {  // a random-weight model for trying the examples
     SmfModel<float> model(SmfConfig::preset(parse_names(a["presets"]).front()));
     save_model_checkpoint(a["save-checkpoint"], model);
@@ -222,13 +231,13 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(wks_cache());  // the first preset's preprocessing computes the WKS
   const double peer = gemm_gflops();
   for (const std::string& p : parse_names(a["presets"]))
-    for (int64_t f : parse_list(a["faces"])) speed(p, f, std::stoll(a["frames"]), peer);
+    for (int64_t f : parse_list(a["faces"])) speed(p, f, std::stoll(a["frames"]), peer, std::stoll(a["face-chunk"]));
   if (std::stoll(a["memory-faces"]) <= 0) return 0;  // --memory-faces 0: speed only
   std::printf("peak memory, each motion in its own process:\n");
   std::fflush(stdout);
   for (const char* len : {"short", "long"}) {
     const std::string cmd = std::string(argv[0]) + " --memory-run " + a[len] + " --memory-faces " + a["memory-faces"] +
-                            " --memory-preset " + a["memory-preset"];
+                            " --memory-preset " + a["memory-preset"] + " --face-chunk " + a["face-chunk"];
     if (std::system(cmd.c_str()) != 0) return 1;
   }
   return 0;

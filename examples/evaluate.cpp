@@ -328,7 +328,7 @@ int main(int argc, char** argv) {
     };
     const int max_seq = int(num("max-sequences", 0));
     smf::InferenceOptions io;
-    io.face_chunk = int64_t(num("face-chunk", 2048));
+    io.face_chunk = int64_t(num("face-chunk", double(io.face_chunk)));
     if (a.count("placement")) io.placement = smf::parse_placement(a["placement"]);
     io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : out + "/wks_cache";
 

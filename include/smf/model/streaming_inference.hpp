@@ -35,7 +35,10 @@
 namespace smf {
 
 struct InferenceOptions {
-  int64_t face_chunk = 2048;  // faces per f_D / temporal pass (bounds the activations)
+  // Faces per f_D / temporal pass: bounds the activations ([W, chunk, 256] floats). 1024 measured
+  // against 2048 at 30k faces, 2 threads: default preset peak 500.7 vs 777.4 MB at the same 8.56
+  // frames/s; fast 23.6 vs 20.7 frames/s (bench_inference --face-chunk).
+  int64_t face_chunk = 1024;
   std::string wks_cache_dir;  // empty: WKS not cached
   std::string source = "target mesh";  // names the mesh in error messages
   Placement placement = Placement::absolute;  // placement.hpp
