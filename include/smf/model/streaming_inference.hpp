@@ -35,9 +35,9 @@
 namespace smf {
 
 struct InferenceOptions {
-  // Faces per f_D / temporal pass: bounds the activations ([W, chunk, 256] floats). 1024 measured
-  // against 2048 at 30k faces, 2 threads: default preset peak 500.7 vs 777.4 MB at the same 8.56
-  // frames/s; fast 23.6 vs 20.7 frames/s (bench_inference --face-chunk).
+  // Faces per f_D / temporal pass: bounds the activations ([W, chunk, 256] floats). 1024 against
+  // 2048 at 30k faces (bench_inference --face-chunk): default preset peak 478.7 vs 777.4 MB
+  // (1 thread), 8.56 vs 8.54 frames/s; fast 23.6 vs 20.7 frames/s (2 threads).
   int64_t face_chunk = 1024;
   std::string wks_cache_dir;  // empty: WKS not cached
   std::string source = "target mesh";  // names the mesh in error messages
