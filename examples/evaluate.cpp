@@ -435,6 +435,11 @@ int main(int argc, char** argv) {
     }
     // A genus-1 human the model never saw, when the dataset holds out none: generated here with the
     // seen human motion categories, at the dataset's frame count and rate.
+    auto test_human_faces = [&] {  // the size of a held-out human of the dataset (1500 if none)
+      for (const std::string& c : ctest)
+        if (info.at(c).kind == "human") return loader.meta(c)["faces"].get<int>();
+      return 1500;
+    };
     std::vector<smf::Sequence> generated;
     bool holed_held_out = false;
     for (const std::string& c : ctest) holed_held_out |= info.at(c).kind == "human_hole";
@@ -443,9 +448,8 @@ int main(int argc, char** argv) {
       const nlohmann::json m0 = loader.meta(*all_seqs.begin());
       const int frames = loader.num_frames(*all_seqs.begin());
       const double fps = m0.value("fps", 30.0);
-      int faces = 1500;
-      for (const std::string& c : ctest) if (info.at(c).kind == "human") { faces = loader.meta(c)["faces"].get<int>(); break; }
-      const smf::Character ch = smf::make_character(smf::sample_body_shape(smf::BodyKind::HumanWithHole, seed), {faces, seed + 1, true}, "genus1_human");
+      const smf::Character ch =
+          smf::make_character(smf::sample_body_shape(smf::BodyKind::HumanWithHole, seed), {test_human_faces(), seed + 1, true}, "genus1_human");
       const smf::KeypointAnnotation ann = smf::character_annotation(ch);
       const int t = int(targets.size());
       targets.push_back(make_target("genus1_human (generated, seed " + std::to_string(seed) + ")", ch.rest, ann));
@@ -687,13 +691,7 @@ int main(int argc, char** argv) {
         for (size_t p = 0; p < P; ++p) which.push_back(p);
       }
       int faces = int(num("drift-faces", 0));
-      if (faces <= 0)  // the size of a test character of the dataset
-        for (const std::string& s : ctest)
-          if (info.at(s).kind == "human") {
-            faces = loader.meta(s)["faces"].get<int>();
-            break;
-          }
-      if (faces <= 0) faces = 1500;
+      if (faces <= 0) faces = test_human_faces();
       const uint64_t seed = uint64_t(num("drift-seed", 20251));
       smf::BvhClip clip = smf::read_bvh(a["drift-bvh"]);
       if (num("drift-fps", 0) > 0) clip = smf::resample(clip, num("drift-fps", 0));
