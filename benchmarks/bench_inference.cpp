@@ -9,7 +9,9 @@
 // per frame (f_D after its first layer, f_C and W_p per Euler step, E_P and E_C per window, counted
 // from the config; the Poisson solve is not counted) and their rate as a fraction of the machine's
 // ~400 GFLOP/s fp32 roofline and of raw Eigen GEMM timed in the same run (the peer: f_D's layers
-// are GEMMs of [32 frames x 2048 faces, 256] by [256, 256], so this is what they could reach). Then peak memory (VmHWM) of a short and a long motion, each in its
+// are GEMMs of [32 frames x chunk faces, 256] by [256, 256]; the peer's 65536 rows are enough for
+// GEMM's own rate, so this is what they could reach). Then peak memory (VmHWM) of a short and a
+// long motion, each in its
 // own process (this program re-run with --memory-run). Before timing: a gradient check of the
 // pipeline at small size, and the streamed result against forward_window.
 #include <cmath>

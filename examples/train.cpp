@@ -91,7 +91,12 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
       if (a == "--plot-log") {
         if (i != 1 || argc != 5 || std::string(argv[3]) != "--png") throw std::invalid_argument("--plot-log takes only --png OUT.png");
-        plot_log(argv[2], argv[4]);
+        try {
+          plot_log(argv[2], argv[4]);
+        } catch (const std::runtime_error& e) {  // a bad log file, not a bad command line: no usage
+          std::cerr << "train: " << e.what() << "\n";
+          return 1;
+        }
         std::cerr << "train: wrote " << argv[4] << "\n";
         return 0;
       }
