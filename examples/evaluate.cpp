@@ -57,7 +57,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "evaluate: " << why << "\n"
-            << "usage: evaluate --dataset DIR --model NAME=checkpoint [--model ...] [--rest-pose]\n"
+            << "usage: evaluate --dataset DIR --model NAME=checkpoint [--model ...] [--rest-pose] [--keypoint-skinning]\n"
             << "                [--md2 sydney.md2 --md2-annotation sydney.json]\n"
             << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-start N] [--drift-frames N] [--drift-models A,B]\n"
             << "                 [--drift-faces N] [--drift-seed S]]\n"
@@ -66,15 +66,20 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
   std::exit(2);
 }
 
-// A row of the tables: a model, or the rest pose (model == nullptr).
+// A row of the tables: a model, or a baseline (model == nullptr).
 struct Predictor {
   std::string name, path;
   std::unique_ptr<smf::SmfModel<float>> model;
+  smf::Baseline baseline = smf::Baseline::rest_pose;
   std::string describe() const {
-    if (!model) return "the rest mesh, placed by the keypoints, never deformed";
+    if (!model && baseline == smf::Baseline::rest_pose) return "the rest mesh, placed by the keypoints, never deformed";
+    if (!model) return "linear blend skinning driven by the 3D keypoints: bones along the keypoint tree, per-joint rotation from the "
+                       "keypoints (Kabsch at pelvis and chest, minimal rotation along the limbs), weights by inverse distance to the "
+                       "rest bones (data/keypoint_skinning.hpp)";
     const smf::SmfConfig& c = model->config;
     return path + " (" + std::to_string(c.keypoint_dim) + "D keypoints, Kinetic Codes " + (c.use_kinetic_codes ? "on" : "off") +
-           ", temporal module " + (c.use_temporal ? "on" : "off") + ")";
+           ", temporal module " + (c.use_temporal ? "on" : "off") +
+           ", deformation prior " + c.deformation_prior + ")";
   }
 };
 
@@ -125,7 +130,7 @@ void add_frame(smf::StreamingMetrics& m, const Eigen::MatrixXd& pred, const Eige
 // One predictor made ready for one target.
 struct Runner {
   std::unique_ptr<smf::StreamingInference<float>> inference;
-  std::unique_ptr<smf::RestPoseMotion> rest;
+  std::unique_ptr<smf::BaselineMotion> rest;
   double scale = 1;  // network units per target unit
   int dim = 3;
 };
@@ -142,7 +147,7 @@ Runner make_runner(const Predictor& p, const Target& t, const smf::InferenceOpti
     r.inference = std::make_unique<smf::StreamingInference<float>>(*p.model, std::move(target));
   } else {
     r.scale = 1.7 / (t.rest.V.col(1).maxCoeff() - t.rest.V.col(1).minCoeff());
-    r.rest = std::make_unique<smf::RestPoseMotion>(t.rest, t.annotation, r.scale, 3, io.placement);
+    r.rest = std::make_unique<smf::BaselineMotion>(t.rest, t.annotation, r.scale, 3, io.placement, p.baseline);
   }
   return r;
 }
@@ -282,10 +287,11 @@ int plot_drift_only(std::map<std::string, std::string>& a) {
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a;
   std::vector<std::string> model_args;
-  bool rest_pose = false, no_sets = false, no_codes = false, centred = false;
+  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--rest-pose") { rest_pose = true; continue; }
+    if (k == "--keypoint-skinning") { skinning = true; continue; }
     if (k == "--no-sets") { no_sets = true; continue; }
     if (k == "--no-codes") { no_codes = true; continue; }
     if (k == "--centred") { centred = true; continue; }
@@ -310,7 +316,7 @@ int main(int argc, char** argv) {
     if (!known.count(kv.first)) usage("unknown option --" + kv.first);
   for (const char* req : {"dataset", "out"})
     if (!a.count(req)) usage(std::string("--") + req + " is required");
-  if (model_args.empty() && !rest_pose) usage("give at least one --model NAME=checkpoint (or --rest-pose)");
+  if (model_args.empty() && !rest_pose && !skinning) usage("give at least one --model NAME=checkpoint (or --rest-pose, --keypoint-skinning)");
   if (a.count("md2") != a.count("md2-annotation")) usage("--md2 and --md2-annotation go together");
   try {
     const auto t_start = Clock::now();
@@ -351,14 +357,15 @@ int main(int argc, char** argv) {
     for (const char* key : {"drift-fps", "drift-start", "drift-frames", "drift-faces", "drift-seed"}) (void)num(key, 0);  // fail now
     if (a.count("drift-models"))
       for (const std::string& n : split_list(a["drift-models"])) {
-        bool found = n == "rest pose (no motion)" && rest_pose;
+        bool found = (n == "rest pose (no motion)" && rest_pose) || (n == "keypoint skinning" && skinning);
         for (const Predictor& p : preds) found |= p.name == n;
         if (!found) throw std::invalid_argument("--drift-models: no model called '" + n + "'");
       }
     const smf::DatasetLoader loader(a["dataset"]);
     std::filesystem::create_directories(out);
     for (Predictor& p : preds) p.model = smf::load_model_checkpoint(p.path);
-    if (rest_pose) preds.push_back(Predictor{"rest pose (no motion)", "", nullptr});
+    if (skinning) preds.push_back(Predictor{"keypoint skinning", "", nullptr, smf::Baseline::keypoint_skinning});
+    if (rest_pose) preds.push_back(Predictor{"rest pose (no motion)", "", nullptr, smf::Baseline::rest_pose});
     const size_t P = preds.size();
 
     // 2. The dataset's sequences: membership, kind, motion, character.

@@ -2,7 +2,7 @@
 //   train --dataset DIR --out DIR [--preset default|fast|tiny] [--config JSON] [--kc-steps N]
 //         [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]
 //         [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]
-//         [--no-temporal] [--keypoint-dim 2] [--seed S]
+//         [--no-temporal] [--keypoint-dim 2] [--prior rest|skinning] [--rest-every N] [--seed S]
 //   train --plot-log OUT/train_log.csv --png OUT.png     redraws a log's loss curves
 // --config is a JSON file (or inline JSON) of SmfConfig fields over the preset. --resume continues
 // OUT/model.smfc with its own config (unless --preset/--config say otherwise, which must match).
@@ -23,7 +23,7 @@ void usage() {
   std::cerr << "usage: train --dataset DIR --out DIR [--preset default|fast|tiny] [--config JSON] [--kc-steps N]\n"
                "             [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]\n"
                "             [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]\n"
-               "             [--no-temporal] [--keypoint-dim 2] [--seed S]\n"
+               "             [--no-temporal] [--keypoint-dim 2] [--prior rest|skinning] [--rest-every N] [--seed S]\n"
                "       train --plot-log OUT/train_log.csv --png OUT.png\n";
 }
 
@@ -115,6 +115,8 @@ int main(int argc, char** argv) {
       else if (a == "--log-every") o.log_every = std::stoi(v);
       else if (a == "--max-val") o.max_val_sequences = std::stoi(v);
       else if (a == "--keypoint-dim") overrides["keypoint_dim"] = std::stoi(v);
+      else if (a == "--prior") overrides["deformation_prior"] = v;
+      else if (a == "--rest-every") o.rest_every = std::stoi(v);
       else if (a == "--seed") o.seed = std::stoull(v), seed_given = true;
       else throw std::invalid_argument("unknown option " + a);
     }

@@ -88,7 +88,7 @@ TEST_CASE("evaluation: the rest-pose baseline moves the rest mesh with the keypo
     // absolute (the default): each frame's anchor on the keypoints' mean (rest depth for 2D)
     const Eigen::MatrixXd ga = Eigen::MatrixXd::Random(2, kNumKeypoints * D);
     const KeypointPlacement anchor_of(m, a, D);
-    RestPoseMotion(m, a, 4.0, D).run(ga, [&](int64_t t, const Eigen::MatrixXd& V) {
+    BaselineMotion(m, a, 4.0, D).run(ga, [&](int64_t t, const Eigen::MatrixXd& V) {
       const Eigen::Matrix<double, 1, Eigen::Dynamic> row = ga.row(t);
       Eigen::RowVector3d want = anchor_of.keypoint_mean(row.data()) / 4.0;
       if (D == 2) want.z() = anchor_of.rest_anchor().z();
@@ -102,7 +102,7 @@ TEST_CASE("evaluation: the rest-pose baseline moves the rest mesh with the keypo
     for (int k = 0; k < kNumKeypoints; ++k)
       for (int c = 0; c < D; ++c) g(1, k * D + c) = g(0, k * D + c) + d[c];
     std::vector<Eigen::MatrixXd> frames;
-    RestPoseMotion(m, a, 4.0, D, Placement::relative).run(g, [&](int64_t t, const Eigen::MatrixXd& V) {
+    BaselineMotion(m, a, 4.0, D, Placement::relative).run(g, [&](int64_t t, const Eigen::MatrixXd& V) {
       CHECK(t == int64_t(frames.size()));
       frames.push_back(V);
     });
@@ -114,7 +114,7 @@ TEST_CASE("evaluation: the rest-pose baseline moves the rest mesh with the keypo
     const Eigen::MatrixXd e = frames[2].rowwise() - frames[2].row(0);
     CHECK((e - (m.V.rowwise() - m.V.row(0))).cwiseAbs().maxCoeff() < 1e-12);  // rigidly translated
   }
-  CHECK_THROWS_AS(RestPoseMotion(m, a, 1.0, 3).run(Eigen::MatrixXd::Zero(2, 44), [](int64_t, const Eigen::MatrixXd&) {}),
+  CHECK_THROWS_AS(BaselineMotion(m, a, 1.0, 3).run(Eigen::MatrixXd::Zero(2, 44), [](int64_t, const Eigen::MatrixXd&) {}),
                   std::invalid_argument);
 }
 

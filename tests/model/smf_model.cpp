@@ -5,6 +5,7 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/model/losses.hpp"
 #include "smf/model/smf_model.hpp"
+#include "support/annotations.hpp"
 #include "support/random_tensor.hpp"
 
 #include "ablations.hpp"
@@ -164,4 +165,95 @@ TEST_CASE("window_state reset starts every window's ODE state from zero; carry r
   }
   c.window_state = "sometimes";
   CHECK_THROWS_AS(c.validate(), std::invalid_argument);
+}
+
+namespace {
+// The tiny config with the skinning prior, on the tiny mesh with keypoints spread over it, and
+// a window of keypoints moved off the rest ones.
+struct SkinningCase {
+  SmfConfig c;
+  MeshInputs<double> m;
+  Tensor<double> gamma;  // [T, K, 3]
+};
+SkinningCase skinning_case(int T) {
+  SkinningCase s;
+  s.c = SmfConfig::preset("tiny");
+  s.c.deformation_prior = "skinning";
+  Mesh mesh = tiny_mesh();
+  const KeypointAnnotation a = smf::test::spread_annotation(int(mesh.F.rows()));
+  s.m = make_mesh_inputs<double>(mesh, Eigen::MatrixXd::Random(mesh.F.rows(), s.c.wks_energies), nullptr, &a);
+  const Eigen::MatrixXd P = keypoint_positions(mesh, a);
+  s.gamma = Tensor<double>::empty({T, kNumKeypoints, 3});
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 0.1);
+  for (int t = 0; t < T; ++t)
+    for (int k = 0; k < kNumKeypoints; ++k)
+      for (int d = 0; d < 3; ++d) s.gamma[(t * kNumKeypoints + k) * 3 + d] = P(k, d) + n(rng);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("skinning prior: the face inputs carry the skinning weights; the prior must be given exactly when configured") {
+  SkinningCase s = skinning_case(4);
+  CHECK(s.m.face_inputs.shape() == Shape{s.m.num_faces(), s.c.face_input_dim()});
+  CHECK(s.c.face_input_dim() == 6 + s.c.wks_energies + 22);
+  SmfModel<double> model(s.c);
+  auto state = model.initial_state(s.m);
+  auto z = Var<double>::constant(model.motion_codes(s.gamma));
+  auto mf = model.mesh_features(s.m);
+  CHECK_THROWS_WITH_AS(model.forward_window(s.m, mf, z, state), doctest::Contains("needs the prior Jacobians"), std::invalid_argument);
+  CHECK_THROWS_AS(model.forward_window(s.m, mf, z, state, Var<double>::constant(Tensor<double>({3, s.m.num_faces(), 9}))), ShapeError);
+  SmfConfig bad = s.c;
+  bad.num_keypoints = 17;
+  CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
+}
+
+TEST_CASE("skinning prior: untrained, the pipeline returns the keypoint skinning (through the Poisson solve)") {
+  SkinningCase s = skinning_case(5);
+  SmfModel<double> model(s.c);
+  auto state = model.initial_state(s.m);
+  auto out = model.forward_window(s.m, model.mesh_features(s.m), Var<double>::constant(model.motion_codes(s.gamma)), state,
+                                  skinning_jacobians(s.m, s.gamma.data(), 5, 3));
+  const int64_t V = s.m.num_vertices();
+  for (int t = 0; t < 5; ++t) {
+    Eigen::MatrixXd X = s.m.skinning->deform(s.gamma.data() + t * kNumKeypoints * 3);
+    X = X.rowwise() - X.colwise().mean();
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> Y(out.X.value().data() + t * V * 3, V, 3);
+    CHECK((Y - X).cwiseAbs().maxCoeff() < 1e-9);
+  }
+}
+
+TEST_CASE("skinning prior: the whole pipeline passes gradcheck w.r.t. the parameters") {
+  SkinningCase s = skinning_case(2 * SmfConfig::preset("tiny").window);
+  SmfModel<double> model(s.c);
+  const int W = s.c.window, T = 2 * W;
+  const Var<double> prior = skinning_jacobians(s.m, s.gamma.data(), T, 3);
+  const Var<double> z = Var<double>::constant(model.motion_codes(s.gamma));
+  auto X_gt = smf::test::randn({T, s.m.num_vertices(), 3});
+  auto J_gt = smf::test::randn({T, s.m.num_faces(), 9});
+  std::mt19937_64 rng(6);
+  std::vector<Tensor<double>> params;  // every parameter but the (frozen) Kinetic Codes
+  for (auto& np : model.named_parameters())
+    if (np.first.rfind("codes.", 0) != 0) params.push_back(Tensor<double>::randn(np.second.shape(), rng, 0.3));
+  auto f = [&](const V& p) {
+    std::vector<Var<double>> all;
+    size_t i = 0;
+    for (auto& np : model.named_parameters()) all.push_back(np.first.rfind("codes.", 0) == 0 ? np.second : p[i++]);
+    model.set_parameters(all);
+    MeshFeatures<double> mf = model.mesh_features(s.m);
+    TemporalState<double> state = model.initial_state(s.m);
+    Var<double> total;
+    for (int w = 0; w < 2; ++w) {
+      auto out = model.forward_window(s.m, mf, slice(z, 0, w * W, (w + 1) * W), state, slice(prior, 0, w * W, (w + 1) * W));
+      Var<double> l = smf_loss(out.X, slice(Var<double>::constant(X_gt), 0, w * W, (w + 1) * W), out.J,
+                               slice(Var<double>::constant(J_gt), 0, w * W, (w + 1) * W), s.m.area_bases, 0.5);
+      total = total.defined() ? total + l : l;
+    }
+    return total;
+  };
+  GradcheckOptions opt;
+  opt.max_points_per_input = 6;
+  auto r = gradcheck(f, params, opt);
+  CHECK_MESSAGE(r.ok, r.report);
+  CHECK_MESSAGE(r.checked > 200, r.report);
 }

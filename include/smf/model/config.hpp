@@ -4,6 +4,9 @@
 //   SmfConfig::preset("default" | "fast" | "tiny"), config_to_json(cfg), config_from_json(j)
 // Ablations are fields: use_kinetic_codes = false feeds gamma-delta to f_D directly;
 // use_temporal = false predicts each frame alone (NJF-style); keypoint_dim = 2 for 2D keypoints.
+// deformation_prior = "rest" is the paper's f_D (J = J0 + f_D); "skinning" predicts a correction to
+// the Jacobians of the keypoint skinning (data/keypoint_skinning.hpp): J = J^S + f_D(J^S, z, C), with
+// the faces' skinning weights among PointNet's inputs. Untrained, it is the keypoint skinning.
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -17,6 +20,7 @@ struct SmfConfig {
   int keypoint_dim = 3;
   bool use_kinetic_codes = true;
   bool use_temporal = true;
+  std::string deformation_prior = "rest";  // "rest" (paper) or "skinning"
 
   // Kinetic Codes autoencoder.
   int kc_dim = 128, kc_layers = 2, kc_heads = 4, kc_ff = 256;
@@ -44,13 +48,18 @@ struct SmfConfig {
 
   // Loss and optimization.
   double jacobian_weight = 0.05;
+  // Weight each face's Jacobian term by its area (over the mean area): an unweighted mean is
+  // carried by a few sliver faces (measured: median term 0.29, p99 199 on the generated set).
+  bool area_weighted_jacobian_loss = false;
   double lr = 1e-3, lr_min = 1e-5, grad_clip = 1.0;
   double character_height = 1.7;  // meshes are scaled to this height (metres) for the network
   uint64_t seed = 1;
 
   int motion_dim() const { return num_keypoints * keypoint_dim; }
   int state_dim() const { return 9 + augment; }
-  int face_input_dim() const { return 6 + wks_energies; }
+  bool skinning_prior() const { return deformation_prior == "skinning"; }
+  // [centroid 3, normal 3, WKS E] and, with the skinning prior, the face's 22 skinning weights.
+  int face_input_dim() const { return 6 + wks_energies + (skinning_prior() ? 22 : 0); }
 
   void validate() const {
     auto positive = [](int v, const char* name) {
@@ -67,6 +76,10 @@ struct SmfConfig {
     if (augment < 0) throw std::invalid_argument("SmfConfig: augment must be >= 0");
     if (kc_overlap < 0 || kc_overlap * 2 >= kc_chunk)
       throw std::invalid_argument("SmfConfig: kc_overlap must be in [0, kc_chunk / 2)");
+    if (deformation_prior != "rest" && deformation_prior != "skinning")
+      throw std::invalid_argument("SmfConfig: deformation_prior must be rest or skinning, got '" + deformation_prior + "'");
+    if (skinning_prior() && num_keypoints != 22)
+      throw std::invalid_argument("SmfConfig: the skinning prior needs the 22-keypoint tree, got num_keypoints " + std::to_string(num_keypoints));
     if (window_state != "carry" && window_state != "reset")
       throw std::invalid_argument("SmfConfig: window_state must be carry or reset, got '" + window_state + "'");
     if (fd_hidden.empty() || fc_hidden.empty()) throw std::invalid_argument("SmfConfig: fd_hidden and fc_hidden need at least one width");
@@ -97,11 +110,11 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,
-                                                jacobian_weight,
+                                                jacobian_weight, area_weighted_jacobian_loss,
                                                 lr, lr_min, grad_clip, character_height, seed)
 
 inline nlohmann::json config_to_json(const SmfConfig& c) { return nlohmann::json(c); }

@@ -3,6 +3,9 @@
 // last layer zero-initialized, and J_k = J0 + f_D(...). The first layer is split: its per-face part
 // [J0, C] is constant over frames (mesh_part, once per mesh at inference) and its code part is
 // shared by all faces of a frame, so the [T, F, hidden] pre-activation is one broadcast add.
+// With the skinning prior (config.deformation_prior) the Jacobian input and the residual's base are
+// the prior J^S [T, F, 9] of each frame instead of J0: J_k = J^S_k + f_D(J^S_k, z_k, C); its
+// first-layer part is then per frame and face (9 inputs: cheap next to the hidden layers).
 #include "smf/model/config.hpp"
 #include "smf/model/split_linear.hpp"
 #include "smf/nn.hpp"
@@ -16,20 +19,29 @@ class DeformationModule : public nn::Module<T> {
     this->register_module("mlp", mlp);
   }
 
-  // J0 [F, 9], C [F, c] -> the first layer's per-face part (bias included) [F, hidden0].
+  // J0 [F, 9], C [F, c] -> the first layer's per-face part (bias included) [F, hidden0]
+  // (without J0's part under the skinning prior, whose Jacobian input changes every frame).
   Var<T> mesh_part(const Var<T>& J0, const Var<T>& C) const {
+    if (config_.skinning_prior()) return split_linear_parts(mlp.layer(0), {Var<T>(), Var<T>(), C}, widths(), 2)[2];
     auto p = split_linear_parts(mlp.layer(0), {J0, Var<T>(), C}, widths());
     return p[0] + p[2];
   }
 
-  // mesh_part [F, h0], J0 [F, 9], codes z [T, K*D] -> Jacobians J [T, F, 9].
-  Var<T> forward(const Var<T>& mesh_part, const Var<T>& J0, const Var<T>& z) const {
+  // mesh_part [F, h0], J0 [F, 9], codes z [T, K*D], prior [T, F, 9] (the skinning prior's J^S;
+  // undefined for the rest prior) -> Jacobians J [T, F, 9].
+  Var<T> forward(const Var<T>& mesh_part, const Var<T>& J0, const Var<T>& z, const Var<T>& prior = Var<T>()) const {
     if (z.shape().rank() != 2 || z.shape()[1] != config_.motion_dim())
       shape_error("DeformationModule", "codes must be [T, " + std::to_string(config_.motion_dim()) + "], got " + z.shape().str());
     const int64_t F = mesh_part.shape()[0], h0 = mesh_part.shape()[1], T_ = z.shape()[0];
+    if (config_.skinning_prior() != prior.defined())
+      throw std::invalid_argument(std::string("DeformationModule: ") + (prior.defined() ? "a prior was given to a model without the skinning prior"
+                                                                                         : "the skinning prior needs the prior Jacobians"));
+    if (prior.defined() && prior.shape() != Shape{T_, F, 9}) shape_error("DeformationModule", prior.shape(), Shape{T_, F, 9}, "prior Jacobians");
     Var<T> motion = split_linear_parts(mlp.layer(0), {Var<T>(), z, Var<T>()}, widths(), 3)[1];  // [T, h0]
     Var<T> pre = reshape(mesh_part, {1, F, h0}) + reshape(motion, {T_, 1, h0});                // [T, F, h0]
-    return mlp.forward_from(1, pre) + J0;                                                       // [T, F, 9]
+    if (!prior.defined()) return mlp.forward_from(1, pre) + J0;                                 // [T, F, 9]
+    pre = pre + split_linear_parts(mlp.layer(0), {prior, Var<T>(), Var<T>()}, widths(), 3)[0];  // + J^S part [T, F, h0]
+    return mlp.forward_from(1, pre) + prior;
   }
 
   nn::MLP<T> mlp;

@@ -9,14 +9,18 @@
 //   model_keypoints(S, scale, D)     T by 66 keypoints (mesh units) -> T by K*D in network units,
 //                                    scaled, and projected orthographically for D = 2: the same
 //                                    input TrainingData builds
-//   RestPoseMotion(rest, annotation, scale, D, placement).run(gamma, sink)
-//                                    the "no motion" floor: the rest mesh, placed in every frame
-//                                    exactly as StreamingInference places its predictions
+//   BaselineMotion(rest, annotation, scale, D, placement, kind).run(gamma, sink)
+//                                    the rest pose held still, or the keypoint skinning, placed
+//                                    in every frame exactly as StreamingInference places its
+//                                    predictions
 //   codes_reconstruction(codes, gamma) -> mean keypoint distance |decode(encode(gd)) - gd|
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "smf/data/keypoint_skinning.hpp"
 #include "smf/data/projection.hpp"
 #include "smf/geom/metrics.hpp"
 #include "smf/model/frame_sink.hpp"
@@ -94,23 +98,37 @@ inline Eigen::MatrixXd model_keypoints(const Eigen::MatrixXd& S, double scale, i
   return D == 3 ? scaled : project_orthographic(scaled);
 }
 
-// The rest mesh held still and placed by the keypoints (placement.hpp), as StreamingInference
-// places a prediction: the error floor of a method that moves the body but never deforms it.
-class RestPoseMotion {
+// The two methods a user has without a trained model, placed by the keypoints (placement.hpp)
+// exactly as StreamingInference places a prediction:
+//   rest_pose          the rest mesh held still: the floor of a method that moves the body but
+//                      never deforms it;
+//   keypoint_skinning  linear blend skinning driven by the keypoints (data/keypoint_skinning.hpp;
+//                      2D keypoints lifted with the rest bone lengths).
+enum class Baseline { rest_pose, keypoint_skinning };
+
+inline const char* baseline_name(Baseline b) { return b == Baseline::rest_pose ? "rest pose (no motion)" : "keypoint skinning"; }
+
+class BaselineMotion {
  public:
   // rest, annotation  the target (validated); scale  network units per target unit; D  of gamma
-  RestPoseMotion(const Mesh& rest, const KeypointAnnotation& a, double scale, int D, Placement mode = Placement::absolute)
-      : rest_(rest), scale_(scale), placement_(Mesh{rest.V * scale, rest.F}, a, D, mode) {}
+  BaselineMotion(const Mesh& rest, const KeypointAnnotation& a, double scale, int D, Placement mode = Placement::absolute,
+                 Baseline kind = Baseline::rest_pose)
+      : rest_(rest), scale_(scale), placement_(Mesh{rest.V * scale, rest.F}, a, D, mode) {
+    if (kind == Baseline::keypoint_skinning) skinning_ = std::make_unique<KeypointSkinning>(Mesh{rest.V * scale, rest.F}, a);
+  }
 
   // gamma  T by K*D keypoints in network units
   void run(const Eigen::MatrixXd& gamma, const FrameSink& sink) const {
-    if (gamma.cols() != kNumKeypoints * placement_.keypoint_dim())
-      throw std::invalid_argument("RestPoseMotion: expected " + std::to_string(kNumKeypoints * placement_.keypoint_dim()) +
-                                  " keypoint values per frame, got " + std::to_string(gamma.cols()));
+    const int D = placement_.keypoint_dim();
+    if (gamma.cols() != kNumKeypoints * D)
+      throw std::invalid_argument("BaselineMotion: expected " + std::to_string(kNumKeypoints * D) + " keypoint values per frame, got " +
+                                  std::to_string(gamma.cols()));
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> g = gamma;  // rows contiguous
-    const Eigen::MatrixXd X = rest_.V * scale_;
+    const Eigen::MatrixXd still = rest_.V * scale_;
     for (Eigen::Index t = 0; t < g.rows(); ++t) {
-      const Eigen::RowVector3d tau = placement_.translation(X, g.data() + t * g.cols(), g.data());
+      const double* gt = g.data() + t * g.cols();
+      const Eigen::MatrixXd X = skinning_ ? skinning_->deform(gt, D) : still;
+      const Eigen::RowVector3d tau = placement_.translation(X, gt, g.data());
       sink(t, (X.rowwise() + tau) / scale_);
     }
   }
@@ -119,6 +137,7 @@ class RestPoseMotion {
   Mesh rest_;
   double scale_;
   KeypointPlacement placement_;
+  std::unique_ptr<KeypointSkinning> skinning_;
 };
 
 struct CodesReconstruction {

@@ -4,9 +4,13 @@
 // local bases B of the Jacobian loss, and the per-face network input
 //   [centroid 3, normal 3, WKS E]
 // with centroids centred on the bounding box and divided by its height, so the features do not
-// depend on where the character stands or on its units.
+// depend on where the character stands or on its units. Given the keypoint annotation (the
+// skinning prior), also the keypoint skinning of the rest mesh, its per-face weights appended to
+// the network input [.., 22 weights], and skinning_jacobians(): the prior J^S of a window.
 #include <memory>
 
+#include "smf/data/keypoint_skinning.hpp"
+#include "smf/geom/face_areas.hpp"
 #include "smf/geom/face_bases.hpp"
 #include "smf/geom/face_centroids.hpp"
 #include "smf/geom/face_normals.hpp"
@@ -33,15 +37,19 @@ struct MeshInputs {
   std::shared_ptr<const PoissonSolver> solver;
   Var<T> J0;           // [F, 9] rest Jacobians, row-major 3x3 (I - n n^T)
   Tensor<T> bases;     // [F, 3, 2] local bases B_f
-  Var<T> face_inputs;  // [F, 6 + E]
+  Tensor<T> area_bases;  // [F, 3, 2] B_f sqrt(area_f / mean area): the area-weighted Jacobian loss
+  Var<T> face_inputs;  // [F, 6 + E (+ 22)]
+  std::shared_ptr<const KeypointSkinning> skinning;  // with an annotation (the skinning prior)
+  const Tensor<T>& loss_bases(bool area_weighted) const { return area_weighted ? area_bases : bases; }
   int64_t num_faces() const { return rest.F.rows(); }
   int64_t num_vertices() const { return rest.V.rows(); }
 };
 
-// wks: #F by E per-face Wave Kernel Signature of `rest`.
+// wks: #F by E per-face Wave Kernel Signature of `rest`; annotation: its keypoint faces, for the
+// skinning prior (null: none).
 template <class T>
 MeshInputs<T> make_mesh_inputs(const Mesh& rest, const Eigen::MatrixXd& wks,
-                               std::shared_ptr<const PoissonSolver> solver = nullptr) {
+                               std::shared_ptr<const PoissonSolver> solver = nullptr, const KeypointAnnotation* annotation = nullptr) {
   const int64_t F = rest.F.rows();
   if (wks.rows() != F)
     throw std::invalid_argument("make_mesh_inputs: WKS has " + std::to_string(wks.rows()) + " rows for " +
@@ -55,24 +63,53 @@ MeshInputs<T> make_mesh_inputs(const Mesh& rest, const Eigen::MatrixXd& wks,
   for (int64_t f = 0; f < F; ++f)
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 2; ++c) m.bases[(f * 3 + r) * 2 + c] = T(B(f, 3 * c + r));
+  const Eigen::VectorXd area = face_areas(rest.V, rest.F);
+  const Eigen::VectorXd root_weight = (area / std::max(area.mean(), 1e-300)).cwiseSqrt();
+  m.area_bases = Tensor<T>::empty({F, 3, 2});
+  for (int64_t f = 0; f < F; ++f)
+    for (int i = 0; i < 6; ++i) m.area_bases[f * 6 + i] = m.bases[f * 6 + i] * T(root_weight[f]);
   const Eigen::RowVector3d lo = rest.V.colwise().minCoeff(), hi = rest.V.colwise().maxCoeff();
   const double height = std::max(hi.y() - lo.y(), 1e-12);
   const Eigen::MatrixXd centroids = (face_centroids(rest.V, rest.F).rowwise() - 0.5 * (lo + hi)) / height;
-  Eigen::MatrixXd in(F, 6 + wks.cols());
-  in << centroids, face_normals(rest.V, rest.F), wks;
+  Eigen::MatrixXd skin_weights(F, 0);
+  if (annotation) {
+    m.skinning = std::make_shared<const KeypointSkinning>(rest, *annotation);
+    skin_weights = m.skinning->face_weights();
+  }
+  Eigen::MatrixXd in(F, 6 + wks.cols() + skin_weights.cols());
+  in << centroids, face_normals(rest.V, rest.F), wks, skin_weights;
   m.face_inputs = Var<T>::constant(to_tensor<T>(in, {F, in.cols()}));
   return m;
 }
 
 // The same with the WKS computed for the config (k eigenpairs, E energies), cached on disk in
-// wks_cache_dir when it is not empty (keyed by a hash of the mesh).
+// wks_cache_dir when it is not empty (keyed by a hash of the mesh), and the annotation used when
+// the config asks for the skinning prior (which then needs it).
 template <class T>
-MeshInputs<T> prepare_mesh_inputs(const Mesh& rest, const SmfConfig& config, const std::string& wks_cache_dir = "") {
+MeshInputs<T> prepare_mesh_inputs(const Mesh& rest, const SmfConfig& config, const std::string& wks_cache_dir = "",
+                                  const KeypointAnnotation* annotation = nullptr) {
   WksOptions opt;
   opt.k = config.wks_eigenpairs;
   opt.energies = config.wks_energies;
   opt.cache_dir = wks_cache_dir;
-  return make_mesh_inputs<T>(rest, face_wks(rest, opt));
+  if (config.skinning_prior() && !annotation)
+    throw std::invalid_argument("prepare_mesh_inputs: the skinning prior needs the mesh's keypoint annotation");
+  return make_mesh_inputs<T>(rest, face_wks(rest, opt), nullptr, config.skinning_prior() ? annotation : nullptr);
+}
+
+// The prior Jacobians of n frames: keypoint skinning of m.rest driven by gamma (n frames of K*D
+// values, network units; D = 2 lifted), then each frame's Jacobians -> [n, F, 9]. Undefined when
+// m has no skinning (the rest prior).
+template <class T, class S>
+Var<T> skinning_jacobians(const MeshInputs<T>& m, const S* gamma, int64_t n, int D) {
+  if (!m.skinning) return Var<T>();
+  const int64_t F = m.num_faces();
+  Tensor<T> J = Tensor<T>::empty({n, F, 9});
+  for (int64_t t = 0; t < n; ++t) {
+    const Eigen::MatrixXd X = m.skinning->deform(gamma + t * kNumKeypoints * D, D);
+    J.matrix(n * F, 9).middleRows(t * F, F) = jacobians(m.solver->gradient(), X).template cast<T>();
+  }
+  return Var<T>::constant(std::move(J));
 }
 
 }  // namespace smf

@@ -71,10 +71,11 @@ class SmfModel : public nn::Module<T> {
     return temporal ? temporal->initial_state(m.num_faces()) : TemporalState<T>{};
   }
 
-  // z [W, K*D] for one window -> its Jacobians and centred vertices.
+  // z [W, K*D] for one window -> its Jacobians and centred vertices. prior [W, F, 9]: the
+  // skinning prior's Jacobians of the window (skinning_jacobians), undefined for the rest prior.
   WindowOutput<T> forward_window(const MeshInputs<T>& m, const MeshFeatures<T>& mf, const Var<T>& z,
-                                 TemporalState<T>& state) const {
-    Var<T> J = deformation.forward(mf.fd_part, m.J0, z);  // [W, F, 9]
+                                 TemporalState<T>& state, const Var<T>& prior = Var<T>()) const {
+    Var<T> J = deformation.forward(mf.fd_part, m.J0, z, prior);  // [W, F, 9]
     if (temporal) J = temporal->forward(J, m.J0, state);
     const int64_t W = J.shape()[0], F = J.shape()[1];
     Var<T> X = poisson_solve(m.solver, reshape(J, {W, F, 3, 3}));

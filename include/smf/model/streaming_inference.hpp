@@ -8,7 +8,8 @@
 //   PointNet features C and f_D's per-face first-layer part, cut into face chunks, and the
 //   keypoint-face placement.
 // Once per motion: the Kinetic Codes of the whole motion ([T, K*D]: tiny).
-// Then window by window (W = config.window frames): per face chunk, f_D on the window's codes
+// Then window by window (W = config.window frames): the skinning prior's Jacobians of the window
+//   (keypoint skinning of the target, when the model has that prior); per face chunk, f_D on the window's codes
 //   ([W, chunk, hidden] activations: a whole [W, F, 256] one is ~1 GB at 30k faces) and the
 //   temporal module with that chunk's state carried to the next window; every part of f_D and f_C
 //   is per face, so chunking faces changes nothing but the memory. One Poisson solve for the
@@ -98,9 +99,9 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
     if (wks->rows() != F || wks->cols() != c.wks_energies)
       throw std::invalid_argument("StreamingInference: WKS is " + std::to_string(wks->rows()) + " by " + std::to_string(wks->cols()) +
                                   ", expected " + std::to_string(F) + " by " + std::to_string(c.wks_energies));
-    t.inputs = make_mesh_inputs<T>(scaled, *wks);
+    t.inputs = make_mesh_inputs<T>(scaled, *wks, nullptr, c.skinning_prior() ? &a : nullptr);
   } else {
-    t.inputs = prepare_mesh_inputs<T>(scaled, c, opt.wks_cache_dir);
+    t.inputs = prepare_mesh_inputs<T>(scaled, c, opt.wks_cache_dir, &a);
   }
   t.placement = KeypointPlacement(scaled, a, c.keypoint_dim, opt.placement);
   NoGradGuard guard;
@@ -149,8 +150,10 @@ class StreamingInference {
       const int64_t w = std::min(W, n - start);
       Var<T> zw = slice(codes, 0, start, start + w);  // [w, K*D]
       Tensor<T> J = Tensor<T>::empty({w, F, 3, 3});
+      const Var<T> prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim));  // [w, F, 9] or none
       for (size_t i = 0; i < chunks; ++i) {
-        Var<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], zw);  // [w, chunk, 9]
+        const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, target_.chunk_begin[i], target_.chunk_begin[i + 1]) : Var<T>();
+        Var<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], zw, prior_chunk);  // [w, chunk, 9]
         if (model_.temporal) Jc = model_.temporal->forward(Jc, target_.J0[i], state[i]);
         const int64_t b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
         for (int64_t t = 0; t < w; ++t)

@@ -48,6 +48,8 @@ struct TrainerOptions {
   int warmup_windows = -1;             // preceding windows run without gradients; -1: from the start
   int val_every = 100, ckpt_every = 200, log_every = 10;
   int max_val_sequences = 8;           // per validation set, spread over it
+  int rest_every = 0;                  // > 0: one motion-field step in rest_every (drawn) trains on a
+                                       // character's rest pose held still (TrainingData::rest_window)
   uint64_t seed = 1;
   bool resume = false;
   bool verbose = true;                 // progress lines on stderr
@@ -105,9 +107,10 @@ inline SequenceEvaluation evaluate_sequence(const SmfModel<float>& model, const 
   for (int t0 = 0; t0 < s.frames; t0 += W) {
     const int n = std::min(W, s.frames - t0);
     const WindowTargets gt = data.targets(i, t0, n);
-    auto out = model.forward_window(m, mf, slice(z, 0, t0, t0 + n), state);
+    auto out = model.forward_window(m, mf, slice(z, 0, t0, t0 + n), state, data.prior(i, t0, n));
     Var<float> Xg = Var<float>::constant(gt.X);
-    e.loss += double(smf_loss(out.X, Xg, out.J, Var<float>::constant(gt.J), m.bases, model.config.jacobian_weight).value()[0]) * n;
+    e.loss += double(smf_loss(out.X, Xg, out.J, Var<float>::constant(gt.J), m.loss_bases(model.config.area_weighted_jacobian_loss),
+                              model.config.jacobian_weight).value()[0]) * n;
     const Tensor<float> Xc = centre_frames(Xg).value();
     for (int t = 0; t < n; ++t) {
       auto frame = [&](const Tensor<float>& X) {
@@ -305,10 +308,31 @@ class Trainer {
     return loss.value()[0];
   }
 
+  // One window of a training character's rest pose, held still: the target is the rest mesh.
+  double rest_pose_step(int64_t step, int i, nn::Adam<float>& adam) {
+    const MeshInputs<float>& m = data_->inputs(i);
+    const int W = model_->config.window;
+    auto [gamma, gt] = data_->rest_window(data_->sequence(i).character, W);
+    Var<float> z;
+    {
+      NoGradGuard guard;  // the codes are frozen in this stage
+      z = Var<float>::constant(model_->motion_codes(gamma));
+    }
+    TemporalState<float> state = model_->initial_state(m);
+    MeshFeatures<float> mf = model_->mesh_features(m);
+    auto out = model_->forward_window(m, mf, z, state, skinning_jacobians(m, gamma.data(), W, model_->config.keypoint_dim));
+    Var<float> loss = smf_loss(out.X, Var<float>::constant(gt.X), out.J, Var<float>::constant(gt.J),
+                               m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight);
+    backward(loss);
+    finish_step(step, loss, adam, "motion field (rest pose)");
+    return loss.value()[0];
+  }
+
   double motion_field_step(int64_t step, nn::Adam<float>& adam) {
     tape<float>().clear();
     Rng rng = step_rng(step);
     const int i = train_[size_t(rng.below(int(train_.size())))];
+    if (options_.rest_every > 0 && rng.below(options_.rest_every) == 0) return rest_pose_step(step, i, adam);
     const TrainingSequence& s = data_->sequence(i);
     const MeshInputs<float>& m = data_->inputs(i);
     const int W = model_->config.window, full = s.frames / W;
@@ -321,7 +345,8 @@ class Trainer {
     if (model_->temporal && warm > 0) {
       NoGradGuard guard;
       MeshFeatures<float> mf0 = model_->mesh_features(m);
-      for (int w = first - warm; w < first; ++w) model_->forward_window(m, mf0, slice(z, 0, w * W, (w + 1) * W), state);
+      for (int w = first - warm; w < first; ++w)
+        model_->forward_window(m, mf0, slice(z, 0, w * W, (w + 1) * W), state, data_->prior(i, w * W, W));
       state.detach();
     }
     MeshFeatures<float> mf = model_->mesh_features(m);
@@ -330,9 +355,9 @@ class Trainer {
     Var<float> total;
     for (int w = 0; w < h; ++w) {
       const int a = (first + w) * len;
-      auto out = model_->forward_window(m, mf, slice(z, 0, a, a + len), state);
+      auto out = model_->forward_window(m, mf, slice(z, 0, a, a + len), state, data_->prior(i, a, len));
       Var<float> l = smf_loss(out.X, slice(Xg, 0, w * len, (w + 1) * len), out.J, slice(Jg, 0, w * len, (w + 1) * len),
-                              m.bases, model_->config.jacobian_weight);
+                              m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight);
       total = total.defined() ? total + l : l;
     }
     total = total * (1.0f / float(h));
@@ -367,7 +392,7 @@ class Trainer {
     const nlohmann::json st = {{"stage", stage}, {"step", done}, {"seconds", secs}, {"seed", options_.seed},
                                {"loss_sum", loss_sum}, {"loss_count", loss_count},
                                {"kc_steps", options_.kc_steps}, {"steps", options_.steps},
-                               {"window_count", options_.window_count}, {"log", log}};
+                               {"window_count", options_.window_count}, {"rest_every", options_.rest_every}, {"log", log}};
     save_model_checkpoint(checkpoint_path(), *model_, st, adam);
   }
 

@@ -6,6 +6,8 @@
 //   data.compute_codes(model)         z [T, K*D] per sequence from the frozen Kinetic Codes, cached
 //   data.targets(i, t0, n)            X_gt [n, V, 3] and J_gt [n, F, 9] of frames [t0, t0 + n),
 //                                     streamed from frames.npy (only those rows are read)
+//   data.prior(i, t0, n)              the skinning prior's Jacobians [n, F, 9] of those frames
+//                                     (undefined for the rest prior)
 // Every character is scaled to config.character_height (its rest bounding-box height along y),
 // with its frames and keypoints, so the network sees one scale and errors are in the metric's
 // 1.7 m convention. A non-finite frame or keypoint is reported naming the sequence and frame.
@@ -26,6 +28,7 @@ struct TrainingCharacter {
   std::string name;
   double scale = 1;            // applied to the rest mesh, frames and keypoints
   MeshInputs<float> inputs;    // of the scaled rest mesh
+  Eigen::MatrixXd rest_keypoints;  // 22 by 3, of the scaled rest mesh (its annotation)
 };
 
 struct TrainingSequence {
@@ -65,7 +68,8 @@ class TrainingData {
       auto it = by_hash.find(h);
       if (it == by_hash.end()) {
         it = by_hash.emplace(h, int(characters_.size())).first;
-        characters_.push_back(make_character(meta["character"].get<std::string>(), rest, wks_cache_dir, where));
+        const KeypointAnnotation a = loader.annotation(name);
+        characters_.push_back(make_character(meta["character"].get<std::string>(), rest, a, wks_cache_dir, where));
       }
       s.character = it->second;
       const double scale = characters_[size_t(s.character)].scale;
@@ -97,6 +101,32 @@ class TrainingData {
     for (auto& s : sequences_) s.codes = model.motion_codes(s.gamma);
   }
 
+  Var<float> prior(int i, int t0, int n) const {
+    const TrainingSequence& s = sequence(i);
+    if (t0 < 0 || n < 0 || t0 + n > s.frames) throw std::out_of_range("TrainingData::prior: frames outside the sequence " + s.name);
+    return skinning_jacobians(inputs(i), s.gamma.data() + int64_t(t0) * config_.motion_dim(), n, config_.keypoint_dim);
+  }
+
+  // The rest pose of character c held still for n frames: keypoints gamma [n, K, D] (projected for
+  // D = 2) and targets X = rest, J = J0. Training on it keeps the model's answer to "no motion"
+  // the rest mesh (the identity test).
+  std::pair<Tensor<float>, WindowTargets> rest_window(int c, int n) const {
+    const TrainingCharacter& ch = character(c);
+    Eigen::MatrixXd S(1, 3 * kNumKeypoints);
+    for (int k = 0; k < kNumKeypoints; ++k) S.block<1, 3>(0, 3 * k) = ch.rest_keypoints.row(k);
+    if (config_.keypoint_dim == 2) S = project_orthographic(S);
+    const int64_t V = ch.inputs.num_vertices(), F = ch.inputs.num_faces(), KD = S.cols();
+    Tensor<float> gamma = Tensor<float>::empty({n, config_.num_keypoints, config_.keypoint_dim});
+    WindowTargets out{Tensor<float>::empty({n, V, 3}), Tensor<float>::empty({n, F, 9})};
+    for (int t = 0; t < n; ++t) {
+      for (int64_t j = 0; j < KD; ++j) gamma[t * KD + j] = float(S(0, j));
+      for (int64_t v = 0; v < V; ++v)
+        for (int d = 0; d < 3; ++d) out.X[(t * V + v) * 3 + d] = float(ch.inputs.rest.V(v, d));
+      std::copy_n(ch.inputs.J0.value().data(), F * 9, out.J.data() + t * F * 9);
+    }
+    return {std::move(gamma), std::move(out)};
+  }
+
   WindowTargets targets(int i, int t0, int n) const {
     const TrainingSequence& s = sequence(i);
     const TrainingCharacter& ch = character(s.character);
@@ -117,7 +147,8 @@ class TrainingData {
   }
 
  private:
-  TrainingCharacter make_character(const std::string& name, Mesh rest, const std::string& cache_dir, const std::string& where) const {
+  TrainingCharacter make_character(const std::string& name, Mesh rest, const KeypointAnnotation& a, const std::string& cache_dir,
+                                   const std::string& where) const {
     TrainingCharacter ch;
     ch.name = name;
     try {
@@ -126,12 +157,13 @@ class TrainingData {
       throw std::runtime_error(where + "/rest.obj: " + e.what());
     }
     rest.V *= ch.scale;
+    ch.rest_keypoints = keypoint_positions(rest, a);
     WksOptions wo;
     wo.k = config_.wks_eigenpairs;
     wo.energies = config_.wks_energies;
     wo.cache_dir = cache_dir;
     if (!cache_dir.empty()) std::filesystem::create_directories(cache_dir);
-    ch.inputs = make_mesh_inputs<float>(rest, face_wks(rest, wo));
+    ch.inputs = make_mesh_inputs<float>(rest, face_wks(rest, wo), nullptr, config_.skinning_prior() ? &a : nullptr);
     return ch;
   }
 

@@ -1,0 +1,131 @@
+// Does a model move the mesh? The three checks a model that returns the rest pose fails:
+//   identity  driven by the target's own rest keypoints, the bundled models return the rest mesh
+//             (within 0.5 cm, characters at 1.7 m) on a generated character and on sydney.md2;
+//   motion    on a character and a motion category it never saw, the bundled 3D model's vertex
+//             error is at most half the rest pose's;
+//   overfit   a small model trained on one sequence drives its error below 1 cm (and well below
+//             where it started) within a bounded number of steps.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "smf/data/character.hpp"
+#include "smf/data/motion.hpp"
+#include "smf/data/read_mesh.hpp"
+#include "smf/data/sequence.hpp"
+#include "smf/model/evaluation.hpp"
+#include "smf/model/model_checkpoint.hpp"
+#include "smf/model/streaming_inference.hpp"
+#include "smf/model/trainer.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace smf;
+
+namespace {
+
+const std::string kModels = std::string(SMF_SOURCE_DIR) + "/models/";
+const std::string kSydney = "/usr/share/assimp/models/MD2/sydney.md2";  // Debian's assimp-testmodels
+
+struct Target {
+  std::string name;
+  Mesh mesh;
+  KeypointAnnotation annotation;
+};
+
+Target generated_human(uint64_t seed, int faces) {
+  Character ch = make_character(sample_body_shape(BodyKind::Human, seed), {faces, seed, true}, "human");
+  return {"generated human " + std::to_string(seed), ch.rest, character_annotation(ch)};
+}
+
+Target sydney() {
+  REQUIRE_MESSAGE(std::filesystem::exists(kSydney), kSydney << " is missing: install Debian's assimp-testmodels (scripts/install_deps.sh)");
+  Mesh m = read_mesh(kSydney);
+  return {"sydney.md2", m, read_keypoint_annotation(std::string(SMF_SOURCE_DIR) + "/data/annotations/sydney.json", int(m.F.rows()))};
+}
+
+// Runs `model` on keypoints S (T by 66, the target's units) -> mean vertex distance (cm at 1.7 m)
+// to `truth(t)` (the validated mesh's vertices), over the frames.
+template <class Truth>
+double model_error_cm(const SmfModel<float>& model, const Target& t, const Eigen::MatrixXd& S, Truth truth) {
+  InferenceOptions o;
+  o.source = t.name;
+  StreamingInference<float> inf(model, t.mesh, t.annotation, o);
+  const Eigen::MatrixXd g = model_keypoints(S, inf.target().scale, model.config.keypoint_dim);
+  const double cm = centimetre_scale(inf.target().rest);
+  double sum = 0;
+  inf.run(to_tensor<float>(g, {g.rows(), kNumKeypoints, model.config.keypoint_dim}), [&](int64_t f, const Eigen::MatrixXd& X) {
+    sum += cm * (X - truth(f, inf.target().rest)).rowwise().norm().mean();
+  });
+  return sum / double(S.rows());
+}
+
+// The target's rest keypoints held for T frames (T by 66).
+Eigen::MatrixXd still_keypoints(const Target& t, int T) {
+  MeshReport report;
+  ValidateOptions quiet;
+  quiet.quiet = true;
+  const Mesh valid = validate_mesh(t.mesh, t.name, &report, quiet);
+  const Eigen::MatrixXd P = keypoint_positions(valid, renumber_annotation(t.annotation, report.dropped_faces, int(t.mesh.F.rows()), t.name));
+  Eigen::MatrixXd S(T, 3 * kNumKeypoints);
+  for (int k = 0; k < kNumKeypoints; ++k) S.middleCols(3 * k, 3).rowwise() = P.row(k);
+  return S;
+}
+
+}  // namespace
+
+TEST_CASE("motion quality: the bundled models driven by the target's rest keypoints return the rest mesh (identity)") {
+  for (const char* file : {"smf_3d.smfc", "smf_2d.smfc"}) {
+    const auto model = load_model_checkpoint(kModels + file);
+    for (const Target& t : {generated_human(77, 1500), sydney()}) {
+      const double e = model_error_cm(*model, t, still_keypoints(t, 40), [](int64_t, const Mesh& rest) { return rest.V; });
+      INFO(file << " on " << t.name << ": " << e << " cm from the rest mesh");
+      CHECK(e <= 0.5);
+    }
+  }
+}
+
+TEST_CASE("motion quality: on an unseen character and motion the bundled 3D model moves the limbs (half the rest pose's error)") {
+  const auto model = load_model_checkpoint(kModels + "smf_3d.smfc");
+  Character ch = make_character(sample_body_shape(BodyKind::Human, 4242), {1400, 4242, true}, "human");
+  const KeypointAnnotation a = character_annotation(ch);
+  for (const char* category : {"punches", "arm_raises"}) {  // held out of the bundled model's training
+    const Sequence s = animate(ch, procedural_motion(category, ch.skeleton, 64, 30, 9), a);
+    const Target t{"unseen human", ch.rest, a};
+    const double e = model_error_cm(*model, t, s.keypoints, [&](int64_t f, const Mesh&) { return s.frames[size_t(f)]; });
+    double still = 0;
+    const double scale = 1.7 / (ch.rest.V.col(1).maxCoeff() - ch.rest.V.col(1).minCoeff());
+    BaselineMotion(ch.rest, a, scale, 3).run(model_keypoints(s.keypoints, scale, 3), [&](int64_t f, const Eigen::MatrixXd& X) {
+      still += centimetre_scale(ch.rest) * (X - s.frames[size_t(f)]).rowwise().norm().mean();
+    });
+    still /= s.num_frames();
+    INFO(category << ": model " << e << " cm, rest pose " << still << " cm");
+    CHECK(e <= 0.5 * still);
+  }
+}
+
+TEST_CASE("motion quality: a small model overfits one sequence below 1 cm") {
+  smf_test::TempDir dir("overfit", true);
+  Character ch = make_character(sample_body_shape(BodyKind::Human, 31), {700, 31, true}, "human");
+  const Sequence s = animate(ch, procedural_motion("kicks", ch.skeleton, 64, 30, 5), character_annotation(ch));
+  const std::string root = dir.path.string();
+  write_sequence(root + "/seq", s);
+  nlohmann::json split = {{"seed", 0}, {"characters", {{"human", "test"}}}, {"test_characters", nlohmann::json::array()}};
+  split["by_motion"] = {{"train", {"seq"}}, {"test", nlohmann::json::array()}};
+  split["by_character"] = {{"train", {"seq"}}, {"test", nlohmann::json::array()}};
+  std::ofstream(root + "/split.json") << split.dump(1);
+
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.deformation_prior = "skinning", c.area_weighted_jacobian_loss = true, c.use_kinetic_codes = false;
+  c.fd_hidden = {64, 64}, c.face_feature_dim = 16, c.pn_local = 32, c.pn_global = 32, c.pn_hidden = 32;
+  c.window = 16, c.lr = 3e-3, c.lr_min = 1e-4;
+  TrainerOptions o;
+  o.dataset = root, o.out = root + "/run", o.steps = 400, o.kc_steps = 0, o.val_every = 1000, o.ckpt_every = 1000, o.verbose = false;
+  Trainer trainer(c, o);
+  const double before = evaluate_sequence(trainer.model(), trainer.data(), trainer.train_set()[0]).vertex_cm;
+  trainer.run();
+  const double after = evaluate_sequence(trainer.model(), trainer.data(), trainer.train_set()[0]).vertex_cm;
+  INFO("training error " << before << " cm -> " << after << " cm in " << o.steps << " steps");
+  CHECK(after < 1.0);
+  CHECK(after < 0.6 * before);
+}
