@@ -1,7 +1,10 @@
 // transfer: animate a target mesh with a keypoint motion through a trained SMF checkpoint.
 //   transfer --checkpoint model.smf --mesh target.obj|.md2 --annotation keypoints.json
 //            --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]
-//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-obj] --out DIR
+//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit] [--no-obj] [--preview PNG] --out DIR
+// --preview writes a contact sheet of 8 evenly spaced frames (front and side views, data/preview.hpp).
+// A 3D motion is first fitted to the target (data/fit_motion.hpp: the target's bone lengths, the
+// motion's heading turned to the target's facing); --no-fit plays its keypoints as they are.
 // writes DIR/frame_0000.obj ... (one per frame, the target's units) and DIR/frames.npy
 // (T x V x 3 float32). Every input is checked (checkpoint config, motion's keypoint count and
 // dimension against the model's, mesh, annotation) before any network work.
@@ -10,7 +13,9 @@
 #include <iostream>
 #include <map>
 
+#include "smf/data/fit_motion.hpp"
 #include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/preview.hpp"
 #include "smf/data/md2.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
@@ -24,7 +29,7 @@ namespace {
   std::cerr << "transfer: " << why << "\n"
             << "usage: transfer --checkpoint M --mesh target.obj|.md2 --annotation A.json\n"
             << "                --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]\n"
-            << "                [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-obj] --out DIR\n";
+            << "                [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit] [--no-obj] [--preview PNG] --out DIR\n";
   std::exit(2);
 }
 
@@ -36,10 +41,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a;
-  bool write_objs = true;
+  bool write_objs = true, fit = true;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--no-obj") { write_objs = false; continue; }
+    if (k == "--no-fit") { fit = false; continue; }
     if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
     a[k.substr(2)] = argv[++i];
   }
@@ -47,7 +53,8 @@ int main(int argc, char** argv) {
     if (!a.count(req)) usage(std::string("--") + req + " is required");
   for (const auto& kv : a)
     if (kv.first != "checkpoint" && kv.first != "mesh" && kv.first != "annotation" && kv.first != "motion" && kv.first != "out" &&
-        kv.first != "joint-map" && kv.first != "fps" && kv.first != "frames" && kv.first != "wks-cache" && kv.first != "face-chunk" && kv.first != "placement")
+        kv.first != "joint-map" && kv.first != "fps" && kv.first != "frames" && kv.first != "wks-cache" && kv.first != "face-chunk" && kv.first != "placement" &&
+        kv.first != "preview")
       usage("unknown option --" + kv.first);
   try {
     const auto t0 = std::chrono::steady_clock::now();
@@ -59,7 +66,7 @@ int main(int argc, char** argv) {
     const smf::Placement placement = smf::parse_placement(a.count("placement") ? a["placement"] : "absolute");
     mo.frames = a.count("frames") ? std::stoll(a["frames"]) : 0;
     mo.height = config.character_height;
-    const smf::KeypointMotion motion = smf::read_keypoint_motion(a["motion"], mo);
+    smf::KeypointMotion motion = smf::read_keypoint_motion(a["motion"], mo);
     if (motion.dim != config.keypoint_dim)
       throw std::invalid_argument(a["motion"] + ": a " + std::to_string(motion.dim) + "D motion, but " + a["checkpoint"] +
                                   " was trained on " + std::to_string(config.keypoint_dim) + "D keypoints");
@@ -86,15 +93,34 @@ int main(int argc, char** argv) {
     const std::string out = a["out"];
     std::filesystem::create_directories(out);
     const auto& target = inference.target();
+    if (fit && motion.dim == 3) motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
     smf::NpyFrameSink npy((std::filesystem::path(out) / "frames.npy").string(), motion.num_frames(), target.num_vertices());
     smf::ObjFrameSink obj(out, target.rest.F);
     const int64_t n = motion.num_frames();
+    std::vector<int64_t> shown;  // the preview's frames, evenly spaced
+    std::vector<Eigen::MatrixXd> shown_frames, shown_keypoints;
+    const int columns = int(std::min<int64_t>(8, n));
+    for (int i = 0; i < columns && a.count("preview"); ++i) shown.push_back(columns == 1 ? 0 : int64_t(i) * (n - 1) / (columns - 1));
     inference.run(smf::motion_tensor<float>(motion), [&](int64_t t, const Eigen::MatrixXd& V) {
       npy(t, V);
       if (write_objs) obj(t, V);
+      if (std::find(shown.begin(), shown.end(), t) != shown.end()) {
+        shown_frames.push_back(V);
+        if (motion.dim == 3) {
+          Eigen::MatrixXd P(smf::kNumKeypoints, 3);
+          for (int k = 0; k < smf::kNumKeypoints; ++k) P.row(k) = motion.keypoints.block<1, 3>(t, 3 * k) / target.scale;
+          shown_keypoints.push_back(P);
+        }
+      }
       if ((t + 1) % 32 == 0 || t + 1 == n) std::cerr << "\rtransfer: frame " << t + 1 << " / " << n << std::flush;
     });
     npy.finish();
+    if (a.count("preview")) {
+      smf::PreviewOptions po;
+      po.title = std::filesystem::path(a["mesh"]).filename().string() + " <- " + std::filesystem::path(a["motion"]).filename().string();
+      smf::write_preview_png(a["preview"], target.rest.F, shown_frames, shown, shown_keypoints, po);
+      std::cerr << "\ntransfer: preview " << a["preview"];
+    }
     const double t_run = seconds_since(t0) - t_prep;
     std::cerr << "\ntransfer: wrote " << n << " frames to " << out << " in " << t_run << " s (" << double(n) / t_run
               << " frames/s, writing included)\n";

@@ -145,8 +145,9 @@ inline void chunk(std::ostream& out, const char* type, const std::vector<uint8_t
   out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
 }
 
-// The canvas as an 8-bit palette PNG; IDAT is a zlib stream of stored deflate blocks.
-inline void write_png(std::ostream& out, const Canvas& c) {
+// The canvas as an 8-bit palette PNG (the plot palette unless `pal`, up to 256 colours, is given);
+// IDAT is a zlib stream of stored deflate blocks.
+inline void write_png(std::ostream& out, const Canvas& c, const std::vector<std::array<uint8_t, 3>>& pal = palette()) {
   static const uint8_t signature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
   out.write(reinterpret_cast<const char*>(signature), 8);
   std::vector<uint8_t> ihdr;
@@ -154,7 +155,7 @@ inline void write_png(std::ostream& out, const Canvas& c) {
   ihdr.insert(ihdr.end(), {8, 3, 0, 0, 0});  // bit depth 8, palette, deflate, filter 0, no interlace
   chunk(out, "IHDR", ihdr);
   std::vector<uint8_t> plte;
-  for (const auto& rgb : palette()) plte.insert(plte.end(), rgb.begin(), rgb.end());
+  for (const auto& rgb : pal) plte.insert(plte.end(), rgb.begin(), rgb.end());
   chunk(out, "PLTE", plte);
   std::vector<uint8_t> raw;  // each row: filter type 0, then its indices
   raw.reserve(size_t(c.h) * size_t(c.w + 1));

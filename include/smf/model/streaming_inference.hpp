@@ -51,6 +51,7 @@ struct InferenceTarget {
   double scale = 1.0;            // network units per target unit
   MeshInputs<T> inputs;          // of the scaled rest mesh
   KeypointPlacement placement;   // in network units
+  Eigen::Matrix<double, 22, 3> rest_keypoints;  // of the scaled rest mesh (its annotation), network units
   std::vector<int64_t> chunk_begin;     // [chunks + 1] face ranges
   std::vector<Var<T>> fd_part, J0;      // per chunk: [chunk, h0], [chunk, 9]
   int64_t num_faces() const { return rest.F.rows(); }
@@ -104,6 +105,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
     t.inputs = prepare_mesh_inputs<T>(scaled, c, opt.wks_cache_dir, &a);
   }
   t.placement = KeypointPlacement(scaled, a, c.keypoint_dim, opt.placement);
+  t.rest_keypoints = keypoint_positions(scaled, a);
   NoGradGuard guard;
   MeshFeatures<T> mf = model.mesh_features(t.inputs);
   for (int64_t b = 0; b < F; b += opt.face_chunk) t.chunk_begin.push_back(b);

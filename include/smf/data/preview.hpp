@@ -1,0 +1,120 @@
+#pragma once
+// A contact sheet of a mesh animation, to see at a glance whether a transfer moves the body:
+// one column per chosen frame, the front view (seen from +Z: x to the right, y up) above the side
+// view (seen from +X, the character's left: -z to the right), flat-shaded by a z-buffer
+// software rasterizer, keypoints drawn as dots, the frame number under each column. Every view
+// shares one scale and one floor line, so a body that slides or shrinks shows it.
+//   write_preview_png(path, F, frames, frame_numbers, keypoints, options)   written atomically
+//     F          #F by 3 faces
+//     frames     N poses (#V by 3 each, Y up)
+//     keypoints  N matrices 22 by 3 (or empty: none drawn)
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "smf/data/atomic_write.hpp"
+#include "smf/data/png_plot.hpp"
+
+namespace smf {
+
+struct PreviewOptions {
+  int cell = 220;           // pixels per view (square)
+  std::string title;        // written above the sheet
+};
+
+namespace preview_detail {
+using namespace png_plot_detail;
+constexpr int kShades = 200;       // palette entries 16 .. 16 + kShades - 1: the body's grey-blue ramp
+constexpr uint8_t kShadeBase = 16, kDot = kFirstSeries + 3;  // dots in the plot palette's red
+}  // namespace preview_detail
+
+inline void write_preview_png(const std::string& path, const Eigen::MatrixXi& F, const std::vector<Eigen::MatrixXd>& frames,
+                              const std::vector<int64_t>& frame_numbers, const std::vector<Eigen::MatrixXd>& keypoints = {},
+                              const PreviewOptions& opt = {}) {
+  using namespace png_plot_detail;
+  if (frames.empty()) throw std::invalid_argument("write_preview_png: no frames to draw");
+  if (frame_numbers.size() != frames.size() || (!keypoints.empty() && keypoints.size() != frames.size()))
+    throw std::invalid_argument("write_preview_png: frames, frame numbers and keypoints differ in count");
+  for (const auto& X : frames)
+    if (X.cols() != 3 || (F.size() && F.maxCoeff() >= X.rows()) || !X.allFinite())
+      throw std::invalid_argument("write_preview_png: a frame is not a finite #V by 3 pose of the faces");
+  // One scale for every view: the bounding box of all frames.
+  Eigen::RowVector3d lo = frames[0].colwise().minCoeff(), hi = frames[0].colwise().maxCoeff();
+  for (const auto& X : frames) lo = lo.cwiseMin(X.colwise().minCoeff()), hi = hi.cwiseMax(X.colwise().maxCoeff());
+  const int cell = opt.cell, top = opt.title.empty() ? 8 : 30, label = 24;
+  const double extent = std::max({hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z(), 1e-9});
+  const double scale = 0.9 * cell / extent;
+  const int n = int(frames.size());
+  Canvas c(n * cell, top + 2 * cell + label);
+  if (!opt.title.empty()) c.text(8, 8, opt.title, kBlack, 2);
+  std::vector<float> depth(size_t(c.w) * size_t(c.h));
+  const Eigen::RowVector3d mid = 0.5 * (lo + hi);
+  for (int i = 0; i < n; ++i) {
+    for (int view = 0; view < 2; ++view) {
+      const int ox = i * cell, oy = top + view * cell;
+      auto project = [&](const Eigen::RowVector3d& p, double& sx, double& sy, double& d) {
+        const double u = view == 0 ? p.x() - mid.x() : -(p.z() - mid.z());
+        const double w = view == 0 ? p.z() : p.x();  // towards the viewer
+        sx = ox + 0.5 * cell + scale * u;
+        sy = oy + 0.5 * cell - scale * (p.y() - mid.y());
+        d = w;
+      };
+      std::fill(depth.begin(), depth.end(), -std::numeric_limits<float>::infinity());
+      const Eigen::MatrixXd& X = frames[size_t(i)];
+      for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        const Eigen::RowVector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), e = X.row(F(f, 2));
+        const Eigen::Vector3d nrm = (b - a).cross(e - a).transpose();
+        if (nrm.norm() == 0) continue;
+        const Eigen::Vector3d to_viewer = view == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+        const double lit = std::abs(nrm.normalized().dot((to_viewer + Eigen::Vector3d(0.3, 0.5, 0.3)).normalized()));
+        const uint8_t colour = uint8_t(preview_detail::kShadeBase + std::min(preview_detail::kShades - 1, int(lit * preview_detail::kShades)));
+        double x[3], y[3], d[3];
+        project(a, x[0], y[0], d[0]), project(b, x[1], y[1], d[1]), project(e, x[2], y[2], d[2]);
+        const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+        if (std::abs(area) < 1e-12) continue;
+        const int x0 = std::max(ox, int(std::floor(std::min({x[0], x[1], x[2]})))), x1 = std::min(ox + cell - 1, int(std::ceil(std::max({x[0], x[1], x[2]}))));
+        const int y0 = std::max(oy, int(std::floor(std::min({y[0], y[1], y[2]})))), y1 = std::min(oy + cell - 1, int(std::ceil(std::max({y[0], y[1], y[2]}))));
+        for (int py = y0; py <= y1; ++py)
+          for (int px = x0; px <= x1; ++px) {
+            const double qx = px + 0.5, qy = py + 0.5;
+            const double w0 = ((x[1] - qx) * (y[2] - qy) - (x[2] - qx) * (y[1] - qy)) / area;
+            const double w1 = ((x[2] - qx) * (y[0] - qy) - (x[0] - qx) * (y[2] - qy)) / area;
+            const double w2 = 1 - w0 - w1;
+            if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+            const float z = float(w0 * d[0] + w1 * d[1] + w2 * d[2]);
+            float& zb = depth[size_t(py) * size_t(c.w) + size_t(px)];
+            if (z > zb) zb = z, c.set(px, py, colour);
+          }
+      }
+      // The floor (the lowest point over all frames) and the keypoints.
+      double fx, fy, fd;
+      project(Eigen::RowVector3d(mid.x(), lo.y(), mid.z()), fx, fy, fd);
+      c.line(ox + 4, int(fy), ox + cell - 5, int(fy), kGrey);
+      if (!keypoints.empty())
+        for (Eigen::Index k = 0; k < keypoints[size_t(i)].rows(); ++k) {
+          double kx, ky, kd;
+          project(keypoints[size_t(i)].row(k), kx, ky, kd);
+          for (int a = -2; a <= 2; ++a)
+            for (int b = -2; b <= 2; ++b)
+              if (a * a + b * b <= 5) c.set(int(kx) + a, int(ky) + b, preview_detail::kDot);
+        }
+    }
+    const std::string num = "frame " + std::to_string(frame_numbers[size_t(i)]);
+    c.text(i * cell + (cell - text_width(num, 2)) / 2, top + 2 * cell + 4, num, kBlack, 2);
+    if (i > 0) c.line(i * cell, top, i * cell, top + 2 * cell, kGrey);
+  }
+  std::vector<std::array<uint8_t, 3>> pal = palette();
+  pal.resize(preview_detail::kShadeBase, {255, 255, 255});
+  for (int s = 0; s < preview_detail::kShades; ++s) {
+    const double t = 0.25 + 0.75 * s / (preview_detail::kShades - 1.0);
+    pal.push_back({uint8_t(90 * t + 20), uint8_t(140 * t + 25), uint8_t(200 * t + 30)});
+  }
+  write_file_atomic(path, [&](std::ostream& out) { write_png(out, c, pal); });
+}
+
+}  // namespace smf

@@ -1,0 +1,68 @@
+#include "smf/data/fit_motion.hpp"
+
+#include <doctest/doctest.h>
+
+#include "smf/data/skeleton.hpp"
+
+using namespace smf;
+
+namespace {
+using P22 = Eigen::Matrix<double, kNumKeypoints, 3>;
+Eigen::MatrixXd as_rows(const std::vector<P22>& frames) {
+  Eigen::MatrixXd S(Eigen::Index(frames.size()), 3 * kNumKeypoints);
+  for (size_t t = 0; t < frames.size(); ++t)
+    for (int k = 0; k < kNumKeypoints; ++k) S.block<1, 3>(Eigen::Index(t), 3 * k) = frames[t].row(k);
+  return S;
+}
+P22 frame(const Eigen::MatrixXd& S, Eigen::Index t) {
+  P22 P;
+  for (int k = 0; k < kNumKeypoints; ++k) P.row(k) = S.block<1, 3>(t, 3 * k);
+  return P;
+}
+P22 skeleton_joints(uint64_t seed) {
+  // make_skeleton's T-pose of a sampled human: facing +Z, left +X.
+  return make_skeleton(sample_body_shape(BodyKind::Human, seed)).joints;
+}
+}  // namespace
+
+TEST_CASE("fit_keypoints_to_target: the target's own rest pose is left as it is") {
+  const P22 rest = skeleton_joints(2);
+  const Eigen::MatrixXd S = as_rows({rest, rest});
+  CHECK((fit_keypoints_to_target(S, rest) - S).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("fit_keypoints_to_target: another body's motion gets the target's bone lengths and facing") {
+  const P22 target = skeleton_joints(2), source = skeleton_joints(9);
+  // The source turned 100 degrees about Y and walked 1 m along its own facing.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(100 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  P22 a = source * R.transpose(), b = a;
+  b.rowwise() += (R * Eigen::Vector3d(0, 0, 1)).transpose();
+  const Eigen::MatrixXd fit = fit_keypoints_to_target(as_rows({a, b}), target);
+  const P22 f0 = frame(fit, 0), f1 = frame(fit, 1);
+  // Frame 0 stands where the source's pelvis is, facing the target's way (+Z).
+  CHECK(f0(0, 0) == doctest::Approx(a(0, 0)));
+  CHECK(f0(0, 2) == doctest::Approx(a(0, 2)));
+  CHECK(fit_detail::heading(f0, "fit") == doctest::Approx(fit_detail::heading(target, "target")).epsilon(1e-9));
+  CHECK(std::abs(fit_detail::heading(f0, "fit")) < 1e-9);
+  // Frame 1 walked forward along the target's facing (+Z), scaled by the leg-length ratio.
+  const double ratio = fit_detail::leg_length(target) / fit_detail::leg_length(source);
+  const Eigen::RowVector3d step = f1.row(0) - f0.row(0);
+  CHECK(step.z() == doctest::Approx(ratio).epsilon(1e-9));
+  CHECK(std::abs(step.x()) < 1e-9);
+  for (const P22* f : {&f0, &f1})
+    for (int k = 1; k < kNumKeypoints; ++k) {
+      const int p = keypoint_parents()[size_t(k)];
+      CHECK((f->row(k) - f->row(p)).norm() == doctest::Approx((target.row(k) - target.row(p)).norm()).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("fit_keypoints_to_target: bad input is named") {
+  const P22 rest = skeleton_joints(2);
+  CHECK_THROWS_WITH_AS(fit_keypoints_to_target(Eigen::MatrixXd::Zero(3, 44), rest), doctest::Contains("66"), std::invalid_argument);
+  Eigen::MatrixXd S = as_rows({rest});
+  S(0, 5) = NAN;
+  CHECK_THROWS_WITH_AS(fit_keypoints_to_target(S, rest), doctest::Contains("NaN"), std::invalid_argument);
+  P22 flat = rest;
+  flat.col(0).setZero(), flat.col(2).setZero();  // every keypoint on one vertical line: no facing
+  CHECK_THROWS_WITH_AS(fit_keypoints_to_target(as_rows({rest}), flat), doctest::Contains("left-right"), std::invalid_argument);
+}
