@@ -79,7 +79,7 @@ TEST_CASE("motion quality: the bundled models driven by the target's rest keypoi
     const auto model = load_model_checkpoint(kModels + file);
     for (const Target& t : {generated_human(77, 1500), sydney()}) {
       const double e = model_error_cm(*model, t, still_keypoints(t, 40), [](int64_t, const Mesh& rest) { return rest.V; });
-      INFO(file << " on " << t.name << ": " << e << " cm from the rest mesh");
+      INFO(std::string(file) << " on " << t.name << ": " << e << " cm from the rest mesh");
       CHECK(e <= 0.5);
     }
   }
@@ -99,7 +99,7 @@ TEST_CASE("motion quality: on an unseen character and motion the bundled 3D mode
       still += centimetre_scale(ch.rest) * (X - s.frames[size_t(f)]).rowwise().norm().mean();
     });
     still /= s.num_frames();
-    INFO(category << ": model " << e << " cm, rest pose " << still << " cm");
+    INFO(std::string(category) << ": model " << e << " cm, rest pose " << still << " cm");
     CHECK(e <= 0.5 * still);
   }
 }

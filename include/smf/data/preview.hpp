@@ -5,6 +5,7 @@
 // software rasterizer, keypoints drawn as dots, the frame number under each column. Every view
 // shares one scale and one floor line, so a body that slides or shrinks shows it.
 //   write_preview_png(path, F, frames, frame_numbers, keypoints, options)   written atomically
+//   preview_canvas(...)  the same sheet as palette indices (preview_palette()), for tests
 //     F          #F by 3 faces
 //     frames     N poses (#V by 3 each, Y up)
 //     keypoints  N matrices 22 by 3 (or empty: none drawn)
@@ -33,9 +34,20 @@ constexpr int kShades = 200;       // palette entries 16 .. 16 + kShades - 1: th
 constexpr uint8_t kShadeBase = 16, kDot = kFirstSeries + 3;  // dots in the plot palette's red
 }  // namespace preview_detail
 
-inline void write_preview_png(const std::string& path, const Eigen::MatrixXi& F, const std::vector<Eigen::MatrixXd>& frames,
-                              const std::vector<int64_t>& frame_numbers, const std::vector<Eigen::MatrixXd>& keypoints = {},
-                              const PreviewOptions& opt = {}) {
+// The body's shades are palette entries kShadeBase and up.
+inline std::vector<std::array<uint8_t, 3>> preview_palette() {
+  std::vector<std::array<uint8_t, 3>> pal = png_plot_detail::palette();
+  pal.resize(preview_detail::kShadeBase, {255, 255, 255});
+  for (int s = 0; s < preview_detail::kShades; ++s) {
+    const double t = 0.25 + 0.75 * s / (preview_detail::kShades - 1.0);
+    pal.push_back({uint8_t(90 * t + 20), uint8_t(140 * t + 25), uint8_t(200 * t + 30)});
+  }
+  return pal;
+}
+
+inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const std::vector<Eigen::MatrixXd>& frames,
+                                              const std::vector<int64_t>& frame_numbers, const std::vector<Eigen::MatrixXd>& keypoints = {},
+                                              const PreviewOptions& opt = {}) {
   using namespace png_plot_detail;
   if (frames.empty()) throw std::invalid_argument("write_preview_png: no frames to draw");
   if (frame_numbers.size() != frames.size() || (!keypoints.empty() && keypoints.size() != frames.size()))
@@ -108,13 +120,14 @@ inline void write_preview_png(const std::string& path, const Eigen::MatrixXi& F,
     c.text(i * cell + (cell - text_width(num, 2)) / 2, top + 2 * cell + 4, num, kBlack, 2);
     if (i > 0) c.line(i * cell, top, i * cell, top + 2 * cell, kGrey);
   }
-  std::vector<std::array<uint8_t, 3>> pal = palette();
-  pal.resize(preview_detail::kShadeBase, {255, 255, 255});
-  for (int s = 0; s < preview_detail::kShades; ++s) {
-    const double t = 0.25 + 0.75 * s / (preview_detail::kShades - 1.0);
-    pal.push_back({uint8_t(90 * t + 20), uint8_t(140 * t + 25), uint8_t(200 * t + 30)});
-  }
-  write_file_atomic(path, [&](std::ostream& out) { write_png(out, c, pal); });
+  return c;
+}
+
+inline void write_preview_png(const std::string& path, const Eigen::MatrixXi& F, const std::vector<Eigen::MatrixXd>& frames,
+                              const std::vector<int64_t>& frame_numbers, const std::vector<Eigen::MatrixXd>& keypoints = {},
+                              const PreviewOptions& opt = {}) {
+  const png_plot_detail::Canvas c = preview_canvas(F, frames, frame_numbers, keypoints, opt);
+  write_file_atomic(path, [&](std::ostream& out) { png_plot_detail::write_png(out, c, preview_palette()); });
 }
 
 }  // namespace smf

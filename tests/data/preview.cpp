@@ -1,0 +1,56 @@
+#include "smf/data/preview.hpp"
+
+#include <doctest/doctest.h>
+
+#include <fstream>
+
+#include "smf/geom/primitives.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace smf;
+
+namespace {
+// Mean x of the body's pixels in one cell of the sheet (front view row).
+double body_centre_x(const png_plot_detail::Canvas& c, int x0, int x1, int y0, int y1, int* count) {
+  double sum = 0;
+  *count = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      if (c.px[size_t(y) * size_t(c.w) + size_t(x)] >= preview_detail::kShadeBase) sum += x, ++*count;
+  return *count ? sum / *count : 0;
+}
+}  // namespace
+
+TEST_CASE("preview: each frame is drawn in its own column, where the body is") {
+  const Mesh m = icosphere(2);
+  Eigen::MatrixXd moved = m.V;
+  moved.col(0).array() += 1.0;  // one unit to the right (+x)
+  PreviewOptions opt;
+  opt.cell = 100;
+  const auto c = preview_canvas(m.F, {m.V, moved}, {0, 7}, {}, opt);
+  CHECK(c.w == 200);
+  int n0 = 0, n1 = 0;
+  const int top = 8;  // no title
+  const double x0 = body_centre_x(c, 0, 100, top, top + 100, &n0), x1 = body_centre_x(c, 100, 200, top, top + 100, &n1);
+  CHECK(n0 > 500);
+  CHECK(n1 == doctest::Approx(n0).epsilon(0.1));  // the same sphere, the same size
+  // The box spans x in [-1, 2]: scale 0.9 * 100 / 3 = 30 px per unit; the second sphere sits 1 unit
+  // right of the first within its own cell.
+  CHECK((x1 - 100) - x0 == doctest::Approx(30.0).epsilon(0.05));
+}
+
+TEST_CASE("preview: written as a PNG; bad input is refused") {
+  smf_test::TempDir dir("preview", true);
+  const Mesh m = icosphere(1);
+  const std::string path = (dir.path / "p.png").string();
+  write_preview_png(path, m.F, {m.V}, {0}, {m.V.topRows(3)});
+  std::ifstream in(path, std::ios::binary);
+  char sig[8];
+  in.read(sig, 8);
+  CHECK(std::string(sig + 1, 3) == "PNG");
+  CHECK_THROWS_AS(write_preview_png(path, m.F, {}, {}), std::invalid_argument);
+  CHECK_THROWS_AS(write_preview_png(path, m.F, {m.V}, {0, 1}), std::invalid_argument);
+  Eigen::MatrixXd bad = m.V;
+  bad(0, 0) = NAN;
+  CHECK_THROWS_WITH_AS(write_preview_png(path, m.F, {bad}, {0}), doctest::Contains("finite"), std::invalid_argument);
+}
