@@ -13,9 +13,12 @@ data="${1:-/work/data/smf_v2}"
 runs="${2:-runs}"
 out="${3:-eval/default_model}"
 bash scripts/build.sh evaluate
-models=(--model "SMF (3D)=models/smf_3d.smfc" --model "SMF (2D)=models/smf_2d.smfc"
-        --model "no Kinetic Codes=$runs/nokc.smfc" --model "per-frame (no temporal)=$runs/perframe.smfc"
-        --keypoint-skinning --rest-pose)
+models=(--model "SMF (3D)=models/smf_3d.smfc" --model "SMF (2D)=models/smf_2d.smfc")
+# The ablations, where scripts/train_models.sh (or a part of it) made them.
+for ablation in "no Kinetic Codes=$runs/nokc.smfc" "per-frame (no temporal)=$runs/perframe.smfc"; do
+  if [ -f "${ablation#*=}" ]; then models+=(--model "$ablation"); else echo "evaluate_models: ${ablation#*=} missing, its row left out" >&2; fi
+done
+models+=(--keypoint-skinning --rest-pose)
 bvh=/usr/share/assimp/models/BVH/01_03.bvh
 OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --md2 /usr/share/assimp/models/MD2/sydney.md2 \
   --md2-annotation data/annotations/sydney.json --max-sequences 8 --drift-bvh "$bvh" --out "$out" &

@@ -138,3 +138,24 @@ TEST_CASE("evaluation: codes_reconstruction is the mean keypoint distance of the
   CHECK(sum.mean() == doctest::Approx(r.mean()));
   CHECK(std::isnan(CodesReconstruction{}.mean()));
 }
+
+TEST_CASE("evaluation: the keypoint-skinning baseline returns the rest mesh at the rest keypoints and follows a rigid motion") {
+  const Mesh m = icosphere(2);
+  const KeypointAnnotation a = spread_annotation(int(m.F.rows()));
+  const double scale = 4.0;  // network units per mesh unit
+  const Eigen::MatrixXd P = keypoint_positions(Mesh{m.V * scale, m.F}, a);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 0.5).normalized()).toRotationMatrix();
+  Eigen::MatrixXd g(2, 3 * kNumKeypoints);
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    g.block<1, 3>(0, 3 * k) = P.row(k);
+    g.block<1, 3>(1, 3 * k) = P.row(k) * R.transpose() + Eigen::RowVector3d(1, 0, -2);
+  }
+  std::vector<Eigen::MatrixXd> frames;
+  BaselineMotion(m, a, scale, 3, Placement::absolute, Baseline::keypoint_skinning).run(g, [&](int64_t, const Eigen::MatrixXd& V) {
+    frames.push_back(V);
+  });
+  REQUIRE(frames.size() == 2);
+  CHECK((frames[0] - m.V).cwiseAbs().maxCoeff() < 1e-9);
+  const Eigen::MatrixXd rigid = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(1, 0, -2) / scale;
+  CHECK((frames[1] - rigid).cwiseAbs().maxCoeff() < 1e-9);
+}
