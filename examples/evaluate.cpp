@@ -357,15 +357,16 @@ int main(int argc, char** argv) {
     for (const char* key : {"drift-fps", "drift-start", "drift-frames", "drift-faces", "drift-seed"}) (void)num(key, 0);  // fail now
     if (a.count("drift-models"))
       for (const std::string& n : split_list(a["drift-models"])) {
-        bool found = (n == "rest pose (no motion)" && rest_pose) || (n == "keypoint skinning" && skinning);
+        bool found = (n == smf::baseline_name(smf::Baseline::rest_pose) && rest_pose) ||
+                     (n == smf::baseline_name(smf::Baseline::keypoint_skinning) && skinning);
         for (const Predictor& p : preds) found |= p.name == n;
         if (!found) throw std::invalid_argument("--drift-models: no model called '" + n + "'");
       }
     const smf::DatasetLoader loader(a["dataset"]);
     std::filesystem::create_directories(out);
     for (Predictor& p : preds) p.model = smf::load_model_checkpoint(p.path);
-    if (skinning) preds.push_back(Predictor{"keypoint skinning", "", nullptr, smf::Baseline::keypoint_skinning});
-    if (rest_pose) preds.push_back(Predictor{"rest pose (no motion)", "", nullptr, smf::Baseline::rest_pose});
+    for (auto [wanted, b] : {std::pair{skinning, smf::Baseline::keypoint_skinning}, std::pair{rest_pose, smf::Baseline::rest_pose}})
+      if (wanted) preds.push_back(Predictor{smf::baseline_name(b), "", nullptr, b});
     const size_t P = preds.size();
 
     // 2. The dataset's sequences: membership, kind, motion, character.

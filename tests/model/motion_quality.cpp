@@ -61,15 +61,12 @@ double model_error_cm(const SmfModel<float>& model, const Target& t, const Eigen
   return sum / double(S.rows());
 }
 
-// The target's rest keypoints held for T frames (T by 66).
-Eigen::MatrixXd still_keypoints(const Target& t, int T) {
-  MeshReport report;
-  ValidateOptions quiet;
-  quiet.quiet = true;
-  const Mesh valid = validate_mesh(t.mesh, t.name, &report, quiet);
-  const Eigen::MatrixXd P = keypoint_positions(valid, renumber_annotation(t.annotation, report.dropped_faces, int(t.mesh.F.rows()), t.name));
+// The target's rest keypoints (its annotation on the validated mesh, as inference reads it) held
+// for T frames (T by 66, the target's units).
+Eigen::MatrixXd still_keypoints(const SmfModel<float>& model, const Target& t, int T) {
+  const InferenceTarget<float> target = prepare_inference_target(model, t.mesh, t.annotation);
   Eigen::MatrixXd S(T, 3 * kNumKeypoints);
-  for (int k = 0; k < kNumKeypoints; ++k) S.middleCols(3 * k, 3).rowwise() = P.row(k);
+  for (int k = 0; k < kNumKeypoints; ++k) S.middleCols(3 * k, 3).rowwise() = target.rest_keypoints.row(k) / target.scale;
   return S;
 }
 
@@ -78,7 +75,7 @@ Eigen::MatrixXd still_keypoints(const Target& t, int T) {
 void check_identity(const std::string& file) {
   const auto model = load_model_checkpoint(kModels + file);
   for (const Target& t : {generated_human(77, 1500), sydney()}) {
-    const double e = model_error_cm(*model, t, still_keypoints(t, 40), [](int64_t, const Mesh& rest) { return rest.V; });
+    const double e = model_error_cm(*model, t, still_keypoints(*model, t, 40), [](int64_t, const Mesh& rest) { return rest.V; });
     INFO(file << " on " << t.name << ": " << e << " cm from the rest mesh");
     CHECK(e <= 0.5);
   }

@@ -20,36 +20,35 @@
 #include <stdexcept>
 #include <string>
 
-#include "smf/data/keypoints.hpp"
+#include "smf/data/keypoint_skinning.hpp"  // KeypointMatrix
 
 namespace smf {
 
 namespace fit_detail {
 // The facing of 22 keypoints (row k = keypoint k) as an angle about Y; throws if undefined.
-inline double heading(const Eigen::Matrix<double, kNumKeypoints, 3>& P, const std::string& what) {
+inline double heading(const KeypointMatrix& P, const std::string& what) {
   const Eigen::Vector3d across = (P.row(1) - P.row(2) + P.row(16) - P.row(17)).transpose();  // left - right
   Eigen::Vector3d forward = across.cross(Eigen::Vector3d::UnitY());
   forward.y() = 0;
   if (forward.norm() < 1e-9) throw std::invalid_argument("fit_keypoints_to_target: " + what + " has no left-right direction on the ground");
   return std::atan2(forward.x(), forward.z());
 }
-inline double leg_length(const Eigen::Matrix<double, kNumKeypoints, 3>& P) {
+inline double leg_length(const KeypointMatrix& P) {
   return 0.5 * ((P.row(1) - P.row(4)).norm() + (P.row(4) - P.row(7)).norm() + (P.row(2) - P.row(5)).norm() + (P.row(5) - P.row(8)).norm());
 }
 }  // namespace fit_detail
 
-inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const Eigen::Matrix<double, kNumKeypoints, 3>& target_rest) {
-  using P22 = Eigen::Matrix<double, kNumKeypoints, 3>;
+inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const KeypointMatrix& target_rest) {
   if (S.cols() != 3 * kNumKeypoints)
     throw std::invalid_argument("fit_keypoints_to_target: expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
   if (S.rows() == 0) return S;
   if (!S.allFinite() || !target_rest.allFinite()) throw std::invalid_argument("fit_keypoints_to_target: keypoints hold NaN or Inf");
   auto frame = [&](Eigen::Index t) {
-    P22 P;
+    KeypointMatrix P;
     for (int k = 0; k < kNumKeypoints; ++k) P.row(k) = S.block<1, 3>(t, 3 * k);
     return P;
   };
-  const P22 first = frame(0);
+  const KeypointMatrix first = frame(0);
   const double turn = fit_detail::heading(target_rest, "the target's rest pose") - fit_detail::heading(first, "the motion's frame 0");
   const Eigen::Matrix3d R = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const double source_leg = fit_detail::leg_length(first);
@@ -58,8 +57,8 @@ inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const E
   const auto& parent = keypoint_parents();
   Eigen::MatrixXd out(S.rows(), S.cols());
   for (Eigen::Index t = 0; t < S.rows(); ++t) {
-    const P22 P = frame(t);
-    P22 Q;
+    const KeypointMatrix P = frame(t);
+    KeypointMatrix Q;
     Q.row(0) = p0 + ratio * ((P.row(0) - p0) * R.transpose());
     for (int k = 1; k < kNumKeypoints; ++k) {
       const int p = parent[size_t(k)];

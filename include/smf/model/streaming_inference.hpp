@@ -51,7 +51,7 @@ struct InferenceTarget {
   double scale = 1.0;            // network units per target unit
   MeshInputs<T> inputs;          // of the scaled rest mesh
   KeypointPlacement placement;   // in network units
-  Eigen::Matrix<double, 22, 3> rest_keypoints;  // of the scaled rest mesh (its annotation), network units
+  KeypointMatrix rest_keypoints;  // of the scaled rest mesh (its annotation), network units
   std::vector<int64_t> chunk_begin;     // [chunks + 1] face ranges
   std::vector<Var<T>> fd_part, J0;      // per chunk: [chunk, h0], [chunk, 9]
   int64_t num_faces() const { return rest.F.rows(); }
