@@ -3,9 +3,10 @@
 //            [--md2 sydney.md2 --md2-annotation sydney.json]
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
-//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred]
+//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--no-cross-fade]
 //            [--placement absolute|relative] [--genus1-seed S] --out DIR
 //   --centred compares frames moved to their vertex means (placement errors left out)
+//   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
 //   --placement how predictions (and the rest pose) are placed, placement.hpp (default absolute)
 //   evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]
 //            redraws drift curves (several runs in one plot); scripts/plot_drift wraps it
@@ -61,7 +62,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
             << "                [--md2 sydney.md2 --md2-annotation sydney.json]\n"
             << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-start N] [--drift-frames N] [--drift-models A,B]\n"
             << "                 [--drift-faces N] [--drift-seed S]]\n"
-            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--placement absolute|relative] [--genus1-seed S] --out DIR\n"
+            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--no-cross-fade] [--placement absolute|relative] [--genus1-seed S] --out DIR\n"
             << "       evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]\n";
   std::exit(2);
 }
@@ -287,7 +288,7 @@ int plot_drift_only(std::map<std::string, std::string>& a) {
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a;
   std::vector<std::string> model_args;
-  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false;
+  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false, cross_fade = true;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--rest-pose") { rest_pose = true; continue; }
@@ -295,6 +296,7 @@ int main(int argc, char** argv) {
     if (k == "--no-sets") { no_sets = true; continue; }
     if (k == "--no-codes") { no_codes = true; continue; }
     if (k == "--centred") { centred = true; continue; }
+    if (k == "--no-cross-fade") { cross_fade = false; continue; }
     if (k == "--help" || k == "-h") usage("help");
     if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
     if (k == "--model") { model_args.push_back(argv[++i]); continue; }
@@ -337,6 +339,7 @@ int main(int argc, char** argv) {
     io.face_chunk = int64_t(num("face-chunk", double(io.face_chunk)));
     if (a.count("placement")) io.placement = smf::parse_placement(a["placement"]);
     io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : out + "/wks_cache";
+    io.cross_fade_windows = cross_fade;
 
     // 1. Every input checked before any network work: checkpoints' configs, files, the dataset.
     std::vector<Predictor> preds;
@@ -586,7 +589,9 @@ int main(int argc, char** argv) {
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
           << "driven by its own keypoints from its first frame and compared with its ground-truth meshes"
           << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : std::string(" as placed (") + smf::placement_name(io.placement) + " placement, placement.hpp)")
-          << (max_seq > 0 ? " (at most " + std::to_string(max_seq) + " sequences per set, evenly spread)" : "") << ".\n\n";
+          << (max_seq > 0 ? " (at most " + std::to_string(max_seq) + " sequences per set, evenly spread)" : "") << ". "
+          << (cross_fade ? "Temporal windows cross-faded (two chains shifted by half a window, the default)"
+                         : "Temporal windows in one chain (--no-cross-fade)") << ".\n\n";
         o << "Methods:\n\n";
         for (const Predictor& p : preds) o << "- **" << p.name << "**: " << p.describe() << "\n";
         o << "\n## Evaluation sets\n\n| | Set | Sequences | Frames | Characters | Motions | Note |\n|---|---|---|---|---|---|---|\n";
@@ -642,13 +647,15 @@ int main(int argc, char** argv) {
         for (const auto& [s, i] : info) {
           if (!i.trained && !i.unseen_motion) continue;
           auto it = scale_of.find(i.character);
-          if (it == scale_of.end()) {
-            const smf::Mesh rest = loader.rest(s);
-            it = scale_of.emplace(i.character, 1.0 / (rest.V.col(1).maxCoeff() - rest.V.col(1).minCoeff())).first;
-          }
+          const smf::Mesh rest = loader.rest(s);
+          if (it == scale_of.end()) it = scale_of.emplace(i.character, 1.0 / (rest.V.col(1).maxCoeff() - rest.V.col(1).minCoeff())).first;
           const Eigen::MatrixXd S = smf::read_keypoints_npy(loader.root() + "/" + s + "/keypoints.npy");
           const Eigen::MatrixXd g = smf::model_keypoints(S, it->second * c.character_height, c.keypoint_dim);
-          const auto r = smf::codes_reconstruction(*p.model->codes, smf::to_tensor<float>(g, {g.rows(), smf::kNumKeypoints, c.keypoint_dim}));
+          const smf::KeypointMatrix rest_kp =
+              smf::keypoint_positions(rest.V * (it->second * c.character_height), rest.F, loader.annotation(s));
+          const smf::Tensor<float> gd =
+              p.model->displacements(smf::to_tensor<float>(g, {g.rows(), smf::kNumKeypoints, c.keypoint_dim}), &rest_kp);
+          const auto r = smf::codes_reconstruction(*p.model->codes, gd, c.keypoint_dim);
           for (const std::string& cat : {category_of(s), std::string("all")}) {
             Row& row = acc[{i.trained ? 0 : 1, cat}];
             row.model = p.name, row.split = i.trained ? "seen" : "unseen", row.category = cat;

@@ -80,10 +80,15 @@ int main(int argc, char** argv) {
     smf::KeypointMotion ra = ma, rb = mb;
     ra.keypoints = resample_rows(ma.keypoints, N), rb.keypoints = resample_rows(mb.keypoints, N);
     const smf::Tensor<float> ga = smf::motion_tensor<float>(ra), gb = smf::motion_tensor<float>(rb);
-    const smf::Tensor<float> za = model->motion_codes(ga), zb = model->motion_codes(gb);  // [N, K*D]
+    smf::InferenceOptions io;
+    io.source = a["mesh"];
+    io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : "";
+    smf::StreamingInference<float> inference(*model, smf::prepare_inference_target(*model, mesh, annotation, io));
+    const smf::KeypointMatrix* rest = &inference.target().rest_keypoints;
+    const smf::Tensor<float> za = model->motion_codes(ga, rest), zb = model->motion_codes(gb, rest);  // [N, K*D]
     // How well the frozen autoencoder reproduces each input: RMS per keypoint coordinate.
     auto rms_cm = [&](const smf::Tensor<float>& z, const smf::Tensor<float>& g) {
-      const Eigen::MatrixXd d = as_matrix(model->codes->decode_sequence(z)) - as_matrix(smf::keypoint_displacements(g));
+      const Eigen::MatrixXd d = as_matrix(model->codes->decode_sequence(z)) - as_matrix(model->displacements(g, rest));
       return 100.0 * std::sqrt(d.squaredNorm() / double(d.size()));
     };
     std::printf("decoded vs input, RMS keypoint displacement error: A %.3f cm, B %.3f cm (%lld frames each)\n", rms_cm(za, ga),
@@ -102,14 +107,10 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out);
     const Eigen::MatrixXd decoded = as_matrix(model->codes->decode_sequence(z));
     smf::write_keypoints_npy((std::filesystem::path(out) / "blend_keypoints.npy").string(), decoded, config.keypoint_dim);
-    const Eigen::MatrixXd lin = as_matrix(smf::keypoint_displacements(g));
+    const Eigen::MatrixXd lin = as_matrix(model->displacements(g, rest));
     std::printf("decoded blend vs the linear blend of the inputs' displacements: RMS %.3f cm\n",
                 100.0 * std::sqrt((decoded - lin).squaredNorm() / double(lin.size())));
 
-    smf::InferenceOptions io;
-    io.source = a["mesh"];
-    io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : "";
-    smf::StreamingInference<float> inference(*model, smf::prepare_inference_target(*model, mesh, annotation, io));
     smf::NpyFrameSink npy((std::filesystem::path(out) / "frames.npy").string(), N, inference.target().num_vertices());
     smf::ObjFrameSink obj(out, inference.target().rest.F);
     inference.run_codes(z, g, [&](int64_t t, const Eigen::MatrixXd& V) {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 // glTF's SimpleSkin: a 1 x 2 strip of 10 vertices, 2 joints (node 1 at y = 1, node 2 its child),
 // both inverse bind matrices translate by (-0.5, -1, 0); the animation turns node 2 about Z

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace {
 

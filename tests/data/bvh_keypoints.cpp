@@ -2,7 +2,7 @@
 
 #include <doctest/doctest.h>
 
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 TEST_CASE("a JSON joint map, with a missing keypoint interpolated and reported") {
   const smf::BvhClip c = smf::read_bvh(std::string(SMF_TEST_DATA_DIR) + "/files/three_joints.bvh");

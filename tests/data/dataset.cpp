@@ -11,6 +11,7 @@
 #include "smf/data/dataset_loader.hpp"
 
 #include "support/temp_dir.hpp"
+#include "support/test_models.hpp"
 
 using namespace smf;
 namespace fs = std::filesystem;
@@ -40,9 +41,8 @@ std::string bytes(const fs::path& p) {
 
 TEST_CASE("make_dataset: splits, byte-identical per seed, streamed back by the loader") {
   TempDir a("dataset_a"), b("dataset_b"), c("dataset_c");
-  const bool have_bvh = fs::exists("/usr/share/assimp/models/BVH/01_01.bvh");
   DatasetOptions o = small_options(42);
-  if (!have_bvh) o.bvh.clear();
+  assimp_model("BVH/01_01.bvh");  // o.bvh: a failure, not a smaller data set, when it is missing
   int calls = 0, last_total = 0;
   const nlohmann::json split = make_dataset(a.path.string(), o, [&](int done, int total, const std::string&) {
     ++calls;
@@ -51,7 +51,7 @@ TEST_CASE("make_dataset: splits, byte-identical per seed, streamed back by the l
   });
   CHECK(calls == last_total);
   // 2 humans x (3 procedural + mocap) + quadruped x its 4 categories
-  CHECK(calls == 2 * (3 + (have_bvh ? 1 : 0)) + int(motion_categories(BodyKind::Quadruped).size()));
+  CHECK(calls == 2 * (3 + 1) + int(motion_categories(BodyKind::Quadruped).size()));
   CHECK(split["characters"].size() == 3);
 
   DatasetLoader loader(a.path.string());

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <limits>
 
-#include "test_models.hpp"
+#include "support/test_models.hpp"
 
 namespace {
 

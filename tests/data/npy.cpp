@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 namespace {
 
@@ -143,5 +144,32 @@ TEST_CASE("damaged npy files give clear errors") {
   CHECK(error_of(p).find("version 7") != std::string::npos);
 
   CHECK(error_of(temp_path("missing.npy")).find("cannot open") != std::string::npos);
+  std::remove(p.c_str());
+}
+
+TEST_CASE("npy rows: a window of rows, and the whole reader's header checks") {
+  const std::string p = temp_path("rows.npy");
+  std::vector<float> v(4 * 3);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = float(i);
+  smf::write_npy(p, v.data(), {4, 3});
+  std::vector<int64_t> shape;
+  CHECK(smf::read_npy_rows_f32(p, 1, 2, &shape) == std::vector<float>{3, 4, 5, 6, 7, 8});
+  CHECK(shape == std::vector<int64_t>{4, 3});
+  CHECK(smf::read_npy_rows_f32(p, 4, 0, &shape).empty());
+  CHECK_THROWS_WITH_AS(smf::read_npy_rows_f32(p, 3, 2, &shape), doctest::Contains("2 rows from row 3 are outside [0, 4)"), std::out_of_range);
+  CHECK_THROWS_AS(smf::read_npy_rows_f32(p, 1, std::numeric_limits<int64_t>::max(), &shape), std::out_of_range);
+  // Shapes whose product wraps around int64 (2^40 * 2^40 * 16 = 2^84, 0 modulo 2^64) or needs
+  // terabytes: refused from the header, nothing allocated.
+  const std::string eight(8, '\0');
+  for (const char* tuple : {"(1099511627776, 1099511627776, 16)", "(3, 1099511627776)", "(16, 1099511627776, 1099511627776)"}) {
+    CAPTURE(tuple);
+    write_bytes(p, npy_bytes(1, std::string("{'descr': '<f4', 'fortran_order': False, 'shape': ") + tuple + ", }", eight));
+    CHECK_THROWS_WITH_AS(smf::read_npy_rows_f32(p, 0, 1, &shape), doctest::Contains("truncated"), std::runtime_error);
+  }
+  write_bytes(p, npy_bytes(1, "{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }", eight));
+  CHECK_THROWS_WITH_AS(smf::read_npy_rows_f32(p, 0, 1, &shape), doctest::Contains("expected float32"), std::runtime_error);
+  // big-endian rows are read too
+  write_bytes(p, npy_bytes(1, "{'descr': '>f4', 'fortran_order': False, 'shape': (2, 1), }", std::string("\x3f\x80\x00\x00\x40\x00\x00\x00", 8)));
+  CHECK(smf::read_npy_rows_f32(p, 1, 1, &shape) == std::vector<float>{2.0f});
   std::remove(p.c_str());
 }

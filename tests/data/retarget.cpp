@@ -4,19 +4,18 @@
 
 #include <filesystem>
 
+#include "support/test_models.hpp"
+
 using namespace smf;
 
 TEST_CASE("retarget_bvh: limb bones point where the mocap's do, root motion scales with the legs") {
-  const std::string path = "/usr/share/assimp/models/BVH/01_01.bvh";
-  if (!std::filesystem::exists(path)) {
-    MESSAGE("assimp-testmodels not installed: skipped");
-    return;
-  }
+  const std::string path = assimp_model("BVH/01_01.bvh");
   const BvhClip clip = resample(read_bvh(path), 30);
   const BvhJointMap map = cmu_joint_map();
   const Eigen::MatrixXd K = bvh_keypoints(clip, map);  // mocap keypoints, T by 66
-  for (BodyKind kind : {BodyKind::Human, BodyKind::HumanWithHole}) {
-    const Skeleton sk = make_skeleton(sample_body_shape(kind, 9));
+  std::vector<double> travel, legs;
+  for (auto [kind, seed] : {std::pair{BodyKind::Human, 9}, {BodyKind::HumanWithHole, 4}}) {
+    const Skeleton sk = make_skeleton(sample_body_shape(kind, uint64_t(seed)));
     const int start = 100, T = 60;
     const Motion m = retarget_bvh(clip, map, sk, start, T);
     REQUIRE(m.num_frames() == T);
@@ -34,18 +33,19 @@ TEST_CASE("retarget_bvh: limb bones point where the mocap's do, root motion scal
       for (const auto& R : m.poses[size_t(t)].rotation) CHECK((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
     }
     CHECK(worst > 0.999);
-    // pelvis travel = mocap travel x leg ratio
-    const double bvh_leg = (keypoint_frame(bvh_keypoints(clip, map), 0).row(1) - keypoint_frame(bvh_keypoints(clip, map), 0).row(4)).norm();
-    (void)bvh_leg;
     const Eigen::Vector3d ours = m.poses.back().root_translation - m.poses.front().root_translation;
     const Eigen::Vector3d theirs = (keypoint_frame(K, start + T - 1).row(0) - keypoint_frame(K, start).row(0)).transpose();
-    if (theirs.norm() > 1e-3) CHECK(ours.normalized().dot(theirs.normalized()) > 0.999);
+    REQUIRE(theirs.norm() > 0.1);  // frames 100-160 of 01_01 travel
+    CHECK(ours.normalized().dot(theirs.normalized()) > 0.999);
+    travel.push_back(ours.norm()), legs.push_back(sk.leg_length());
   }
+  // pelvis travel = mocap travel x leg ratio: two figures' travels are in the ratio of their legs
+  REQUIRE(std::abs(legs[0] / legs[1] - 1) > 0.01);
+  CHECK(travel[0] / travel[1] == doctest::Approx(legs[0] / legs[1]).epsilon(1e-9));
 }
 
 TEST_CASE("retarget_bvh rejects bad input") {
-  const std::string path = "/usr/share/assimp/models/BVH/01_01.bvh";
-  if (!std::filesystem::exists(path)) return;
+  const std::string path = assimp_model("BVH/01_01.bvh");
   const BvhClip clip = read_bvh(path);
   const Skeleton sk = make_skeleton(sample_body_shape(BodyKind::Human, 1));
   BvhJointMap map = cmu_joint_map();

@@ -63,6 +63,22 @@ TEST_CASE("read_obj: errors name the file and the line") {
   p = write_text("bad_short.obj", "v 0 0\n");
   CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("line 1: vertex with fewer than 3"), std::invalid_argument);
   std::filesystem::remove(p);
+  // values tinyobjloader would convert with undefined behaviour: an infinite vertex weight, an
+  // index beyond int
+  p = write_text("bad_vw.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvw 1 inf\nf 1 2 3\n");
+  CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("bad_vw.obj: line 4: 'vw' value 'inf' is not a finite number"),
+                       std::invalid_argument);
+  std::filesystem::remove(p);
+  p = write_text("bad_vt.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 1e999 0\nf 1 2 3\n");
+  CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("line 4: 'vt' value '1e999'"), std::invalid_argument);
+  std::filesystem::remove(p);
+  p = write_text("bad_huge_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2/1/99999999999 3\n");
+  CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("line 4: index '2/1/99999999999' is not an integer in range"),
+                       std::invalid_argument);
+  std::filesystem::remove(p);
+  p = write_text("comment.obj", "v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n");
+  CHECK(smf::read_obj(p, nullptr, quiet()).F.rows() == 1);
+  std::filesystem::remove(p);
   p = write_text("empty.obj", "# nothing\n");
   CHECK_THROWS_WITH_AS(smf::read_obj(p, nullptr, quiet()), doctest::Contains("empty mesh"), std::invalid_argument);
   std::filesystem::remove(p);

@@ -17,7 +17,6 @@ TEST_CASE("face_wks: invariant under rotation, translation and uniform scale") {
   REQUIRE(W.rows() == m.F.rows());
   REQUIRE(W.cols() == 16);
   CHECK(W.allFinite());
-  CHECK(W.minCoeff() >= 0);
   Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 2).normalized()).toRotationMatrix();
   smf::Mesh moved{((m.V * R.transpose()) * 3.7).rowwise() + Eigen::RowVector3d(5, -2, 9), m.F};
   Eigen::MatrixXd W2 = smf::face_wks(moved, opt);

@@ -125,9 +125,9 @@ TEST_CASE("evaluation: codes_reconstruction is the mean keypoint distance of the
   const int64_t T = 7;
   Tensor<float> gamma = Tensor<float>::empty({T, c.num_keypoints, 3});
   for (int64_t i = 0; i < gamma.numel(); ++i) gamma[i] = float(std::sin(0.37 * double(i)));
-  const CodesReconstruction r = codes_reconstruction(codes, gamma);
-  CHECK(r.count == T * c.num_keypoints);
   const Tensor<float> gd = keypoint_displacements(gamma);
+  const CodesReconstruction r = codes_reconstruction(codes, gd, 3);
+  CHECK(r.count == T * c.num_keypoints);
   const Tensor<float> rec = codes.decode_sequence(codes.encode_sequence(gd));
   const Eigen::MatrixXf diff = (Eigen::Map<const Eigen::MatrixXf>(rec.data(), 3, T * c.num_keypoints) -
                                 Eigen::Map<const Eigen::MatrixXf>(gd.data(), 3, T * c.num_keypoints));

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "smf/model/motion_input.hpp"
+#include "support/test_models.hpp"
 
 using namespace smf;
 namespace fs = std::filesystem;
@@ -40,11 +41,7 @@ TEST_CASE("motion input: keypoints.npy as is, first frames kept, as a [T, K, D] 
 }
 
 TEST_CASE("motion input: a CMU BVH becomes 3D keypoints of a figure `height` tall, resampled") {
-  const std::string path = "/usr/share/assimp/models/BVH/01_01.bvh";
-  if (!fs::exists(path)) {
-    MESSAGE("skipped: " << path << " not installed (assimp-testmodels)");
-    return;
-  }
+  const std::string path = assimp_model("BVH/01_01.bvh");
   MotionOptions o;
   o.fps = 30;
   o.frames = 40;

@@ -113,6 +113,35 @@ TEST_CASE("ablations build and run; shape errors are named") {
   }
 }
 
+TEST_CASE("displacement_origin rest: zero for the rest keypoints wherever they stand, the first pose kept") {
+  for (int D : {3, 2}) {
+    SmfConfig c = SmfConfig::preset("tiny");
+    c.keypoint_dim = D;
+    c.use_kinetic_codes = false;  // the codes are the displacements themselves
+    c.displacement_origin = "rest";
+    SmfModel<float> model(c);
+    KeypointMatrix rest;
+    for (int k = 0; k < kNumKeypoints; ++k) rest.row(k) << 0.1 * k, 1.0 - 0.03 * k, 0.02 * (k % 3);
+    // frame 0: the rest keypoints moved by (0.5, 0.2, -0.3); frame 1: keypoint 5 raised by 0.1 more
+    Eigen::MatrixXd S(2, 3 * kNumKeypoints);
+    for (int k = 0; k < kNumKeypoints; ++k) S.block<1, 3>(0, 3 * k) = rest.row(k) + Eigen::RowVector3d(0.5, 0.2, -0.3);
+    S.row(1) = S.row(0);
+    S(1, 3 * 5 + 1) += 0.1;
+    if (D == 2) S = project_orthographic(S);
+    const Tensor<float> gamma = to_tensor<float>(S, {2, kNumKeypoints, D});
+    const Tensor<float> z = model.motion_codes(gamma, &rest);
+    for (int64_t j = 0; j < kNumKeypoints * D; ++j) {
+      CHECK(std::abs(z[j]) < 1e-6f);
+      CHECK(z[kNumKeypoints * D + j] == doctest::Approx(j == 5 * D + 1 ? 0.1 : 0.0).epsilon(1e-5));
+    }
+    // a first pose that differs from the rest pose shows in frame 0's codes (first_frame: zero)
+    S(0, D * 7) += 0.2;
+    const Tensor<float> z2 = model.motion_codes(to_tensor<float>(S, {2, kNumKeypoints, D}), &rest);
+    CHECK(z2[D * 7] == doctest::Approx(0.2).epsilon(1e-5));
+    CHECK_THROWS_AS(model.motion_codes(gamma), std::invalid_argument);  // "rest" needs the rest keypoints
+  }
+}
+
 TEST_CASE("the config round-trips through JSON and rejects unknown fields") {
   SmfConfig c = SmfConfig::preset("fast");
   c.use_temporal = false;
@@ -121,6 +150,30 @@ TEST_CASE("the config round-trips through JSON and rejects unknown fields") {
   CHECK_THROWS_WITH_AS(config_from_json({{"windw", 32}}), "SmfConfig: unknown field 'windw'", std::invalid_argument);
   CHECK_THROWS_AS(config_from_json({{"window", -1}}), std::invalid_argument);
   CHECK_THROWS_AS(SmfConfig::preset("huge"), std::invalid_argument);
+}
+
+TEST_CASE("a crafted config is refused before anything is built: every field bounded, no overflowing conversion") {
+  using nlohmann::json;
+  const std::vector<std::pair<json, std::string>> bad = {
+      {{{"fd_hidden", {2e9}}}, "field 'fd_hidden' must be a list of integers"},
+      {{{"fd_hidden", {1 << 20}}}, "fd_hidden must be in [1, 2048]"},
+      {{{"fd_hidden", std::vector<int>(7, 8)}}, "fd_hidden needs 1 to 6 widths"},
+      {{{"num_keypoints", 2000000}}, "num_keypoints must be in [1, 256]"},
+      {{{"num_keypoints", 1e9}}, "field 'num_keypoints' must be number"},
+      {{{"kc_layers", 100000}}, "kc_layers must be in [1, 6]"},
+      {{{"augment", 4294967296LL}}, "field 'augment' must be number (32-bit integer)"},
+      {{{"window", "32"}}, "field 'window' must be number"},
+      {{{"use_temporal", 1}}, "field 'use_temporal' must be boolean"},
+      {{{"lr", -1.0}}, "lr must be finite and > 0"},
+      {{{"character_height", 0}}, "character_height must be finite and > 0"},
+      {{{"ode_method", "rk45"}}, "ode_method must be euler, midpoint or rk4"},
+      {{{"seed", -3}}, "field 'seed' must be number"},
+  };
+  for (const auto& [j, message] : bad) {
+    CAPTURE(j.dump());
+    CHECK_THROWS_WITH_AS(config_from_json(j), doctest::Contains(message.c_str()), std::invalid_argument);
+  }
+  CHECK(config_from_json({{"lr", 1}, {"seed", 7}}).lr == 1.0);  // an integer where a float goes is fine
 }
 
 TEST_CASE("prepare_mesh_inputs computes the WKS features, cached on disk") {

@@ -3,8 +3,10 @@
 #include "support/annotations.hpp"
 
 #include <filesystem>
+#include <fstream>
 
 #include "smf/data/npy.hpp"
+#include "smf/data/read_mesh.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/streaming_inference.hpp"
@@ -88,6 +90,7 @@ TEST_CASE("streaming inference: two windows streamed in face chunks equal forwar
     const Tensor<double> gamma = random_motion(n, 3);
     InferenceOptions opt;
     opt.face_chunk = 7;  // 80 faces: 12 chunks, the last one short
+    opt.cross_fade_windows = false;
     StreamingInference<double> chunked(model, mesh, a, opt);
     REQUIRE(chunked.target().fd_part.size() == 12);
     Collect got;
@@ -96,6 +99,58 @@ TEST_CASE("streaming inference: two windows streamed in face chunks equal forwar
     CHECK(max_diff(got.frames, want) < 1e-9);
     // The frames really move (the check above is not vacuous).
     CHECK((got.frames.back() - got.frames.front()).cwiseAbs().maxCoeff() > 1.0);
+  }
+}
+
+// Two chains of forward_window windows, the second starting at W/2, blended per frame with
+// triangle weights over each window (the placed frames are affine in the Jacobians).
+std::vector<Eigen::MatrixXd> cross_faded_reference(const SmfModel<double>& model, const InferenceTarget<double>& t,
+                                                   const Tensor<double>& gamma) {
+  NoGradGuard guard;
+  const int64_t n = gamma.size(0), KD = model.config.motion_dim(), V = t.num_vertices(), W = model.config.window, H = W / 2;
+  Var<double> z = Var<double>::constant(model.motion_codes(gamma));
+  MeshFeatures<double> mf = model.mesh_features(t.inputs);
+  std::vector<Eigen::MatrixXd> sum(size_t(n), Eigen::MatrixXd::Zero(V, 3));
+  std::vector<double> weight(size_t(n), 0.0);
+  for (int64_t first : {int64_t(0), H}) {
+    TemporalState<double> state = model.initial_state(t.inputs);
+    for (int64_t s = first; s < n; s += W) {
+      const int64_t w = std::min(W, n - s);
+      Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state).X.value();
+      for (int64_t f = 0; f < w; ++f) {
+        const double tri = std::min(double(f) + 0.5, double(W - f) - 0.5) / double(H);
+        ConstMatrixMap<double> Xf(X.data() + f * V * 3, V, 3);
+        sum[size_t(s + f)] += tri * t.placement.place(Xf, gamma.data() + (s + f) * KD, gamma.data()) / t.scale;
+        weight[size_t(s + f)] += tri;
+      }
+    }
+  }
+  for (int64_t f = 0; f < n; ++f) sum[size_t(f)] /= weight[size_t(f)];
+  return sum;
+}
+
+TEST_CASE("streaming inference: cross-faded windows equal two shifted chains of forward_window, blended") {
+  SmfConfig c = SmfConfig::preset("tiny");  // window 4
+  auto model_ptr = random_model(c);
+  const SmfModel<double>& model = *model_ptr;
+  Mesh mesh = target_mesh();
+  const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
+  for (int64_t n : {int64_t(1), int64_t(3), int64_t(2 * c.window), int64_t(3 * c.window - 1)}) {
+    CAPTURE(n);
+    const Tensor<double> gamma = random_motion(n, 3);
+    InferenceOptions opt;
+    opt.face_chunk = 7;
+    StreamingInference<double> inf(model, mesh, a, opt);
+    Collect got;
+    inf.run(gamma, got.sink());
+    CHECK(max_diff(got.frames, cross_faded_reference(model, inf.target(), gamma)) < 1e-9);
+    if (n > c.window) {  // not the single chain's frames: the second chain takes part
+      opt.cross_fade_windows = false;
+      StreamingInference<double> plain(model, mesh, a, opt);
+      Collect one;
+      plain.run(gamma, one.sink());
+      CHECK(max_diff(got.frames, one.frames) > 1e-6);
+    }
   }
 }
 
@@ -208,6 +263,49 @@ TEST_CASE("streaming inference: degenerate faces are dropped and the annotation 
   CHECK(inf.target().num_faces() == mesh.F.rows() - 1);
   a.faces[0] = {0};  // only the dropped face
   CHECK_THROWS_WITH_AS(StreamingInference<double>(model, mesh, a), doctest::Contains("pelvis"), std::invalid_argument);
+}
+
+TEST_CASE("streaming inference: keypoints in other units than metres are refused, naming the factor") {
+  SmfModel<double> model(SmfConfig::preset("tiny"));
+  Mesh mesh = target_mesh();
+  StreamingInference<double> inf(model, mesh, test::spread_annotation(int(mesh.F.rows()), 5));
+  Collect got;
+  Tensor<double> gamma = random_motion(3, 3);
+  inf.run(gamma, got.sink());  // about a metre across: fine
+  CHECK(got.frames.size() == 3);
+  for (double unit : {40.0, 100.0, 0.01}) {
+    CAPTURE(unit);
+    Tensor<double> g = gamma;
+    for (int64_t i = 0; i < g.numel(); ++i) g[i] *= unit;
+    Collect none;
+    CHECK_THROWS_WITH_AS(inf.run(g, none.sink()), doctest::Contains("keypoints must be in metres"), std::invalid_argument);
+    CHECK(none.frames.empty());
+  }
+}
+
+TEST_CASE("streaming inference: an OBJ's annotation means the file's faces, degenerate ones included") {
+  // Face 0 of the file has zero area; read_mesh keeps it, so the annotation's face ids are the
+  // file's, and the target drops it and renumbers: the keypoints sit on the faces the user named.
+  Mesh mesh = target_mesh();
+  mesh.F.conservativeResize(mesh.F.rows() + 1, 3);
+  mesh.F.bottomRows(mesh.F.rows() - 1) = mesh.F.topRows(mesh.F.rows() - 1).eval();
+  mesh.F.row(0) << 0, 0, 1;  // a repeated index
+  const fs::path path = fs::temp_directory_path() / "smf_test_degenerate_face.obj";
+  {
+    std::ofstream out(path);
+    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) out << "v " << mesh.V(v, 0) << " " << mesh.V(v, 1) << " " << mesh.V(v, 2) << "\n";
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) out << "f " << mesh.F(f, 0) + 1 << " " << mesh.F(f, 1) + 1 << " " << mesh.F(f, 2) + 1 << "\n";
+  }
+  const Mesh file = read_mesh(path.string());
+  REQUIRE(file.F.rows() == mesh.F.rows());
+  KeypointAnnotation a = test::spread_annotation(int(file.F.rows()), 5);
+  a.faces[0] = {5, 12};  // no keypoint on face 0: each sits on faces after it
+  SmfModel<double> model(SmfConfig::preset("tiny"));
+  const InferenceTarget<double> t = prepare_inference_target(model, file, a);
+  CHECK(t.num_faces() == mesh.F.rows() - 1);
+  const Eigen::MatrixXd want = keypoint_positions(file, a) * t.scale;
+  CHECK((t.rest_keypoints - want).cwiseAbs().maxCoeff() < 1e-4);  // float precision of the OBJ text
+  fs::remove(path);
 }
 
 TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when complete; OBJ per frame") {

@@ -199,11 +199,7 @@ TEST_CASE("a non-finite gradient or loss stops training naming the step and the 
     };
     Trainer t(c, o);
     CHECK_THROWS_WITH_AS(t.run(), doctest::Contains("step 4 (motion field)"), TrainingError);
-    try {
-      t.run();
-    } catch (const TrainingError& e) {
-      CHECK(std::string(e.what()).find("non-finite parameter values in 'temporal.project.weight'") != std::string::npos);
-    }
+    CHECK_THROWS_WITH_AS(t.run(), doctest::Contains("non-finite parameter values in 'temporal.project.weight'"), TrainingError);
   }
 }
 

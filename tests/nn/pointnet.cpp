@@ -29,7 +29,7 @@ TEST_CASE("PointNet equals the head MLP over [local, broadcast global max]") {
   std::copy(xb.data() + 21, xb.data() + 42, second.data());
   auto y2 = pn(Var<double>::constant(second)).value();
   for (int i = 0; i < 14; ++i) CHECK(yb.value()[14 + i] == doctest::Approx(y2[i]));
-  (void)y1;
+  CHECK((Eigen::Map<const Eigen::ArrayXd>(y1.data(), 28) - Eigen::Map<const Eigen::ArrayXd>(yb.value().data(), 28)).abs().maxCoeff() > 1e-6);
   CHECK(pn.named_parameters().front().first == "local.layers.0.weight");
   CHECK_THROWS_WITH_AS(pn(Var<double>::constant(randn({7, 4}))),
                        "PointNet: input must be [N, 3] or [B, N, 3] with N >= 1, got [7, 4]", ShapeError);

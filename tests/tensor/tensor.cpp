@@ -35,5 +35,8 @@ TEST_CASE("BufferPool reuses freed storage") {
   { Tensor<float> t(Shape{1000}); first = t.data(); }
   Tensor<float> u(Shape{1000});
   CHECK(u.data() == first);
-  CHECK(pool.cached_bytes() >= 0);
+  const std::size_t before = pool.cached_bytes();
+  { Tensor<float> v(Shape{5000}); }  // freed: its block goes to the cache, not to the system
+  CHECK(pool.cached_bytes() >= before + 5000 * sizeof(float));
+  { Tensor<float> w(Shape{5000}); CHECK(pool.cached_bytes() == before); }  // and is taken back from it
 }

@@ -19,53 +19,6 @@
 
 namespace smf {
 
-// Rows [row0, row0 + rows) along the first axis of a little-endian float32 C-order .npy file,
-// read by seeking past the others. Returns the values and the file's full shape in *shape.
-inline std::vector<float> read_npy_rows_f32(const std::string& path, int64_t row0, int64_t rows, std::vector<int64_t>* shape) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open npy file");
-  in.seekg(0, std::ios::end);
-  const int64_t file_size = int64_t(in.tellg());
-  in.seekg(0);
-  unsigned char pre[12];
-  if (!in.read(reinterpret_cast<char*>(pre), 10) || std::memcmp(pre, "\x93NUMPY", 6) != 0)
-    throw std::runtime_error(path + ": not an npy file (bad magic string)");
-  int64_t header_len, prefix;
-  if (pre[6] == 1) {
-    header_len = pre[8] | pre[9] << 8;
-    prefix = 10;
-  } else if (pre[6] == 2 || pre[6] == 3) {
-    if (!in.read(reinterpret_cast<char*>(pre + 10), 2)) throw std::runtime_error(path + ": npy file truncated in header length");
-    header_len = int64_t(pre[8]) | int64_t(pre[9]) << 8 | int64_t(pre[10]) << 16 | int64_t(pre[11]) << 24;
-    prefix = 12;
-  } else {
-    throw std::runtime_error(path + ": unsupported npy format version " + std::to_string(int(pre[6])));
-  }
-  if (header_len > (1 << 20) || prefix + header_len > file_size) throw std::runtime_error(path + ": npy header length exceeds the file");
-  std::string header(size_t(header_len), '\0');
-  if (!in.read(&header[0], header_len)) throw std::runtime_error(path + ": npy file truncated in header");
-  const std::string descr = npy_detail::dict_value(header, "descr", path);
-  if (descr != "'<f4'" && descr != "\"<f4\"") throw std::runtime_error(path + ": expected little-endian float32 data, found descr " + descr);
-  if (npy_detail::dict_value(header, "fortran_order", path) != "False") throw std::runtime_error(path + ": Fortran-order npy arrays are not supported");
-  *shape = npy_detail::parse_shape(npy_detail::dict_value(header, "shape", path), path);
-  if (shape->empty()) throw std::runtime_error(path + ": npy array has rank 0, expected rows");
-  int64_t row_size = 1;
-  for (size_t i = 1; i < shape->size(); ++i) row_size *= (*shape)[i];
-  const int64_t data_bytes = file_size - prefix - header_len;
-  if ((*shape)[0] * row_size * 4 > data_bytes)
-    throw std::runtime_error(path + ": npy data truncated: the header's shape needs " + std::to_string((*shape)[0] * row_size * 4) +
-                             " bytes, the file has " + std::to_string(data_bytes));
-  if (row0 < 0 || rows < 0 || row0 + rows > (*shape)[0])
-    throw std::out_of_range(path + ": rows [" + std::to_string(row0) + ", " + std::to_string(row0 + rows) + ") outside [0, " +
-                            std::to_string((*shape)[0]) + ")");
-  std::vector<float> out(size_t(rows * row_size));
-  in.seekg(prefix + header_len + row0 * row_size * 4);
-  if (!out.empty() && !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(out.size() * 4)))
-    throw std::runtime_error(path + ": npy data truncated while reading rows");
-  if (!npy_detail::host_little_endian()) throw std::runtime_error(path + ": big-endian hosts are not supported");
-  return out;
-}
-
 // W consecutive frames of one sequence.
 struct SequenceWindow {
   int t0 = 0;

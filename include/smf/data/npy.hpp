@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "smf/data/atomic_write.hpp"
@@ -138,11 +139,20 @@ std::vector<T> NpyArray::values() const {
   return out;
 }
 
-// Read a .npy file. Throws std::runtime_error naming the file and the problem (bad magic,
-// unsupported dtype, Fortran order, truncated data, header too large).
-inline NpyArray read_npy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open npy file");
+namespace npy_detail {
+
+struct Header {
+  NpyDtype dtype = NpyDtype::Float32;
+  bool swap = false;            // the data's byte order is not the host's
+  std::vector<int64_t> shape;
+  std::string tuple;            // the shape as written, for messages
+  int64_t data_offset = 0;      // bytes before the data
+  int64_t count = 0;            // prod(shape), checked: count * dtype size <= the data bytes present
+};
+
+// The header of the .npy file open in `in`, checked against the file's size before anything is
+// allocated (no overflow: dims <= 2^40, the product checked per step). Throws naming the file.
+inline Header read_header(std::ifstream& in, const std::string& path) {
   in.seekg(0, std::ios::end);
   const int64_t file_size = int64_t(in.tellg());
   in.seekg(0, std::ios::beg);
@@ -171,7 +181,6 @@ inline NpyArray read_npy(const std::string& path) {
   std::string header(header_len, '\0');
   if (!in.read(&header[0], header_len)) throw std::runtime_error(path + ": npy file truncated in header");
 
-  using namespace npy_detail;
   std::string descr = dict_value(header, "descr", path);
   if (descr.size() < 3 || (descr.front() != '\'' && descr.front() != '"'))
     throw std::runtime_error(path + ": npy header: bad descr " + descr);
@@ -179,43 +188,80 @@ inline NpyArray read_npy(const std::string& path) {
   if (descr.size() != 3) throw std::runtime_error(path + ": unsupported npy dtype '" + descr + "'");
   const char order = descr[0];
   const std::string kind = descr.substr(1);
-  NpyArray a;
-  if (kind == "f4") a.dtype = NpyDtype::Float32;
-  else if (kind == "f8") a.dtype = NpyDtype::Float64;
-  else if (kind == "i4") a.dtype = NpyDtype::Int32;
+  Header h;
+  if (kind == "f4") h.dtype = NpyDtype::Float32;
+  else if (kind == "f8") h.dtype = NpyDtype::Float64;
+  else if (kind == "i4") h.dtype = NpyDtype::Int32;
   else throw std::runtime_error(path + ": unsupported npy dtype '" + descr + "' (float32, float64, int32 only)");
   if (order != '<' && order != '>' && order != '=' && order != '|')
     throw std::runtime_error(path + ": npy dtype '" + descr + "' has an unknown byte order");
-  const bool swap = (order == '>') == host_little_endian();
+  h.swap = (order == '>') == host_little_endian();
 
   const std::string fortran = dict_value(header, "fortran_order", path);
   if (fortran == "True") throw std::runtime_error(path + ": Fortran-order npy arrays are not supported (save in C order)");
   if (fortran != "False") throw std::runtime_error(path + ": npy header: bad fortran_order " + fortran);
 
-  const std::string tuple = dict_value(header, "shape", path);
-  if (tuple.empty() || tuple.front() != '(') throw std::runtime_error(path + ": npy header: bad shape " + tuple);
-  a.shape = parse_shape(tuple, path);
+  h.tuple = dict_value(header, "shape", path);
+  if (h.tuple.empty() || h.tuple.front() != '(') throw std::runtime_error(path + ": npy header: bad shape " + h.tuple);
+  h.shape = parse_shape(h.tuple, path);
 
-  // Check the size against the bytes present before allocating (no overflow: dims <= 2^40, checked per step).
-  const int64_t avail = file_size - prefix - int64_t(header_len);
-  int64_t count = 1;
-  for (int64_t s : a.shape) {
-    if (s != 0 && count > avail / s) throw std::runtime_error(path + ": npy data truncated: shape " + tuple + " needs more bytes than the file holds");
-    count *= s;
+  h.data_offset = prefix + int64_t(header_len);
+  const int64_t avail = file_size - h.data_offset;
+  h.count = 1;
+  for (int64_t d : h.shape) {
+    if (d != 0 && h.count > avail / d) throw std::runtime_error(path + ": npy data truncated: shape " + h.tuple + " needs more bytes than the file holds");
+    h.count *= d;
   }
-  const int64_t need = count * dtype_size(a.dtype);
+  const int64_t need = h.count * dtype_size(h.dtype);
   if (need > avail)
-    throw std::runtime_error(path + ": npy data truncated: shape " + tuple + " needs " + std::to_string(need) +
+    throw std::runtime_error(path + ": npy data truncated: shape " + h.tuple + " needs " + std::to_string(need) +
                              " bytes, file has " + std::to_string(avail));
+  return h;
+}
+
+// Reverses the byte order of `count` values of `width` bytes in place.
+inline void swap_bytes(unsigned char* p, int64_t count, int width) {
+  for (int64_t i = 0; i < count; ++i)
+    for (int j = 0; j < width / 2; ++j) std::swap(p[i * width + j], p[i * width + width - 1 - j]);
+}
+
+}  // namespace npy_detail
+
+// Read a .npy file. Throws std::runtime_error naming the file and the problem (bad magic,
+// unsupported dtype, Fortran order, truncated data, header too large).
+inline NpyArray read_npy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open npy file");
+  const npy_detail::Header h = npy_detail::read_header(in, path);
+  NpyArray a;
+  a.dtype = h.dtype, a.shape = h.shape;
+  const int64_t need = h.count * npy_detail::dtype_size(a.dtype);
   a.bytes.resize(size_t(need));
   if (need > 0 && !in.read(reinterpret_cast<char*>(a.bytes.data()), need))
     throw std::runtime_error(path + ": npy data truncated while reading");
-  if (swap) {
-    const int w = dtype_size(a.dtype);
-    for (int64_t i = 0; i < count; ++i)
-      for (int j = 0; j < w / 2; ++j) std::swap(a.bytes[size_t(i * w + j)], a.bytes[size_t(i * w + w - 1 - j)]);
-  }
+  if (h.swap) npy_detail::swap_bytes(a.bytes.data(), h.count, npy_detail::dtype_size(a.dtype));
   return a;
+}
+
+// Rows [row0, row0 + rows) along the first axis of a float32 C-order .npy file, read by seeking
+// past the others. Returns the values and the file's full shape in *shape.
+inline std::vector<float> read_npy_rows_f32(const std::string& path, int64_t row0, int64_t rows, std::vector<int64_t>* shape) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open npy file");
+  const npy_detail::Header h = npy_detail::read_header(in, path);
+  if (h.dtype != NpyDtype::Float32) throw std::runtime_error(path + ": expected float32 data, found " + npy_detail::dtype_name(h.dtype));
+  if (h.shape.empty()) throw std::runtime_error(path + ": npy array has rank 0, expected rows");
+  *shape = h.shape;
+  const int64_t n = h.shape[0], row_size = n ? h.count / n : 0;
+  if (row0 < 0 || rows < 0 || row0 > n || rows > n - row0)
+    throw std::out_of_range(path + ": " + std::to_string(rows) + " rows from row " + std::to_string(row0) + " are outside [0, " +
+                            std::to_string(n) + ")");
+  std::vector<float> out(size_t(rows * row_size));
+  in.seekg(h.data_offset + row0 * row_size * 4);
+  if (!out.empty() && !in.read(reinterpret_cast<char*>(out.data()), std::streamsize(out.size() * 4)))
+    throw std::runtime_error(path + ": npy data truncated while reading rows");
+  if (h.swap) npy_detail::swap_bytes(reinterpret_cast<unsigned char*>(out.data()), int64_t(out.size()), 4);
+  return out;
 }
 
 // Write `data` (C order, prod(shape) values) as a .npy file, atomically.

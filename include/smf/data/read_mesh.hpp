@@ -1,6 +1,8 @@
 #pragma once
-// read_mesh(path) -> Mesh: a target character from an OBJ (geom's reader, validated) or a Quake II
-// MD2 (its frame 0, the frame annotations index), chosen by the file extension.
+// read_mesh(path) -> Mesh: a target character from an OBJ (its triangles as the file has them) or a
+// Quake II MD2 (its frame 0), chosen by the file extension: the faces an annotation of the file
+// indexes, nothing dropped. validate_mesh (or prepare_inference_target, which renumbers the
+// annotation to match) removes degenerate faces afterwards.
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -15,7 +17,7 @@ namespace smf {
 inline Mesh read_mesh(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  if (ext == ".obj") return read_obj(path);
+  if (ext == ".obj") return read_obj_triangles(path);
   if (ext == ".md2") return read_md2(path).rest();
   throw std::invalid_argument(path + ": unknown mesh format '" + ext + "' (.obj or .md2)");
 }

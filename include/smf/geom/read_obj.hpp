@@ -1,9 +1,13 @@
 #pragma once
-// read_obj(path, &report) -> a validated Mesh (see validate_mesh.hpp), polygons fan-triangulated.
+// read_obj_triangles(path, &lines) -> the file's polygons fan-triangulated, nothing dropped (the
+//   faces an annotation of this file indexes), with the OBJ line of each triangle.
+// read_obj(path, &report) -> the same, validated (validate_mesh.hpp: degenerate faces dropped, ...).
 // Parsing is tinyobjloader's (float precision); errors name the file and the OBJ line.
 #include <tiny_obj_loader.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -15,28 +19,42 @@
 
 namespace smf {
 
-inline Mesh read_obj(const std::string& path, MeshReport* report = nullptr, ValidateOptions opt = {}) {
+inline Mesh read_obj_triangles(const std::string& path, std::vector<int>* lines = nullptr) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");
-  // A first pass records the line of every face and checks the coordinates, which tinyobjloader
-  // would otherwise read as 0 when they are not numbers.
+  // A first pass records the line of every face and checks every number tinyobjloader parses: a
+  // coordinate that is not a number it reads as 0, an infinite one or an index out of int's range
+  // it converts with undefined behaviour.
   std::vector<int> face_line;
   std::string line;
+  auto bad = [&](int ln, const std::string& what) { return std::invalid_argument(path + ": line " + std::to_string(ln) + ": " + what); };
   for (int ln = 1; std::getline(in, line); ++ln) {
     std::istringstream ss(line);
-    std::string tag;
+    std::string tag, tok;
     ss >> tag;
-    if (tag == "f") {
-      face_line.push_back(ln);
-    } else if (tag == "v") {
-      for (int k = 0; k < 3; ++k) {
-        std::string tok;
-        if (!(ss >> tok)) throw std::invalid_argument(path + ": line " + std::to_string(ln) + ": vertex with fewer than 3 coordinates");
-        char* end = nullptr;
-        double x = std::strtod(tok.c_str(), &end);
-        if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
-          throw std::invalid_argument(path + ": line " + std::to_string(ln) + ": vertex coordinate '" + tok + "' is not a finite number");
+    if (tag == "f" || tag == "l" || tag == "p") {
+      if (tag == "f") face_line.push_back(ln);
+      while (ss >> tok) {
+        std::istringstream parts(tok);
+        for (std::string part; std::getline(parts, part, '/');) {
+          if (part.empty()) continue;  // v//vn
+          char* end = nullptr;
+          errno = 0;
+          const long long i = std::strtoll(part.c_str(), &end, 10);
+          if (end == part.c_str() || *end != '\0' || errno == ERANGE || i < -INT32_MAX || i > INT32_MAX)
+            throw bad(ln, "index '" + tok + "' is not an integer in range");
+        }
       }
+    } else if (tag == "v" || tag == "vt" || tag == "vn" || tag == "vp" || tag == "vw") {
+      int count = 0;
+      for (; ss >> tok; ++count) {
+        if (tok[0] == '#') break;
+        char* end = nullptr;
+        const double x = std::strtod(tok.c_str(), &end);
+        if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
+          throw bad(ln, (tag == "v" ? "vertex coordinate '" : "'" + tag + "' value '") + tok + "' is not a finite number");
+      }
+      if (tag == "v" && count < 3) throw bad(ln, "vertex with fewer than 3 coordinates");
     }
   }
   tinyobj::attrib_t attrib;
@@ -79,7 +97,20 @@ inline Mesh read_obj(const std::string& path, MeshReport* report = nullptr, Vali
       ++p;
     }
   }
-  if (lines_known) opt.lines = &tri_line;
+  const Eigen::Index nv = m.V.rows();
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (m.F(f, k) < 0 || m.F(f, k) >= nv)
+        throw std::invalid_argument(path + ": face " + std::to_string(f) + (lines_known ? " (line " + std::to_string(tri_line[size_t(f)]) + ")" : "") +
+                                    ": vertex index " + std::to_string(m.F(f, k)) + " out of range [0, " + std::to_string(nv) + ")");
+  if (lines && lines_known) *lines = std::move(tri_line);
+  return m;
+}
+
+inline Mesh read_obj(const std::string& path, MeshReport* report = nullptr, ValidateOptions opt = {}) {
+  std::vector<int> lines;
+  const Mesh m = read_obj_triangles(path, &lines);
+  if (!lines.empty()) opt.lines = &lines;
   return validate_mesh(m, path, report, opt);
 }
 

@@ -8,6 +8,10 @@
 // the Jacobians of the keypoint skinning (data/keypoint_skinning.hpp): J = J^S + f_D(J^S, z, C), with
 // the faces' skinning weights among PointNet's inputs. Untrained, it is the keypoint skinning.
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +25,11 @@ struct SmfConfig {
   bool use_kinetic_codes = true;
   bool use_temporal = true;
   std::string deformation_prior = "rest";  // "rest" (paper) or "skinning"
+  // What the displacements gamma-delta are taken from: "first_frame" (paper Eq. 3) or "rest", the
+  // target's rest keypoints with their root on frame 0's (kinetic_codes.hpp rest_origin): then the
+  // codes also say how the first pose differs from the rest pose, and held still at the rest
+  // keypoints they are zero, as in training's rest-pose steps.
+  std::string displacement_origin = "first_frame";
 
   // Kinetic Codes autoencoder.
   int kc_dim = 128, kc_layers = 2, kc_heads = 4, kc_ff = 256;
@@ -61,28 +70,51 @@ struct SmfConfig {
   // [centroid 3, normal 3, WKS E] and, with the skinning prior, the face's 22 skinning weights.
   int face_input_dim() const { return 6 + wks_energies + (skinning_prior() ? 22 : 0); }
 
+  // Every field in a range that a model of this design can use, so that a damaged or crafted
+  // checkpoint cannot ask for gigabytes or overflow a product before its tensors are checked: the
+  // largest model these bounds allow has about 110 M parameters (0.45 GB; the default has 1.1 M).
   void validate() const {
-    auto positive = [](int v, const char* name) {
-      if (v <= 0) throw std::invalid_argument(std::string("SmfConfig: ") + name + " must be positive, got " + std::to_string(v));
+    auto in_range = [](int64_t v, int64_t lo, int64_t hi, const char* name) {
+      if (v < lo || v > hi)
+        throw std::invalid_argument(std::string("SmfConfig: ") + name + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                    "], got " + std::to_string(v));
     };
-    positive(num_keypoints, "num_keypoints");
+    auto widths = [&](const std::vector<int>& w, const char* name) {
+      if (w.empty() || w.size() > 6) throw std::invalid_argument(std::string("SmfConfig: ") + name + " needs 1 to 6 widths, got " + std::to_string(w.size()));
+      for (int v : w) in_range(v, 1, 2048, name);
+    };
+    auto finite = [](double v, double lo, bool open, const char* name) {
+      if (!std::isfinite(v) || v < lo || (open && v == lo))
+        throw std::invalid_argument(std::string("SmfConfig: ") + name + " must be finite and " + (open ? "> " : ">= ") + std::to_string(lo) +
+                                    ", got " + std::to_string(v));
+    };
+    in_range(num_keypoints, 1, 256, "num_keypoints");
     if (keypoint_dim != 2 && keypoint_dim != 3)
       throw std::invalid_argument("SmfConfig: keypoint_dim must be 2 or 3, got " + std::to_string(keypoint_dim));
-    positive(kc_dim, "kc_dim"), positive(kc_layers, "kc_layers"), positive(kc_heads, "kc_heads"), positive(kc_ff, "kc_ff");
+    in_range(kc_dim, 1, 1024, "kc_dim"), in_range(kc_layers, 1, 6, "kc_layers"), in_range(kc_heads, 1, 64, "kc_heads");
+    in_range(kc_ff, 1, 2048, "kc_ff"), in_range(kc_chunk, 1, 1 << 16, "kc_chunk");
     if (kc_dim % kc_heads) throw std::invalid_argument("SmfConfig: kc_dim must be a multiple of kc_heads");
+    in_range(window, 1, 1024, "window"), in_range(enc_dim, 1, 512, "enc_dim"), in_range(enc_heads, 1, 64, "enc_heads");
+    in_range(enc_ff, 1, 2048, "enc_ff"), in_range(time_dim, 1, 1024, "time_dim"), in_range(augment, 0, 2048, "augment");
     if (enc_dim % enc_heads) throw std::invalid_argument("SmfConfig: enc_dim must be a multiple of enc_heads");
-    positive(window, "window"), positive(enc_dim, "enc_dim"), positive(time_dim, "time_dim");
-    positive(wks_energies, "wks_energies"), positive(face_feature_dim, "face_feature_dim");
-    if (augment < 0) throw std::invalid_argument("SmfConfig: augment must be >= 0");
+    in_range(wks_energies, 1, 256, "wks_energies"), in_range(wks_eigenpairs, 1, 2000, "wks_eigenpairs");
+    in_range(pn_local, 1, 2048, "pn_local"), in_range(pn_global, 1, 2048, "pn_global"), in_range(pn_hidden, 1, 2048, "pn_hidden");
+    in_range(face_feature_dim, 1, 2048, "face_feature_dim");
     if (kc_overlap < 0 || kc_overlap * 2 >= kc_chunk)
       throw std::invalid_argument("SmfConfig: kc_overlap must be in [0, kc_chunk / 2)");
+    widths(fd_hidden, "fd_hidden"), widths(fc_hidden, "fc_hidden");
+    finite(jacobian_weight, 0, false, "jacobian_weight"), finite(lr, 0, true, "lr"), finite(lr_min, 0, false, "lr_min");
+    finite(grad_clip, 0, true, "grad_clip"), finite(character_height, 0, true, "character_height");
     if (deformation_prior != "rest" && deformation_prior != "skinning")
       throw std::invalid_argument("SmfConfig: deformation_prior must be rest or skinning, got '" + deformation_prior + "'");
     if (skinning_prior() && num_keypoints != 22)
       throw std::invalid_argument("SmfConfig: the skinning prior needs the 22-keypoint tree, got num_keypoints " + std::to_string(num_keypoints));
+    if (displacement_origin != "first_frame" && displacement_origin != "rest")
+      throw std::invalid_argument("SmfConfig: displacement_origin must be first_frame or rest, got '" + displacement_origin + "'");
     if (window_state != "carry" && window_state != "reset")
       throw std::invalid_argument("SmfConfig: window_state must be carry or reset, got '" + window_state + "'");
-    if (fd_hidden.empty() || fc_hidden.empty()) throw std::invalid_argument("SmfConfig: fd_hidden and fc_hidden need at least one width");
+    if (ode_method != "euler" && ode_method != "midpoint" && ode_method != "rk4")
+      throw std::invalid_argument("SmfConfig: ode_method must be euler, midpoint or rk4, got '" + ode_method + "'");
   }
 
   // "default": DESIGN.md's sizes. "fast": f_D 128,128,128, f_C 128,128, A = 64.
@@ -110,7 +142,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,
@@ -123,8 +155,28 @@ inline nlohmann::json config_to_json(const SmfConfig& c) { return nlohmann::json
 inline SmfConfig config_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw std::invalid_argument("SmfConfig: expected a JSON object, got " + std::string(j.type_name()));
   const nlohmann::json known = config_to_json(SmfConfig{});
-  for (auto it = j.begin(); it != j.end(); ++it)
+  // Each value of the type of its field before conversion (a float 2e9 read as int is undefined).
+  auto fits_int = [](const nlohmann::json& v) {
+    if (v.is_number_unsigned()) return v.get<uint64_t>() <= uint64_t(INT32_MAX);
+    return v.is_number_integer() && v.get<int64_t>() >= INT32_MIN && v.get<int64_t>() <= INT32_MAX;
+  };
+  for (auto it = j.begin(); it != j.end(); ++it) {
     if (!known.contains(it.key())) throw std::invalid_argument("SmfConfig: unknown field '" + it.key() + "'");
+    const nlohmann::json& want = known[it.key()];
+    const nlohmann::json& v = it.value();
+    bool ok = true;
+    if (want.is_number_unsigned()) ok = v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0);
+    else if (want.is_number_integer()) ok = fits_int(v);
+    else if (want.is_number_float()) ok = v.is_number();
+    else if (want.is_boolean()) ok = v.is_boolean();
+    else if (want.is_string()) ok = v.is_string();
+    else if (want.is_array()) ok = v.is_array() && v.size() <= 64 && std::all_of(v.begin(), v.end(), fits_int);
+    if (!ok)
+      throw std::invalid_argument("SmfConfig: field '" + it.key() + "' must be " +
+                                  (want.is_array() ? std::string("a list of integers") : std::string(want.type_name())) +
+                                  (want.is_number_unsigned() ? " (non-negative integer)" : want.is_number_integer() ? " (32-bit integer)" : "") +
+                                  ", got " + v.dump());
+  }
   SmfConfig c;
   try {
     c = j.get<SmfConfig>();

@@ -13,7 +13,7 @@
 //                                    the rest pose held still, or the keypoint skinning, placed
 //                                    in every frame exactly as StreamingInference places its
 //                                    predictions
-//   codes_reconstruction(codes, gamma) -> mean keypoint distance |decode(encode(gd)) - gd|
+//   codes_reconstruction(codes, gd, D) -> mean keypoint distance |decode(encode(gd)) - gd|
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -147,13 +147,13 @@ struct CodesReconstruction {
   double mean() const { return count ? sum_distance / double(count) : NAN; }
 };
 
-// gamma [T, K, D] keypoints: gd = gamma - gamma_0, through the autoencoder as inference encodes a
-// whole motion (encode_sequence), compared per keypoint.
+// gd [T, K*D] keypoint displacements (SmfModel::displacements) of D-dimensional keypoints, through
+// the autoencoder as inference encodes a whole motion (encode_sequence), compared per keypoint.
 template <class T>
-CodesReconstruction codes_reconstruction(const KineticCodes<T>& codes, const Tensor<T>& gamma) {
-  const Tensor<T> gd = keypoint_displacements(gamma);
+CodesReconstruction codes_reconstruction(const KineticCodes<T>& codes, const Tensor<T>& gd, int64_t D) {
+  if (gd.shape().rank() != 2 || D < 1 || gd.size(1) % D) shape_error("codes_reconstruction", "displacements must be [T, K*D], got " + gd.shape().str());
   const Tensor<T> rec = codes.decode_sequence(codes.encode_sequence(gd));
-  const int64_t n = gamma.size(0), K = gamma.size(1), D = gamma.size(2);
+  const int64_t n = gd.size(0), K = gd.size(1) / D;
   CodesReconstruction r;
   for (int64_t t = 0; t < n; ++t)
     for (int64_t k = 0; k < K; ++k) {

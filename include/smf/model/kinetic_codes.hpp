@@ -7,6 +7,7 @@
 // encoder, and Linear(d -> K*D). encode_sequence() handles any length: sequences longer than
 // kc_chunk frames are encoded in overlapping chunks, cross-faded over the overlap.
 #include <algorithm>
+#include <vector>
 
 #include "smf/model/config.hpp"
 #include "smf/nn.hpp"
@@ -106,16 +107,34 @@ class KineticCodes : public nn::Module<T> {
   SmfConfig config_;
 };
 
-// gamma [T, K, D] keypoints -> gamma_delta [T, K*D], displacements from the first frame (Eq. 3).
+// gamma [T, K, D] keypoints -> gamma_delta [T, K*D], displacements from `origin` [K*D] (null: the
+// first frame, paper Eq. 3).
 template <class T>
-Tensor<T> keypoint_displacements(const Tensor<T>& gamma) {
+Tensor<T> keypoint_displacements(const Tensor<T>& gamma, const T* origin = nullptr) {
   const Shape& s = gamma.shape();
   if (s.rank() != 3 || s[0] < 1) shape_error("keypoint_displacements", "keypoints must be [T, K, D] with T >= 1, got " + s.str());
   const int64_t T_ = s[0], n = s[1] * s[2];
+  if (!origin) origin = gamma.data();
   Tensor<T> d = Tensor<T>::empty({T_, n});
   for (int64_t t = 0; t < T_; ++t)
-    for (int64_t j = 0; j < n; ++j) d[t * n + j] = gamma[t * n + j] - gamma[j];
+    for (int64_t j = 0; j < n; ++j) d[t * n + j] = gamma[t * n + j] - origin[j];
   return d;
+}
+
+// The origin of displacement_origin "rest": the target's rest keypoints `rest` [K*D] (projected like
+// the motion for D = 2) moved so that their root (keypoint 0) is on frame 0's. A motion that starts
+// in the target's rest pose starts at zero wherever it stands; its first pose is not lost.
+// gamma [T, K, D] -> [K*D]
+template <class T>
+std::vector<T> rest_origin(const Tensor<T>& gamma, const std::vector<T>& rest) {
+  const Shape& s = gamma.shape();
+  if (s.rank() != 3 || s[0] < 1 || int64_t(rest.size()) != s[1] * s[2])
+    shape_error("rest_origin", "keypoints must be [T >= 1, K, D] with K*D = " + std::to_string(rest.size()) + ", got " + s.str());
+  const int64_t K = s[1], D = s[2];
+  std::vector<T> o(rest);
+  for (int64_t k = 0; k < K; ++k)
+    for (int64_t c = 0; c < D; ++c) o[size_t(k * D + c)] += gamma[c] - rest[size_t(c)];
+  return o;
 }
 
 }  // namespace smf

@@ -1,6 +1,6 @@
 #pragma once
 // SmfModel: the whole pipeline of paper Sec. 3, window by window.
-//   codes      = motion_codes(gamma)                  Kinetic Codes of the whole motion [T, K*D]
+//   codes      = motion_codes(gamma, rest keypoints)  Kinetic Codes of the whole motion [T, K*D]
 //                (or gamma-delta itself without them: the ablation)
 //   features   = mesh_features(mesh)                  PointNet C [F, c] and f_D's per-face part
 //   out        = forward_window(mesh, features, codes of the window, state)
@@ -9,6 +9,7 @@
 // Stage 1 trains `codes` alone; stage 2 trains the rest with the codes frozen.
 #include <memory>
 
+#include "smf/data/projection.hpp"
 #include "smf/geom/poisson_solve.hpp"
 #include "smf/model/config.hpp"
 #include "smf/model/deformation_module.hpp"
@@ -52,10 +53,23 @@ class SmfModel : public nn::Module<T> {
     if (temporal) this->register_module("temporal", *temporal);
   }
 
-  // gamma [T, K, D] -> the per-frame motion representation z [T, K*D], no gradients.
-  Tensor<T> motion_codes(const Tensor<T>& gamma) const {
+  // gamma [T, K, D] -> gamma-delta [T, K*D] from config.displacement_origin. rest: the target's rest
+  // keypoints (network units), which "rest" needs; projected here for D = 2.
+  Tensor<T> displacements(const Tensor<T>& gamma, const KeypointMatrix* rest = nullptr) const {
     check_keypoints(gamma);
-    Tensor<T> delta = keypoint_displacements(gamma);
+    if (config.displacement_origin == "first_frame") return keypoint_displacements(gamma);
+    if (!rest) throw std::invalid_argument("SmfModel: displacement_origin 'rest' needs the target's rest keypoints");
+    Eigen::MatrixXd r(1, 3 * kNumKeypoints);  // keypoints.hpp layout
+    for (int k = 0; k < kNumKeypoints; ++k) r.block<1, 3>(0, 3 * k) = rest->row(k);
+    if (config.keypoint_dim == 2) r = project_orthographic(r);
+    std::vector<T> row(size_t(r.size()));
+    for (Eigen::Index j = 0; j < r.size(); ++j) row[size_t(j)] = T(r(j));
+    return keypoint_displacements(gamma, rest_origin(gamma, row).data());
+  }
+
+  // gamma [T, K, D] -> the per-frame motion representation z [T, K*D], no gradients.
+  Tensor<T> motion_codes(const Tensor<T>& gamma, const KeypointMatrix* rest = nullptr) const {
+    Tensor<T> delta = displacements(gamma, rest);
     return codes ? codes->encode_sequence(delta) : delta;
   }
 

@@ -12,15 +12,18 @@
 //   (keypoint skinning of the target, when the model has that prior); per face chunk, f_D on the window's codes
 //   ([W, chunk, hidden] activations: a whole [W, F, 256] one is ~1 GB at 30k faces) and the
 //   temporal module with that chunk's state carried to the next window; every part of f_D and f_C
-//   is per face, so chunking faces changes nothing but the memory. One Poisson solve for the
-//   window's Jacobians [W, F, 3, 3], placement (placement.hpp), scaling back to the target's units,
-//   and each frame to the sink. Nothing per frame is kept.
+//   is per face, so chunking faces changes nothing but the memory. By default two chains of
+//   temporal windows, the second shifted by W/2, are cross-faded (run_cross_faded) so that no
+//   window edge shows. One Poisson solve per window (or half window) of Jacobians [w, F, 3, 3],
+//   placement (placement.hpp), scaling back to the target's units, and each frame to the sink.
+//   Nothing per frame is kept.
 //
 //   StreamingInference<T> inf(model, mesh, annotation, options);
 //   inf.run(gamma [T, K, D], sink)                    codes from the model
 //   inf.run_codes(z [T, K*D], gamma [T, K, D], sink)  given codes (e.g. blended); gamma places
 // Everything runs under NoGradGuard.
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -43,6 +46,9 @@ struct InferenceOptions {
   std::string wks_cache_dir;  // empty: WKS not cached
   std::string source = "target mesh";  // names the mesh in error messages
   Placement placement = Placement::absolute;  // placement.hpp
+  // Two chains of temporal windows, shifted by half a window and cross-faded (run_cross_faded):
+  // no step at the window edges. false: one chain, as the model's forward_window runs.
+  bool cross_fade_windows = true;
 };
 
 template <class T>
@@ -54,6 +60,7 @@ struct InferenceTarget {
   KeypointMatrix rest_keypoints;  // of the scaled rest mesh (its annotation), network units
   std::vector<int64_t> chunk_begin;     // [chunks + 1] face ranges
   std::vector<Var<T>> fd_part, J0;      // per chunk: [chunk, h0], [chunk, 9]
+  bool cross_fade_windows = true;       // InferenceOptions
   int64_t num_faces() const { return rest.F.rows(); }
   int64_t num_vertices() const { return rest.V.rows(); }
 };
@@ -106,6 +113,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   }
   t.placement = KeypointPlacement(scaled, a, c.keypoint_dim, opt.placement);
   t.rest_keypoints = keypoint_positions(scaled, a);
+  t.cross_fade_windows = opt.cross_fade_windows;
   NoGradGuard guard;
   MeshFeatures<T> mf = model.mesh_features(t.inputs);
   for (int64_t b = 0; b < F; b += opt.face_chunk) t.chunk_begin.push_back(b);
@@ -129,7 +137,7 @@ class StreamingInference {
   // gamma [T, K, D] keypoints (metres, Y up) -> T frames to the sink.
   void run(const Tensor<T>& gamma, const FrameSink& sink) const {
     check_motion(gamma);
-    run_codes(model_.motion_codes(gamma), gamma, sink);
+    run_codes(model_.motion_codes(gamma, &target_.rest_keypoints), gamma, sink);
   }
 
   // z [T, K*D] codes (what f_D takes), gamma [T, K, D] the keypoints they stand for (placement).
@@ -140,44 +148,154 @@ class StreamingInference {
     if (z.shape() != Shape{n, KD})
       shape_error("StreamingInference", "codes must be [" + std::to_string(n) + ", " + std::to_string(KD) + "], got " + z.shape().str());
     NoGradGuard guard;
-    const int64_t F = target_.num_faces(), V = target_.num_vertices(), W = c.window;
-    const size_t chunks = target_.fd_part.size();
-    std::vector<TemporalState<T>> state(chunks);
-    if (model_.temporal)
-      for (size_t i = 0; i < chunks; ++i) state[i] = model_.temporal->initial_state(target_.chunk_begin[i + 1] - target_.chunk_begin[i]);
     const Var<T> codes = Var<T>::constant(z);
-    const T* g0 = gamma.data();
-    Eigen::MatrixXd out(V, 3);
-    for (int64_t start = 0; start < n; start += W) {
-      const int64_t w = std::min(W, n - start);
-      Var<T> zw = slice(codes, 0, start, start + w);  // [w, K*D]
-      Tensor<T> J = Tensor<T>::empty({w, F, 3, 3});
-      const Var<T> prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim));  // [w, F, 9] or none
-      for (size_t i = 0; i < chunks; ++i) {
-        const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, target_.chunk_begin[i], target_.chunk_begin[i + 1]) : Var<T>();
-        Var<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], zw, prior_chunk);  // [w, chunk, 9]
-        if (model_.temporal) Jc = model_.temporal->forward(Jc, target_.J0[i], state[i]);
-        const int64_t b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
-        for (int64_t t = 0; t < w; ++t)
-          std::copy_n(Jc.value().data() + t * m * 9, m * 9, J.data() + (t * F + b) * 9);
-      }
-      const Tensor<T> X = poisson_solve(target_.inputs.solver, Var<T>::constant(std::move(J))).value();  // [w, V, 3]
-      for (int64_t t = 0; t < w; ++t) {
-        ConstMatrixMap<T> Xt(X.data() + t * V * 3, V, 3);
-        const Eigen::RowVector3d tau = target_.placement.translation(Xt, g0 + (start + t) * KD, g0);
-        out = (Xt.template cast<double>().rowwise() + tau) / target_.scale;
-        sink(start + t, out);
-      }
+    if (model_.temporal && target_.cross_fade_windows && c.window >= 2 && c.window % 2 == 0)
+      return run_cross_faded(codes, gamma.data(), n, sink);
+    std::vector<TemporalState<T>> state = initial_states();
+    for (int64_t start = 0; start < n; start += c.window) {
+      const int64_t w = std::min(int64_t(c.window), n - start);
+      Tensor<T> J = deform(codes, gamma.data(), start, w);  // [w, F, 9]
+      if (model_.temporal)
+        for (size_t i = 0; i < state.size(); ++i) {
+          const Tensor<T> Jc = take_chunk(J, i);
+          add_chunk(J, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], state[i]).value(), Jc, nullptr);
+        }
+      emit(J, gamma.data(), start, sink);
     }
   }
 
  private:
+  // The temporal module's windows restart (window_state reset) or change their E_C input every W
+  // frames, which shows as a step in the correctives. Two chains of windows, the second shifted by
+  // H = W/2, each run exactly as in training (consecutive windows, state carried along its chain);
+  // every frame's correctives are the chains' mean weighted by a triangle over each window
+  // (1 at its middle, 1/W at its ends), so no window edge shows. Frames [0, H) have
+  // the first chain only. f_D runs once per frame; the temporal module twice.
+  void run_cross_faded(const Var<T>& codes, const T* g0, int64_t n, const FrameSink& sink) const {
+    const int64_t H = model_.config.window / 2, blocks = (n + H - 1) / H;
+    std::vector<TemporalState<T>> state[2] = {initial_states(), initial_states()};
+    struct Block {
+      int64_t start = 0;
+      Tensor<T> J, corr;  // [len, F, 9] f_D's Jacobians, weighted correctives
+      std::vector<T> weight;  // [len] sum of the weights
+    };
+    auto block = [&](int64_t b) {
+      Block k;
+      k.start = b * H;
+      k.J = deform(codes, g0, k.start, std::min(H, n - k.start));
+      k.corr = Tensor<T>(k.J.shape());
+      k.weight.assign(size_t(k.J.size(0)), T(0));
+      return k;
+    };
+    // The window that starts at block a and runs over b (null at the end of the motion).
+    auto window = [&](Block& a, Block* b) {
+      const int64_t la = a.J.size(0), lb = b ? b->J.size(0) : 0, F = target_.num_faces();
+      Tensor<T> J = Tensor<T>::empty({la + lb, F, 9});
+      std::copy_n(a.J.data(), la * F * 9, J.data());
+      if (b) std::copy_n(b->J.data(), lb * F * 9, J.data() + la * F * 9);
+      std::vector<T> w(size_t(la + lb));
+      for (int64_t u = 0; u < la + lb; ++u) w[size_t(u)] = std::min(T(u) + T(0.5), T(2 * H - u) - T(0.5)) / T(H);
+      Tensor<T> C(J.shape());  // weighted correctives of the window
+      std::vector<TemporalState<T>>& chain = state[(a.start / H) % 2];
+      for (size_t i = 0; i < chain.size(); ++i) {
+        const Tensor<T> Jc = take_chunk(J, i);
+        add_chunk(C, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], chain[i]).value(), Jc, &w);
+      }
+      for (int64_t u = 0; u < la + lb; ++u) {
+        Block& k = u < la ? a : *b;
+        const int64_t v = u < la ? u : u - la;
+        k.weight[size_t(v)] += w[size_t(u)];
+        for (int64_t j = 0; j < F * 9; ++j) k.corr[v * F * 9 + j] += C[u * F * 9 + j];
+      }
+    };
+    auto finish = [&](Block& k) {
+      const int64_t F9 = target_.num_faces() * 9;
+      for (int64_t v = 0; v < k.J.size(0); ++v)
+        for (int64_t j = 0; j < F9; ++j) k.J[v * F9 + j] += k.corr[v * F9 + j] / k.weight[size_t(v)];
+      emit(k.J, g0, k.start, sink);
+    };
+    Block prev = block(0);
+    for (int64_t b = 1; b < blocks; ++b) {
+      Block cur = block(b);
+      window(prev, &cur);  // prev's last window: both its windows are in
+      finish(prev);
+      prev = std::move(cur);
+    }
+    window(prev, nullptr);
+    finish(prev);
+  }
+
+  std::vector<TemporalState<T>> initial_states() const {
+    std::vector<TemporalState<T>> s(target_.fd_part.size());
+    if (model_.temporal)
+      for (size_t i = 0; i < s.size(); ++i) s[i] = model_.temporal->initial_state(target_.chunk_begin[i + 1] - target_.chunk_begin[i]);
+    return s;
+  }
+
+  // f_D's Jacobians [w, F, 9] of frames [start, start + w), face chunk by face chunk.
+  Tensor<T> deform(const Var<T>& codes, const T* g0, int64_t start, int64_t w) const {
+    const SmfConfig& c = model_.config;
+    const int64_t F = target_.num_faces(), KD = c.motion_dim();
+    const Var<T> zw = slice(codes, 0, start, start + w);  // [w, K*D]
+    const Var<T> prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim));  // [w, F, 9] or none
+    Tensor<T> J = Tensor<T>::empty({w, F, 9});
+    for (size_t i = 0; i < target_.fd_part.size(); ++i) {
+      const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, target_.chunk_begin[i], target_.chunk_begin[i + 1]) : Var<T>();
+      const Tensor<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], zw, prior_chunk).value();  // [w, chunk, 9]
+      const int64_t b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
+      for (int64_t t = 0; t < w; ++t) std::copy_n(Jc.data() + t * m * 9, m * 9, J.data() + (t * F + b) * 9);
+    }
+    return J;
+  }
+
+  // Face chunk i of J [w, F, 9] -> [w, chunk, 9].
+  Tensor<T> take_chunk(const Tensor<T>& J, size_t i) const {
+    const int64_t w = J.size(0), F = J.size(1), b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
+    Tensor<T> out = Tensor<T>::empty({w, m, 9});
+    for (int64_t t = 0; t < w; ++t) std::copy_n(J.data() + (t * F + b) * 9, m * 9, out.data() + t * m * 9);
+    return out;
+  }
+
+  // Chunk i of `into` [w, F, 9] += weight[t] * (out - in) [w, chunk, 9] (the correctives; weight null: 1).
+  void add_chunk(Tensor<T>& into, size_t i, const Tensor<T>& out, const Tensor<T>& in, const std::vector<T>* weight) const {
+    const int64_t w = into.size(0), F = into.size(1), b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
+    for (int64_t t = 0; t < w; ++t) {
+      const T s = weight ? (*weight)[size_t(t)] : T(1);
+      for (int64_t j = 0; j < m * 9; ++j) into[(t * F + b) * 9 + j] += s * (out[t * m * 9 + j] - in[t * m * 9 + j]);
+    }
+  }
+
+  // The final Jacobians J [w, F, 9] of frames [start, start + w): one Poisson solve, placement,
+  // the target's units, each frame to the sink.
+  void emit(Tensor<T>& J, const T* g0, int64_t start, const FrameSink& sink) const {
+    const int64_t w = J.size(0), F = J.size(1), V = target_.num_vertices(), KD = model_.config.motion_dim();
+    const Tensor<T> X = poisson_solve(target_.inputs.solver, Var<T>::constant(J.reshaped({w, F, 3, 3}))).value();  // [w, V, 3]
+    Eigen::MatrixXd out(V, 3);
+    for (int64_t t = 0; t < w; ++t) {
+      ConstMatrixMap<T> Xt(X.data() + t * V * 3, V, 3);
+      const Eigen::RowVector3d tau = target_.placement.translation(Xt, g0 + (start + t) * KD, g0);
+      out = (Xt.template cast<double>().rowwise() + tau) / target_.scale;
+      sink(start + t, out);
+    }
+  }
+
   void check_motion(const Tensor<T>& gamma) const {
     const SmfConfig& c = model_.config;
     const Shape& s = gamma.shape();
     if (s.rank() != 3 || s[0] < 1 || s[1] != c.num_keypoints || s[2] != c.keypoint_dim)
       shape_error("StreamingInference", "the motion must be [T >= 1, " + std::to_string(c.num_keypoints) + ", " +
                                             std::to_string(c.keypoint_dim) + "] keypoints for this model, got " + s.str());
+    // Units: frame 0's keypoints span about the figure's height (1.2-1.5 x standing, 0.5 x curled
+    // up); a span 5 x larger or 10 x smaller is another unit (centimetres, the mesh's own units).
+    Eigen::VectorXd lo = Eigen::VectorXd::Constant(s[2], 1e300), hi = -lo;
+    for (int64_t k = 0; k < s[1]; ++k)
+      for (int64_t d = 0; d < s[2]; ++d)
+        lo[d] = std::min(lo[d], double(gamma[k * s[2] + d])), hi[d] = std::max(hi[d], double(gamma[k * s[2] + d]));
+    const double span = (hi - lo).norm(), factor = span / c.character_height;
+    if (!std::isfinite(span) || factor > 5 || factor < 0.1)
+      throw std::invalid_argument("StreamingInference: the motion's frame 0 keypoints span " + std::to_string(span) +
+                                  " (diagonal), " + std::to_string(factor) + " x the model's " + std::to_string(c.character_height) +
+                                  " m figure: keypoints must be in metres, Y up (a .bvh is scaled to the figure; scale .npy keypoints)");
   }
 
   const SmfModel<T>& model_;

@@ -296,9 +296,9 @@ class Trainer {
       i = train_[size_t(rng.below(int(train_.size())))];
       L = std::min(L, data_->sequence(i).frames);
     }
-    Tensor<float> batch({B, L, KD});  // [B, L, K*D] crops of gamma-delta (relative to frame 0)
+    Tensor<float> batch({B, L, KD});  // [B, L, K*D] crops of gamma-delta
     for (int b = 0; b < B; ++b) {
-      const Tensor<float> delta = keypoint_displacements(data_->sequence(pick[size_t(b)]).gamma);
+      const Tensor<float> delta = data_->displacements(*model_, pick[size_t(b)]);
       const int start = rng.below(int(delta.size(0)) - L + 1);
       std::copy(delta.data() + int64_t(start) * KD, delta.data() + int64_t(start + L) * KD, batch.data() + int64_t(b) * L * KD);
     }
@@ -316,7 +316,7 @@ class Trainer {
     Var<float> z;
     {
       NoGradGuard guard;  // the codes are frozen in this stage
-      z = Var<float>::constant(model_->motion_codes(gamma));
+      z = Var<float>::constant(model_->motion_codes(gamma, &data_->character(data_->sequence(i).character).rest_keypoints));
     }
     TemporalState<float> state = model_->initial_state(m);
     MeshFeatures<float> mf = model_->mesh_features(m);
@@ -372,7 +372,7 @@ class Trainer {
       int64_t frames = 0;
       for (const auto* set : {&val_motion_, &val_character_})
         for (int i : *set) {
-          const Tensor<float> delta = keypoint_displacements(data_->sequence(i).gamma);
+          const Tensor<float> delta = data_->displacements(*model_, i);
           const Tensor<float> rec = model_->codes->decode_sequence(model_->codes->encode_sequence(delta));
           sum += double((rec.array() - delta.array()).square().sum());
           frames += delta.size(0);

@@ -3,6 +3,7 @@
 //   data = TrainingData(loader, sequence names, config, wks_cache_dir)
 //   data.sequence(i)                  name, character, frame count, keypoints gamma [T, K, D]
 //   data.character(c).inputs          MeshInputs, one per distinct rest mesh (one factorization)
+//   data.displacements(model, i)      gamma-delta [T, K*D] (config.displacement_origin)
 //   data.compute_codes(model)         z [T, K*D] per sequence from the frozen Kinetic Codes, cached
 //   data.targets(i, t0, n)            X_gt [n, V, 3] and J_gt [n, F, 9] of frames [t0, t0 + n),
 //                                     streamed from frames.npy (only those rows are read)
@@ -28,7 +29,7 @@ struct TrainingCharacter {
   std::string name;
   double scale = 1;            // applied to the rest mesh, frames and keypoints
   MeshInputs<float> inputs;    // of the scaled rest mesh
-  Eigen::MatrixXd rest_keypoints;  // 22 by 3, of the scaled rest mesh (its annotation)
+  KeypointMatrix rest_keypoints;   // of the scaled rest mesh (its annotation)
 };
 
 struct TrainingSequence {
@@ -95,10 +96,14 @@ class TrainingData {
   int num_characters() const { return int(characters_.size()); }
   const TrainingCharacter& character(int c) const { return characters_.at(size_t(c)); }
   const MeshInputs<float>& inputs(int i) const { return character(sequence(i).character).inputs; }
+  // gamma-delta [T, K*D] of sequence i as the model takes it (config.displacement_origin).
+  Tensor<float> displacements(const SmfModel<float>& model, int i) const {
+    return model.displacements(sequence(i).gamma, &character(sequence(i).character).rest_keypoints);
+  }
 
   // z of every sequence from the model's (frozen) Kinetic Codes, or gamma-delta without them.
   void compute_codes(const SmfModel<float>& model) {
-    for (auto& s : sequences_) s.codes = model.motion_codes(s.gamma);
+    for (auto& s : sequences_) s.codes = model.motion_codes(s.gamma, &character(s.character).rest_keypoints);
   }
 
   Var<float> prior(int i, int t0, int n) const {

@@ -1,5 +1,6 @@
 #pragma once
-// Paths to Debian's assimp-testmodels (real CMU mocap, Quake II characters) for the data tests.
+// Paths to Debian's assimp-testmodels (real CMU mocap, Quake II characters) for the tests:
+// missing, they fail (the README's install command installs them); they never pass silently.
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -11,8 +12,4 @@ inline std::string assimp_model(const std::string& relative) {
   if (!std::filesystem::exists(path))
     FAIL_CHECK(path << " is missing: install Debian's assimp-testmodels package (apt-get install assimp-testmodels)");
   return path;
-}
-
-inline bool have_assimp_model(const std::string& relative) {
-  return std::filesystem::exists("/usr/share/assimp/models/" + relative);
 }
