@@ -7,8 +7,9 @@
 #    runs side by side): SMF 3D (1500 Kinetic Codes steps + 6000 motion-field steps) and SMF 2D
 #    (1500 + 4000), then per-frame (no temporal module) and "no Kinetic Codes" (3000 each). All use
 #    the `fast` preset, seed 1, the skinning prior (f_D corrects the keypoint skinning's Jacobians),
-#    the area-weighted Jacobian loss, window_state reset in training as in use, and one step in 8 on
-#    a character's rest pose held still (the identity the tests check).
+#    the area-weighted Jacobian loss, window_state reset in training as in use, displacements from
+#    the character's rest keypoints (displacement_origin rest, as transfer uses them), and one step
+#    in 8 on a character's rest pose held still (the identity the tests check).
 # 3. exports the weights to models/smf_3d.smfc and models/smf_2d.smfc with their logs, the
 #    ablations to RUNS_DIR/*.smfc for scripts/evaluate_models.sh.
 set -euo pipefail
@@ -24,7 +25,7 @@ train() {  # name, extra options
   shift
   OMP_NUM_THREADS=1 ./build/examples/train --dataset "$data" --out "$runs/$name" --preset fast --kc-steps 1500 --kc-batch 8 \
     --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 \
-    --config '{"area_weighted_jacobian_loss":true,"window_state":"reset"}' "$@" > "$runs/$name.out" 2>&1
+    --config '{"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest"}' "$@" > "$runs/$name.out" 2>&1
 }
 pair() {  # two trainings side by side; fails if either does
   train $1 & local a=$!

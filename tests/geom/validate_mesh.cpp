@@ -117,3 +117,24 @@ TEST_CASE("orient_outward: a nearly closed component wound inward is flipped, an
   smf::Components ch = smf::connected_components(H, s.V.rows());
   CHECK(smf::orient_outward(s.V, H, ch).empty());
 }
+
+TEST_CASE("orient_outward: a body with open seams (many boundary edges, small holes) wound inward is flipped") {
+  // An icosphere with a hole at each of the six axis poles (as a body open at the neck, wrists and
+  // ankles): more than 5% of its edges are on a boundary, but the holes are small.
+  smf::Mesh m = smf::icosphere(3);
+  std::vector<int> keep;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::RowVector3d c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0;
+    if (c.cwiseAbs().maxCoeff() < 0.9 * c.norm()) keep.push_back(int(f));
+  }
+  Eigen::MatrixXi F(Eigen::Index(keep.size()), 3);
+  for (size_t i = 0; i < keep.size(); ++i) F.row(Eigen::Index(i)) = m.F.row(keep[i]);
+  F.col(1).swap(F.col(2));
+  smf::Components c = smf::connected_components(F, m.V.rows());
+  REQUIRE(c.count == 1);
+  const auto o = smf::orientation(m.V, F, c)[0];
+  CHECK(o.boundary_edges * 20 > o.edges);  // not "nearly closed" by the edge count
+  CHECK(o.vector_area.norm() < 0.01 * o.area);
+  CHECK(smf::orient_outward(m.V, F, c) == std::vector<int>{0});
+  CHECK(smf::orientation(m.V, F, c)[0].signed_volume > 0);
+}

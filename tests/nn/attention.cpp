@@ -69,6 +69,8 @@ TEST_CASE("attention passes gradcheck w.r.t. q, k and v, with and without a mask
   SMF_CHECK_GRAD(fm, {randn({3, 4, 6}), randn({3, 4, 6}), randn({3, 4, 6})});
   // q = k = v: one input used three times accumulates three gradients.
   SMF_CHECK_GRAD([](const Vd& v) { return attention(v[0], v[0], v[0], 1); }, {randn({2, 5, 3})});
+  // The composed-op version (the benchmark's peer) through its own ops' backward.
+  SMF_CHECK_GRAD([](const Vd& v) { return attention_composed(v[0], v[1], v[2], 2); }, {randn({3, 4, 6}), randn({3, 4, 6}), randn({3, 4, 6})});
 }
 
 TEST_CASE("attention with every key masked gives zeros, not NaN") {

@@ -50,6 +50,37 @@ TEST_CASE("gradients through a 10-step integration pass gradcheck, for every met
   }
 }
 
+TEST_CASE("with a truncation horizon, the gradient is that of the last segment from its (fixed) start, which passes gradcheck") {
+  // 8 steps, horizon 3: the state is cut before steps 3 and 6, so the output's gradient is the one
+  // of steps 6-7 started from h_6 held fixed.
+  const double dt = 0.1;
+  for (auto m : {ode::Method::euler, ode::Method::rk4}) {
+    CAPTURE(ode::to_string(m));
+    V p{Var<double>::param(randn({2, 3})), Var<double>::param(randn({4, 5}, 0.5)), Var<double>::param(randn({4})),
+        Var<double>::param(randn({3, 4}, 0.5)), Var<double>::param(randn({2, 2}))};
+    const Tensor<double> R = randn({2, 3});
+    auto rate = [&](const V& q) { return [&q](const Var<double>& h, double t) { return field(q, h, t); }; };
+    std::vector<Var<double>> states = ode::integrate(m, rate(p), p[0], 0.0, dt, 8, 3);
+    backward(states.back(), R);
+    CHECK(!p[0].has_grad());
+    std::vector<Tensor<double>> truncated;
+    for (size_t i = 1; i < p.size(); ++i) truncated.push_back(p[i].grad());
+    const Tensor<double> h6 = states[5].value();
+    // The last segment alone, from h_6 as a constant: the same gradients, and they are right.
+    auto segment = [&](const V& q) {
+      V all{Var<double>::constant(h6), q[0], q[1], q[2], q[3]};
+      return ode::integrate(m, rate(all), all[0], 6 * dt, dt, 2).back();
+    };
+    V q;
+    for (size_t i = 1; i < p.size(); ++i) q.push_back(Var<double>::param(p[i].value()));
+    backward(segment(q), R);
+    for (size_t i = 0; i < q.size(); ++i) CHECK((q[i].grad().array() - truncated[i].array()).abs().maxCoeff() < 1e-12);
+    std::vector<Tensor<double>> at;
+    for (const auto& v : q) at.push_back(v.value());
+    SMF_CHECK_GRAD(segment, at);
+  }
+}
+
 TEST_CASE("a truncation horizon stops gradients to the initial state, not to the field") {
   auto W = Var<double>::param(Tensor<double>::full({1, 1}, -0.5));
   auto h0 = Var<double>::param(Tensor<double>::full({1, 1}, 1.0));

@@ -33,3 +33,16 @@ TEST_CASE("gradcheck subsamples large inputs") {
   CHECK(r.ok);
   CHECK(r.checked == 10);
 }
+
+TEST_CASE("gradcheck fails a check that skips most of its points as kinks") {
+  // relu at 0: six of ten inputs sit on the kink, the others away from it
+  Tensor<double> x({10});
+  for (int i = 6; i < 10; ++i) x[i] = 0.5 + 0.1 * i;
+  auto r = gradcheck([](const V& v) { return relu(v[0]); }, {x});
+  CHECK(r.skipped_kinks == 6);
+  CHECK(r.checked == 4);
+  CHECK(!r.ok);
+  CHECK(r.report.find("6 of 10 points skipped near kinks") != std::string::npos);
+  for (int i = 0; i < 6; ++i) x[i] = i % 2 ? 0.3 : -0.3;  // off the kink: checked
+  CHECK(gradcheck([](const V& v) { return relu(v[0]); }, {x}).ok);
+}

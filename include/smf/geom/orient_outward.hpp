@@ -5,8 +5,10 @@
 //       twice in the same direction, or in more than two faces), and its signed volume about its
 //       vertex centroid (positive when wound outward).
 //   orient_outward(V, F, comps) flips, in place, every consistently wound component of negative
-//       volume that is closed or nearly so (boundary edges at most 5% of its edges: artist meshes
-//       and Quake II MD2 files, wound inward, often have a few holes) and returns the flipped ids.
+//       volume that is closed or nearly so, and returns the flipped ids. Nearly closed: boundary
+//       edges at most 5% of its edges, or holes small next to the surface (the faces' vector areas,
+//       which sum to zero on a closed surface, sum to at most 10% of the area: a body with open neck,
+//       wrists and ankles, as artist meshes and Quake II MD2 files often are; a hemisphere's is 50%).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -23,7 +25,9 @@ struct ComponentOrientation {
   int edges = 0, boundary_edges = 0;
   int inconsistent_edges = 0;
   double signed_volume = 0;
-  bool nearly_closed() const { return closed || boundary_edges * 20 <= edges; }
+  double area = 0;               // sum of the faces' areas
+  Eigen::Vector3d vector_area = Eigen::Vector3d::Zero();  // sum of their area vectors (0 when closed)
+  bool nearly_closed() const { return closed || boundary_edges * 20 <= edges || vector_area.norm() <= 0.1 * area; }
 };
 
 inline std::vector<ComponentOrientation> orientation(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Components& comps) {
@@ -38,7 +42,10 @@ inline std::vector<ComponentOrientation> orientation(const Eigen::MatrixXd& V, c
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d& o = centre[size_t(comps.face[f])];
     Eigen::Vector3d a = V.row(F(f, 0)).transpose() - o, b = V.row(F(f, 1)).transpose() - o, c = V.row(F(f, 2)).transpose() - o;
-    out[size_t(comps.face[f])].signed_volume += a.dot(b.cross(c)) / 6.0;
+    ComponentOrientation& oc = out[size_t(comps.face[f])];
+    oc.signed_volume += a.dot(b.cross(c)) / 6.0;
+    const Eigen::Vector3d n = (b - a).cross(c - a) / 2.0;
+    oc.vector_area += n, oc.area += n.norm();
     for (int k = 0; k < 3; ++k) {
       int i = F(f, k), j = F(f, (k + 1) % 3);
       auto& u = uses[{std::min(i, j), std::max(i, j)}];

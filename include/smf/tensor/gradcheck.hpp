@@ -2,7 +2,8 @@
 // gradcheck: compares the tape's gradients of f with central finite differences, in double.
 // f may return any shape; it is reduced to a scalar with fixed random weights R, so every output
 // element is checked at once: phi(x) = sum(f(x) * R). The difference is the 4-point stencil
-// (error O(h^4)); a point within 2h of a kink (relu, abs, max) is skipped and counted.
+// (error O(h^4)); a point within 2h of a kink (relu, abs, max) is skipped and counted, and a check
+// that skips more than max_skipped_fraction of its points fails.
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -19,6 +20,7 @@ struct GradcheckOptions {
   double atol = 1e-9;                 // absolute tolerance (for gradients near zero)
   int max_points_per_input = 64;      // larger inputs are subsampled at random
   double kink_tol = 1e-6;             // change of slope inside the stencil, relative to the slope, that marks a kink
+  double max_skipped_fraction = 0.5;  // more points skipped as kinks than this fraction fails the check
   uint64_t seed = 7;
 };
 
@@ -112,6 +114,10 @@ inline GradcheckResult gradcheck(const GradcheckFunction& f, std::vector<Tensor<
   if (res.checked == 0) {
     res.ok = false;
     rep << "no point was checked (all near kinks?)\n";
+  } else if (res.skipped_kinks > opt.max_skipped_fraction * double(res.checked + res.skipped_kinks)) {
+    res.ok = false;  // a check that skips most of its points says little
+    rep << res.skipped_kinks << " of " << res.checked + res.skipped_kinks << " points skipped near kinks (more than "
+        << opt.max_skipped_fraction << "): move the inputs off the kinks\n";
   }
   rep << "gradcheck: " << res.checked << " points, max relative error " << res.max_error << ", "
       << res.skipped_kinks << " skipped near kinks";
