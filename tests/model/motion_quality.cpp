@@ -85,10 +85,11 @@ TEST_CASE("motion quality: the bundled 3D model driven by the target's rest keyp
   check_identity("smf_3d.smfc");
 }
 
-// Known to fail (measured 1.53 / 1.58 cm): the codes z are the motion's displacements from its own
-// first frame, so "no displacement" is both the rest pose and frame 0 of every training motion,
-// and 2D keypoints (lifted with an ambiguous depth) do not tell the two apart the way 3D ones do.
-// Displacements from the target's rest keypoints are the fix (README, "What does not hold yet").
+// Known to fail: measured 0.91 / 0.68 cm (generated human / sydney.md2) for the model trained with
+// codes from the rest keypoints (displacement_origin rest), cross-faded windows; the previous one,
+// codes from the first frame, 1.53 / 1.58 cm in one chain of windows. The 2D model's correction is
+// larger everywhere (its lifted prior is worse) and one step in 8 on the rest pose does not pin it
+// at zero there (README, "What does not hold yet").
 // should_fail: this test turns red the day the 2D model passes, so that the mark is removed.
 TEST_CASE("motion quality: the bundled 2D model's identity (known failure)" * doctest::should_fail()) { check_identity("smf_2d.smfc"); }
 
