@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Fuzzes the file readers with clang's libFuzzer under ASan + UBSan (tests/fuzz/fuzz_readers.cpp):
+#   scripts/fuzz.sh [SECONDS per target, default 60] [TARGET ...]   (default: all of them)
+# Seeds come from the repository and Debian's assimp-testmodels; corpora grow in build/fuzz/corpus/,
+# findings land in build/fuzz/findings/ and fail the script. Needs clang (apt-get install clang).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-60}"
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(npy npy_rows bvh joint_map md2 obj annotation coco checkpoint)
+out=build/fuzz
+mkdir -p "$out/findings"
+bin="$out/fuzz_readers"
+if [ ! -x "$bin" ] || [ -n "$(find include tests/fuzz -newer "$bin" -name '*.[hc]pp' | head -1)" ]; then
+  echo "fuzz: building $bin" >&2
+  clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+    -Iinclude -I/usr/include/eigen3 tests/fuzz/fuzz_readers.cpp -o "$bin" -ltinyobjloader
+fi
+seed() {  # target -> seed files
+  case "$1" in
+    npy|npy_rows) ls /work/data/smf_v2/*/keypoints.npy 2>/dev/null | head -2; find tests -name '*.npy' | head -2 ;;
+    bvh) echo tests/data/files/three_joints.bvh ;;
+    joint_map) find data -name '*joint*map*.json' | head -2 ;;
+    md2) echo /usr/share/assimp/models/MD2/sydney.md2 ;;
+    obj) ls /usr/share/assimp/models/OBJ/*.obj 2>/dev/null | head -3 ;;
+    annotation) ls data/annotations/*.json | head -2 ;;
+    coco) echo tests/data/files/coco_results.json ;;
+    checkpoint) echo models/smf_3d.smfc ;;
+  esac
+}
+status=0
+for t in "${targets[@]}"; do
+  corpus="$out/corpus/$t"
+  mkdir -p "$corpus"
+  for f in $(seed "$t"); do [ -f "$f" ] && cp -n "$f" "$corpus/" 2>/dev/null || true; done
+  echo "fuzz: $t for ${seconds}s" >&2
+  if ! SMF_FUZZ_TARGET="$t" "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+      -artifact_prefix="$out/findings/$t-" -print_final_stats=1 "$corpus" > "$out/$t.log" 2>&1; then
+    echo "fuzz: $t FOUND something: $out/$t.log, $out/findings/$t-*" >&2
+    status=1
+  fi
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|cov:" "$out/$t.log" | tail -3 >&2 || true
+done
+exit $status
