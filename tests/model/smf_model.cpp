@@ -228,10 +228,11 @@ struct SkinningCase {
   MeshInputs<double> m;
   Tensor<double> gamma;  // [T, K, 3]
 };
-SkinningCase skinning_case(int T) {
+SkinningCase skinning_case(int T, const std::string& frame = "world") {
   SkinningCase s;
   s.c = SmfConfig::preset("tiny");
   s.c.deformation_prior = "skinning";
+  s.c.corrective_frame = frame;
   Mesh mesh = tiny_mesh();
   const KeypointAnnotation a = smf::test::spread_annotation(int(mesh.F.rows()));
   s.m = make_mesh_inputs<double>(mesh, Eigen::MatrixXd::Random(mesh.F.rows(), s.c.wks_energies), nullptr, &a);
@@ -259,14 +260,56 @@ TEST_CASE("skinning prior: the face inputs carry the skinning weights; the prior
   SmfConfig bad = s.c;
   bad.num_keypoints = 17;
   CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
+  bad = s.c;
+  bad.corrective_frame = "local";
+  bad.keypoint_dim = 2;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("3D keypoints"), std::invalid_argument);
+  bad.keypoint_dim = 3;
+  bad.deformation_prior = "rest";
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("skinning prior"), std::invalid_argument);
+  // A local model refuses the world prior's 9 values per face, and the other way round.
+  SkinningCase l = skinning_case(3, "local");
+  SmfModel<double> local(l.c);
+  auto ls = local.initial_state(l.m);
+  auto lz = Var<double>::constant(local.motion_codes(l.gamma));
+  CHECK_THROWS_AS(local.forward_window(l.m, local.mesh_features(l.m), lz, ls, skinning_jacobians(l.m, l.gamma.data(), 3, 3)), ShapeError);
+  CHECK_THROWS_AS(model.forward_window(s.m, mf, z, state, skinning_jacobians(s.m, s.gamma.data(), 4, 3, true)), ShapeError);
+}
+
+TEST_CASE("local corrective prior: R is a rotation, R S is the skinning's Jacobian, the bones are seen from the face") {
+  SkinningCase s = skinning_case(2, "local");
+  const Tensor<double> P = skinning_jacobians(s.m, s.gamma.data(), 2, 3, true).value();
+  const Tensor<double> J = skinning_jacobians(s.m, s.gamma.data(), 2, 3).value();
+  const int64_t F = s.m.num_faces();
+  REQUIRE(P.shape() == Shape{2, F, 90});
+  const auto& parent = keypoint_parents();
+  for (int64_t t = 0; t < 2; ++t)
+    for (int64_t f = 0; f < F; ++f) {
+      using M3 = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+      const double* p = P.data() + (t * F + f) * 90;
+      const M3 JS(p), R(p + 9), S(p + 18), J9(J.data() + (t * F + f) * 9);
+      CHECK((JS - J9).norm() < 1e-12);
+      CHECK((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
+      CHECK(R.determinant() == doctest::Approx(1.0));
+      CHECK((R * S - JS).norm() < 1e-9);
+      const double* g = s.gamma.data() + t * kNumKeypoints * 3;
+      for (int k = 1; k < kNumKeypoints; ++k) {
+        const int q = parent[size_t(k)];
+        const Eigen::Vector3d b(g[3 * k] - g[3 * q], g[3 * k + 1] - g[3 * q + 1], g[3 * k + 2] - g[3 * q + 2]);
+        CHECK((R * Eigen::Map<const Eigen::Vector3d>(p + 27 + 3 * (k - 1)) - b).norm() < 1e-9);
+      }
+    }
+  CHECK_THROWS_WITH_AS(skinning_jacobians(s.m, s.gamma.data(), 2, 2, true), doctest::Contains("3D keypoints"), std::invalid_argument);
 }
 
 TEST_CASE("skinning prior: untrained, the pipeline returns the keypoint skinning (through the Poisson solve)") {
-  SkinningCase s = skinning_case(5);
+  for (const std::string frame : {"world", "local"}) {
+  CAPTURE(frame);
+  SkinningCase s = skinning_case(5, frame);
   SmfModel<double> model(s.c);
   auto state = model.initial_state(s.m);
   auto out = model.forward_window(s.m, model.mesh_features(s.m), Var<double>::constant(model.motion_codes(s.gamma)), state,
-                                  skinning_jacobians(s.m, s.gamma.data(), 5, 3));
+                                  skinning_jacobians(s.m, s.gamma.data(), 5, 3, s.c.local_corrective()));
   const int64_t V = s.m.num_vertices();
   for (int t = 0; t < 5; ++t) {
     Eigen::MatrixXd X = s.m.skinning->deform(s.gamma.data() + t * kNumKeypoints * 3);
@@ -274,13 +317,16 @@ TEST_CASE("skinning prior: untrained, the pipeline returns the keypoint skinning
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> Y(out.X.value().data() + t * V * 3, V, 3);
     CHECK((Y - X).cwiseAbs().maxCoeff() < 1e-9);
   }
+  }
 }
 
-TEST_CASE("skinning prior: the whole pipeline passes gradcheck w.r.t. the parameters") {
-  SkinningCase s = skinning_case(2 * SmfConfig::preset("tiny").window);
+TEST_CASE("skinning prior: the whole pipeline passes gradcheck w.r.t. the parameters (corrective in the world and in each face's frame)") {
+  for (const std::string frame : {"world", "local"}) {
+  CAPTURE(frame);
+  SkinningCase s = skinning_case(2 * SmfConfig::preset("tiny").window, frame);
   SmfModel<double> model(s.c);
   const int W = s.c.window, T = 2 * W;
-  const Var<double> prior = skinning_jacobians(s.m, s.gamma.data(), T, 3);
+  const Var<double> prior = skinning_jacobians(s.m, s.gamma.data(), T, 3, s.c.local_corrective());
   const Var<double> z = Var<double>::constant(model.motion_codes(s.gamma));
   auto X_gt = smf::test::randn({T, s.m.num_vertices(), 3});
   auto J_gt = smf::test::randn({T, s.m.num_faces(), 9});
@@ -309,4 +355,5 @@ TEST_CASE("skinning prior: the whole pipeline passes gradcheck w.r.t. the parame
   auto r = gradcheck(f, params, opt);
   CHECK_MESSAGE(r.ok, r.report);
   CHECK_MESSAGE(r.checked > 200, r.report);
+  }
 }

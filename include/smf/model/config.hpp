@@ -7,6 +7,9 @@
 // deformation_prior = "rest" is the paper's f_D (J = J0 + f_D); "skinning" predicts a correction to
 // the Jacobians of the keypoint skinning (data/keypoint_skinning.hpp): J = J^S + f_D(J^S, z, C), with
 // the faces' skinning weights among PointNet's inputs. Untrained, it is the keypoint skinning.
+// corrective_frame = "local" (skinning prior, 3D) turns f_D into a correction in each face's own
+// frame: J = J^S + R f_D(S, R^T bones, z, C) with J^S = R S, so that the same bend of an elbow
+// asks for the same correction whichever way the arm points (mesh_inputs.hpp skinning_jacobians).
 #include <nlohmann/json.hpp>
 #include <algorithm>
 #include <climits>
@@ -30,6 +33,7 @@ struct SmfConfig {
   // codes also say how the first pose differs from the rest pose, and held still at the rest
   // keypoints they are zero, as in training's rest-pose steps.
   std::string displacement_origin = "first_frame";
+  std::string corrective_frame = "world";  // "world" or "local" (skinning prior, 3D keypoints)
 
   // Kinetic Codes autoencoder.
   int kc_dim = 128, kc_layers = 2, kc_heads = 4, kc_ff = 256;
@@ -67,6 +71,9 @@ struct SmfConfig {
   int motion_dim() const { return num_keypoints * keypoint_dim; }
   int state_dim() const { return 9 + augment; }
   bool skinning_prior() const { return deformation_prior == "skinning"; }
+  bool local_corrective() const { return corrective_frame == "local"; }
+  // Per frame and face values of the prior (skinning_jacobians): 0 (rest prior), 9 or 90 (local).
+  int prior_width() const { return !skinning_prior() ? 0 : local_corrective() ? 90 : 9; }
   // [centroid 3, normal 3, WKS E] and, with the skinning prior, the face's 22 skinning weights.
   int face_input_dim() const { return 6 + wks_energies + (skinning_prior() ? 22 : 0); }
 
@@ -109,6 +116,10 @@ struct SmfConfig {
       throw std::invalid_argument("SmfConfig: deformation_prior must be rest or skinning, got '" + deformation_prior + "'");
     if (skinning_prior() && num_keypoints != 22)
       throw std::invalid_argument("SmfConfig: the skinning prior needs the 22-keypoint tree, got num_keypoints " + std::to_string(num_keypoints));
+    if (corrective_frame != "world" && corrective_frame != "local")
+      throw std::invalid_argument("SmfConfig: corrective_frame must be world or local, got '" + corrective_frame + "'");
+    if (local_corrective() && (!skinning_prior() || keypoint_dim != 3))
+      throw std::invalid_argument("SmfConfig: corrective_frame local needs the skinning prior and 3D keypoints");
     if (displacement_origin != "first_frame" && displacement_origin != "rest")
       throw std::invalid_argument("SmfConfig: displacement_origin must be first_frame or rest, got '" + displacement_origin + "'");
     if (window_state != "carry" && window_state != "reset")
@@ -142,7 +153,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, displacement_origin, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,

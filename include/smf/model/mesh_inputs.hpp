@@ -97,19 +97,49 @@ MeshInputs<T> prepare_mesh_inputs(const Mesh& rest, const SmfConfig& config, con
   return make_mesh_inputs<T>(rest, face_wks(rest, opt), nullptr, config.skinning_prior() ? annotation : nullptr);
 }
 
-// The prior Jacobians of n frames: keypoint skinning of m.rest driven by gamma (n frames of K*D
-// values, network units; D = 2 lifted), then each frame's Jacobians -> [n, F, 9]. Undefined when
-// m has no skinning (the rest prior).
+// The prior of n frames: keypoint skinning of m.rest driven by gamma (n frames of K*D values,
+// network units; D = 2 lifted), then per frame and face [n, F, P] (config.prior_width()):
+//   P = 9:  J^S, the skinning's Jacobian (row-major 3x3);
+//   P = 90 (local corrective, D = 3): [J^S 9 | R 9 | S 9 | bones 63], the polar split J^S = R S of
+//           each face (R a rotation, S = R^T J^S; SVD, sign fixed so det R = 1) and the 21 bones
+//           (keypoint minus its parent) as seen from the face, R^T b.
+// Undefined when m has no skinning (the rest prior).
 template <class T, class S>
-Var<T> skinning_jacobians(const MeshInputs<T>& m, const S* gamma, int64_t n, int D) {
+Var<T> skinning_jacobians(const MeshInputs<T>& m, const S* gamma, int64_t n, int D, bool local = false) {
   if (!m.skinning) return Var<T>();
-  const int64_t F = m.num_faces();
-  Tensor<T> J = Tensor<T>::empty({n, F, 9});
+  if (local && D != 3) throw std::invalid_argument("skinning_jacobians: the local corrective needs 3D keypoints, got D = " + std::to_string(D));
+  const int64_t F = m.num_faces(), P = local ? 90 : 9;
+  Tensor<T> out = Tensor<T>::empty({n, F, P});
+  const auto& parent = keypoint_parents();
   for (int64_t t = 0; t < n; ++t) {
-    const Eigen::MatrixXd X = m.skinning->deform(gamma + t * kNumKeypoints * D, D);
-    J.matrix(n * F, 9).middleRows(t * F, F) = jacobians(m.solver->gradient(), X).template cast<T>();
+    const S* g = gamma + t * kNumKeypoints * D;
+    const Eigen::MatrixXd J = jacobians(m.solver->gradient(), m.skinning->deform(g, D));  // F by 9
+    if (!local) {
+      out.matrix(n * F, P).middleRows(t * F, F) = J.template cast<T>();
+      continue;
+    }
+    Eigen::Matrix<double, 3, kNumKeypoints - 1> bones;  // column k-1: keypoint k minus its parent
+    for (int k = 1; k < kNumKeypoints; ++k)
+      for (int d = 0; d < 3; ++d) bones(d, k - 1) = double(g[3 * k + d]) - double(g[3 * parent[size_t(k)] + d]);
+    T* base = out.data() + t * F * P;
+    parallel_for(F, 2000, [&, base](int64_t f) {
+      Eigen::Matrix3d Jf;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) Jf(r, c) = J(f, 3 * r + c);
+      Eigen::JacobiSVD<Eigen::Matrix3d> svd(Jf, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d U = svd.matrixU();
+      if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
+      const Eigen::Matrix3d R = U * svd.matrixV().transpose();
+      const Eigen::Matrix3d Sf = R.transpose() * Jf;
+      const Eigen::Matrix<double, 3, kNumKeypoints - 1> local_bones = R.transpose() * bones;
+      T* row = base + f * P;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) row[3 * r + c] = T(Jf(r, c)), row[9 + 3 * r + c] = T(R(r, c)), row[18 + 3 * r + c] = T(Sf(r, c));
+      for (int k = 0; k < kNumKeypoints - 1; ++k)
+        for (int d = 0; d < 3; ++d) row[27 + 3 * k + d] = T(local_bones(d, k));
+    });
   }
-  return Var<T>::constant(std::move(J));
+  return Var<T>::constant(std::move(out));
 }
 
 }  // namespace smf

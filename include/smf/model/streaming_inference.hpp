@@ -237,7 +237,7 @@ class StreamingInference {
     const SmfConfig& c = model_.config;
     const int64_t F = target_.num_faces(), KD = c.motion_dim();
     const Var<T> zw = slice(codes, 0, start, start + w);  // [w, K*D]
-    const Var<T> prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim));  // [w, F, 9] or none
+    const Var<T> prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim), c.local_corrective());  // [w, F, 9] or none
     Tensor<T> J = Tensor<T>::empty({w, F, 9});
     for (size_t i = 0; i < target_.fd_part.size(); ++i) {
       const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, target_.chunk_begin[i], target_.chunk_begin[i + 1]) : Var<T>();

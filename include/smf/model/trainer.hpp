@@ -320,7 +320,7 @@ class Trainer {
     }
     TemporalState<float> state = model_->initial_state(m);
     MeshFeatures<float> mf = model_->mesh_features(m);
-    auto out = model_->forward_window(m, mf, z, state, skinning_jacobians(m, gamma.data(), W, model_->config.keypoint_dim));
+    auto out = model_->forward_window(m, mf, z, state, skinning_jacobians(m, gamma.data(), W, model_->config.keypoint_dim, model_->config.local_corrective()));
     Var<float> loss = smf_loss(out.X, Var<float>::constant(gt.X), out.J, Var<float>::constant(gt.J),
                                m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight);
     backward(loss);

@@ -109,7 +109,7 @@ class TrainingData {
   Var<float> prior(int i, int t0, int n) const {
     const TrainingSequence& s = sequence(i);
     if (t0 < 0 || n < 0 || t0 + n > s.frames) throw std::out_of_range("TrainingData::prior: frames outside the sequence " + s.name);
-    return skinning_jacobians(inputs(i), s.gamma.data() + int64_t(t0) * config_.motion_dim(), n, config_.keypoint_dim);
+    return skinning_jacobians(inputs(i), s.gamma.data() + int64_t(t0) * config_.motion_dim(), n, config_.keypoint_dim, config_.local_corrective());
   }
 
   // The rest pose of character c held still for n frames: keypoints gamma [n, K, D] (projected for
