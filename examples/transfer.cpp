@@ -5,8 +5,9 @@
 // --preview writes a contact sheet of 8 evenly spaced frames (front and side views, data/preview.hpp).
 // A 3D motion is first fitted to the target (data/fit_motion.hpp: the target's bone lengths, the
 // motion's heading turned to the target's facing); --no-fit plays its keypoints as they are.
-// writes DIR/frame_0000.obj ... (one per frame, the target's units) and DIR/frames.npy
-// (T x V x 3 float32). Every input is checked (checkpoint config, motion's keypoint count and
+// writes DIR/frame_0000.obj ... (one per frame, the target's units), DIR/frames.npy
+// (T x V x 3 float32), and DIR/motion.pc2 with DIR/rest.obj: a point cache in the rest OBJ's
+// vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2). Every input is checked (checkpoint config, motion's keypoint count and
 // dimension against the model's, mesh, annotation) before any network work.
 #include <chrono>
 #include <cstdio>
@@ -95,6 +96,8 @@ int main(int argc, char** argv) {
     const auto& target = inference.target();
     if (fit && motion.dim == 3) motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
     smf::NpyFrameSink npy((std::filesystem::path(out) / "frames.npy").string(), motion.num_frames(), target.num_vertices());
+    smf::Pc2FrameSink pc2((std::filesystem::path(out) / "motion.pc2").string(), motion.num_frames(), target.num_vertices());
+    smf::write_obj((std::filesystem::path(out) / "rest.obj").string(), target.rest);  // the point cache's vertex order
     smf::ObjFrameSink obj(out, target.rest.F);
     const int64_t n = motion.num_frames();
     std::vector<int64_t> shown;  // the preview's frames, evenly spaced
@@ -103,6 +106,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < columns && a.count("preview"); ++i) shown.push_back(columns == 1 ? 0 : int64_t(i) * (n - 1) / (columns - 1));
     inference.run(smf::motion_tensor<float>(motion), [&](int64_t t, const Eigen::MatrixXd& V) {
       npy(t, V);
+      pc2(t, V);
       if (write_objs) obj(t, V);
       if (std::find(shown.begin(), shown.end(), t) != shown.end()) {
         shown_frames.push_back(V);
@@ -115,6 +119,7 @@ int main(int argc, char** argv) {
       if ((t + 1) % 32 == 0 || t + 1 == n) std::cerr << "\rtransfer: frame " << t + 1 << " / " << n << std::flush;
     });
     npy.finish();
+    pc2.finish();
     if (a.count("preview")) {
       smf::PreviewOptions po;
       po.title = std::filesystem::path(a["mesh"]).filename().string() + " <- " + std::filesystem::path(a["motion"]).filename().string();

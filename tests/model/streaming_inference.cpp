@@ -3,7 +3,9 @@
 #include "support/annotations.hpp"
 
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "smf/data/npy.hpp"
 #include "smf/data/read_mesh.hpp"
@@ -332,6 +334,27 @@ TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when com
   CHECK(vals[size_t((2 * m.V.rows() + 4) * 3 + 1)] == doctest::Approx(3.0 * m.V(4, 1)).epsilon(1e-6));
   Mesh back = read_obj((dir / "frame_0002.obj").string());
   CHECK((back.V - 3.0 * m.V).cwiseAbs().maxCoeff() < 1e-6);
+  {  // the point cache: header as Blender's Mesh Cache reads it, then the frames
+    const std::string pc2_path = (dir / "motion.pc2").string();
+    Pc2FrameSink pc2(pc2_path, 2, m.V.rows());
+    for (int t = 0; t < 2; ++t) pc2(t, m.V * double(t + 1));
+    CHECK_FALSE(fs::exists(pc2_path));
+    pc2.finish();
+    std::ifstream in(pc2_path, std::ios::binary);
+    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    REQUIRE(bytes.size() == size_t(32 + 2 * m.V.rows() * 3 * 4));
+    CHECK(std::string(bytes.data(), 12) == std::string("POINTCACHE2\0", 12));
+    auto field = [&](size_t at, auto v) {
+      std::memcpy(&v, bytes.data() + at, 4);
+      return v;
+    };
+    CHECK(field(12, int32_t()) == 1);
+    CHECK(field(16, int32_t()) == m.V.rows());
+    CHECK(field(20, float()) == 0.0f);
+    CHECK(field(24, float()) == 1.0f);
+    CHECK(field(28, int32_t()) == 2);
+    CHECK(field(32 + size_t((m.V.rows() + 4) * 3 + 1) * 4, float()) == doctest::Approx(2.0 * m.V(4, 1)).epsilon(1e-6));
+  }
   {
     NpyFrameSink unfinished((dir / "partial.npy").string(), 4, m.V.rows());
     unfinished(0, m.V);

@@ -6,9 +6,15 @@
 //   NpyFrameSink(path, T, V)       one float32 [T, V, 3] .npy written frame by frame into a
 //                                  temporary sibling; finish() checks all T frames came and renames
 //                                  it into place (a destroyed, unfinished sink removes it)
+//   Pc2FrameSink(path, T, V)       the same frames as a .pc2 point cache (Blender's Mesh Cache,
+//                                  3ds Max, Maya), beside an OBJ of the rest mesh in the same order
 //   tee_sinks({a, b, ...})         calls each in turn
 #include <Eigen/Core>
+#include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -50,28 +56,21 @@ class ObjFrameSink {
   Mesh mesh_;
 };
 
-class NpyFrameSink {
+// float32 frames [T, V, 3] after a format's header, written frame by frame into a temporary
+// sibling; finish() checks all T frames came and renames it into place (a destroyed, unfinished
+// file removes its temporary). NpyFrameSink and Pc2FrameSink are this with their headers.
+class StreamedFrameFile {
  public:
-  NpyFrameSink(std::string path, int64_t frames, int64_t vertices)
-      : path_(std::move(path)), tmp_(path_ + ".tmp"), frames_(frames), vertices_(vertices), row_(size_t(vertices * 3)) {
-    if (frames < 0 || vertices <= 0) throw std::invalid_argument(path_ + ": NpyFrameSink needs frames >= 0 and vertices > 0");
+  StreamedFrameFile(std::string path, int64_t frames, int64_t vertices, const std::string& header)
+      : path_(std::move(path)), tmp_(path_ + ".tmp"), frames_(frames), vertices_(vertices), row_(size_t(std::max<int64_t>(vertices, 0) * 3)) {
+    if (frames < 0 || vertices <= 0) throw std::invalid_argument(path_ + ": a frame file needs frames >= 0 and vertices > 0");
     out_.open(tmp_, std::ios::binary | std::ios::trunc);
     if (!out_) throw std::runtime_error(path_ + ": cannot open " + tmp_ + " for writing");
-    // NPY 1.0 header, padded so that the data starts on a 64-byte boundary.
-    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(frames) + ", " +
-                         std::to_string(vertices) + ", 3), }";
-    const size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
-    header.append(total - 10 - header.size() - 1, ' ');
-    header += '\n';
-    const unsigned char magic[8] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0};
-    const unsigned char len[2] = {static_cast<unsigned char>(header.size() & 0xff), static_cast<unsigned char>(header.size() >> 8)};
-    out_.write(reinterpret_cast<const char*>(magic), 8);
-    out_.write(reinterpret_cast<const char*>(len), 2);
     out_.write(header.data(), std::streamsize(header.size()));
   }
-  NpyFrameSink(const NpyFrameSink&) = delete;
-  NpyFrameSink& operator=(const NpyFrameSink&) = delete;
-  ~NpyFrameSink() {
+  StreamedFrameFile(const StreamedFrameFile&) = delete;
+  StreamedFrameFile& operator=(const StreamedFrameFile&) = delete;
+  ~StreamedFrameFile() {
     if (!finished_) {
       out_.close();
       std::error_code ec;
@@ -110,6 +109,49 @@ class NpyFrameSink {
   std::vector<float> row_;
   std::ofstream out_;
   bool finished_ = false;
+};
+
+namespace frame_sink_detail {
+template <class U>
+void append_le(std::string& s, U v) {  // little-endian bytes of a 4-byte int or float
+  static_assert(sizeof(U) == 4, "4-byte fields");
+  uint32_t u;
+  std::memcpy(&u, &v, 4);
+  for (int i = 0; i < 4; ++i) s += char((u >> (8 * i)) & 0xff);
+}
+// NPY 1.0 header of float32 [T, V, 3], padded so that the data starts on a 64-byte boundary.
+inline std::string npy_header(int64_t frames, int64_t vertices) {
+  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(frames) + ", " + std::to_string(vertices) + ", 3), }";
+  const size_t total = (10 + dict.size() + 1 + 63) / 64 * 64;
+  dict.append(total - 10 - dict.size() - 1, ' ');
+  dict += '\n';
+  std::string h = "\x93NUMPY";
+  h += char(1), h += char(0), h += char(dict.size() & 0xff), h += char(dict.size() >> 8);
+  return h + dict;
+}
+// PC2 (Blender's Mesh Cache modifier, 3ds Max, Maya): "POINTCACHE2\0", version 1, points,
+// start frame, sample rate (frames per sample), samples; then float32 x y z per point and sample.
+inline std::string pc2_header(int64_t frames, int64_t vertices, float start_frame, float sample_rate) {
+  if (frames > INT32_MAX || vertices > INT32_MAX) throw std::invalid_argument("PC2 holds at most 2^31 - 1 points and samples");
+  std::string h("POINTCACHE2\0", 12);
+  append_le(h, int32_t(1)), append_le(h, int32_t(vertices)), append_le(h, start_frame), append_le(h, sample_rate);
+  append_le(h, int32_t(frames));
+  return h;
+}
+}  // namespace frame_sink_detail
+
+// One float32 [T, V, 3] .npy.
+class NpyFrameSink : public StreamedFrameFile {
+ public:
+  NpyFrameSink(std::string path, int64_t frames, int64_t vertices)
+      : StreamedFrameFile(std::move(path), frames, vertices, frame_sink_detail::npy_header(frames, vertices)) {}
+};
+
+// A .pc2 point cache of T frames of V points: one sample per frame from start_frame.
+class Pc2FrameSink : public StreamedFrameFile {
+ public:
+  Pc2FrameSink(std::string path, int64_t frames, int64_t vertices, float start_frame = 0)
+      : StreamedFrameFile(std::move(path), frames, vertices, frame_sink_detail::pc2_header(frames, vertices, start_frame, 1.0f)) {}
 };
 
 }  // namespace smf
