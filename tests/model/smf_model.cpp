@@ -150,6 +150,12 @@ TEST_CASE("the config round-trips through JSON and rejects unknown fields") {
   CHECK_THROWS_WITH_AS(config_from_json({{"windw", 32}}), "SmfConfig: unknown field 'windw'", std::invalid_argument);
   CHECK_THROWS_AS(config_from_json({{"window", -1}}), std::invalid_argument);
   CHECK_THROWS_AS(SmfConfig::preset("huge"), std::invalid_argument);
+  // The Kinetic Codes stage's lr: lr unless kc_lr is set.
+  CHECK(c.stage_lr(true) == c.lr);
+  c.kc_lr = 3e-3, c.lr = 1e-4;
+  CHECK(config_from_json(config_to_json(c)).stage_lr(true) == 3e-3);
+  CHECK(c.stage_lr(false) == 1e-4);
+  CHECK_THROWS_WITH_AS(config_from_json({{"kc_lr", -1.0}}), doctest::Contains("kc_lr"), std::invalid_argument);
 }
 
 TEST_CASE("a crafted config is refused before anything is built: every field bounded, no overflowing conversion") {

@@ -65,6 +65,10 @@ struct SmfConfig {
   // carried by a few sliver faces (measured: median term 0.29, p99 199 on the generated set).
   bool area_weighted_jacobian_loss = false;
   double lr = 1e-3, lr_min = 1e-5, grad_clip = 1.0;
+  // The Kinetic Codes stage's peak lr (0: lr). A corrective on the skinning prior learns a fine
+  // residual and wants a smaller lr than the autoencoder, which learns from scratch.
+  double kc_lr = 0;
+  double stage_lr(bool kinetic_codes) const { return kinetic_codes && kc_lr > 0 ? kc_lr : lr; }
   double character_height = 1.7;  // meshes are scaled to this height (metres) for the network
   uint64_t seed = 1;
 
@@ -111,6 +115,7 @@ struct SmfConfig {
       throw std::invalid_argument("SmfConfig: kc_overlap must be in [0, kc_chunk / 2)");
     widths(fd_hidden, "fd_hidden"), widths(fc_hidden, "fc_hidden");
     finite(jacobian_weight, 0, false, "jacobian_weight"), finite(lr, 0, true, "lr"), finite(lr_min, 0, false, "lr_min");
+    finite(kc_lr, 0, false, "kc_lr");
     finite(grad_clip, 0, true, "grad_clip"), finite(character_height, 0, true, "character_height");
     if (deformation_prior != "rest" && deformation_prior != "skinning")
       throw std::invalid_argument("SmfConfig: deformation_prior must be rest or skinning, got '" + deformation_prior + "'");
@@ -158,7 +163,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoi
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,
                                                 jacobian_weight, area_weighted_jacobian_loss,
-                                                lr, lr_min, grad_clip, character_height, seed)
+                                                lr, lr_min, kc_lr, grad_clip, character_height, seed)
 
 inline nlohmann::json config_to_json(const SmfConfig& c) { return nlohmann::json(c); }
 

@@ -221,7 +221,7 @@ class Trainer {
       auto& adam = kc ? kc_adam : mf_adam;
       if (!adam) adam = make_optimizer(kc);
       const int64_t local = kc ? step : step - options_.kc_steps;
-      nn::CosineSchedule sched{model_->config.lr, model_->config.lr_min, 0, kc ? options_.kc_steps : options_.steps};
+      nn::CosineSchedule sched{model_->config.stage_lr(kc), model_->config.lr_min, 0, kc ? options_.kc_steps : options_.steps};
       adam->set_lr(sched(local));
       const double loss = kc ? kinetic_codes_step(step, *adam) : motion_field_step(step, *adam);
       summary.losses.push_back(loss);
@@ -257,7 +257,7 @@ class Trainer {
     std::vector<std::pair<std::string, Var<float>>> p;
     for (auto& np : model_->named_parameters())
       if ((np.first.rfind("codes.", 0) == 0) == kc) p.push_back(np);
-    return std::make_unique<nn::Adam<float>>(p, nn::AdamOptions().with_lr(model_->config.lr));
+    return std::make_unique<nn::Adam<float>>(p, nn::AdamOptions().with_lr(model_->config.stage_lr(kc)));
   }
 
   // Backward is done; checks, clips and steps. Throws TrainingError on a non-finite value.
