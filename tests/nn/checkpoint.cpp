@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <csignal>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "nn_test_util.hpp"
@@ -169,4 +171,39 @@ TEST_CASE("damaged checkpoints fail with a message naming the offset or the tens
   CHECK_THROWS_WITH_AS(read_checkpoint<float>(temp_path("nonexistent")), doctest::Contains("cannot open"), CheckpointError);
   std::remove(path.c_str());
   std::remove(bad.c_str());
+}
+
+TEST_CASE("a checkpoint writer killed (SIGKILL) at any moment leaves a whole checkpoint: the old one or the new one") {
+  const json cfg = {{"dim", 128}, {"ff", 512}};  // ~0.8 MB of tensors: a write takes some milliseconds
+  Model a(cfg, 5), b(cfg, 6);
+  const std::string path = temp_path("killed.ckpt");
+  save_checkpoint(path, a, json{{"generation", 0}});
+  int newer = 0;
+  for (int delay_us : {0, 300, 1000, 3000, 8000, 20000, 100000, 500000}) {
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {  // overwrite the checkpoint again and again until killed
+      try {
+        for (int g = 1;; ++g) save_checkpoint(path, g % 2 ? b : a, json{{"generation", g}});
+      } catch (...) {
+        ::_exit(3);
+      }
+    }
+    ::usleep(useconds_t(delay_us));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    CHECK(WIFSIGNALED(status));
+    std::remove((path + ".tmp." + std::to_string(child)).c_str());  // what the killed writer left
+    Checkpoint<float> c;
+    REQUIRE_NOTHROW(c = read_checkpoint<float>(path));  // whole: every length and CRC checks out
+    const int g = c.config.at("generation").get<int>();
+    newer += g > 0;
+    const Model& want = g % 2 ? b : a;
+    const auto params = want.named_parameters();
+    REQUIRE(c.tensors.size() == params.size());
+    for (std::size_t i = 0; i < params.size(); ++i) CHECK(same_bits(c.tensors[i].second, params[i].second.value()));
+  }
+  CHECK(newer > 0);  // the writer did replace the file before some kill
+  std::remove(path.c_str());
 }
