@@ -15,4 +15,4 @@ motion=/usr/share/assimp/models/BVH/01_01.bvh
 ./build/examples/transfer --checkpoint "$model" --mesh /usr/share/assimp/models/MD2/sydney.md2 \
   --annotation data/annotations/sydney.json --motion "$motion" --fps 30 --frames 300 --out out/sydney_01_01 \
   --preview out/sydney_01_01.png
-echo "smf: wrote out/character_01_01 and out/sydney_01_01 (frame_0000.obj ... and frames.npy), previews out/character_01_01.png and out/sydney_01_01.png"
+echo "smf: wrote out/character_01_01 and out/sydney_01_01 (frame_0000.obj ..., frames.npy, motion.pc2 with rest.obj), previews out/character_01_01.png and out/sydney_01_01.png"
