@@ -26,3 +26,10 @@ foreach(layer tensor nn geom ode data model)
 endforeach()
 
 add_subdirectory(packaging)
+
+# Output checked in a real client where one is installed (skipped with the reason otherwise).
+if(SMF_BUILD_EXAMPLES)
+  add_test(NAME blender_pc2 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_pc2.sh $<TARGET_FILE:make_character>
+                                    $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/blender_pc2)
+  set_tests_properties(blender_pc2 PROPERTIES SKIP_RETURN_CODE 77)
+endif()
