@@ -43,5 +43,6 @@ export_to perframe "$runs/perframe.smfc" reset
 cp "$runs/smf3d/train_log.csv" models/smf_3d_train_log.csv
 cp "$runs/smf3d/train_log.png" models/smf_3d_train_log.png
 cp "$runs/smf3d/train_log_cm.png" models/smf_3d_train_log_cm.png
+python3 scripts/compress_png.py models/smf_3d_train_log.png models/smf_3d_train_log_cm.png  # 460 KB -> a few KB
 cp "$runs/smf2d/train_log.csv" models/smf_2d_train_log.csv
 tail -n 3 "$runs"/*.out
