@@ -7,8 +7,9 @@
 // motion's heading turned to the target's facing); --no-fit plays its keypoints as they are.
 // writes DIR/frame_0000.obj ... (one per frame, the target's units), DIR/frames.npy
 // (T x V x 3 float32), and DIR/motion.pc2 with DIR/rest.obj: a point cache in the rest OBJ's
-// vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2). Every input is checked (checkpoint config, motion's keypoint count and
-// dimension against the model's, mesh, annotation) before any network work.
+// vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2). Every input
+// is checked (checkpoint config, motion's keypoint count and dimension against the model's, mesh,
+// annotation) before any network work.
 #include <chrono>
 #include <cstdio>
 #include <iostream>

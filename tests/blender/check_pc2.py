@@ -1,6 +1,6 @@
 # Blender (background) imports DIR/rest.obj, plays DIR/motion.pc2 through a Mesh Cache modifier,
 # and compares the evaluated vertices with DIR/frames.npy at a few frames (1e-4 in the mesh's units).
-#   blender --background --factory-startup --python tests/blender/check_pc2.py -- DIR
+#   blender --background --factory-startup --python-exit-code 1 --python tests/blender/check_pc2.py -- DIR
 # Exit 0 when every checked frame matches, 1 with the first mismatch printed otherwise.
 import struct
 import sys

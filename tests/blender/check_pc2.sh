@@ -13,6 +13,9 @@ rm -rf "$work"
 "$make_character" "$work/character" --seed 7 --faces 800 > /dev/null
 "$transfer" --checkpoint "$src/models/smf_3d.smfc" --mesh "$work/character/rest.obj" \
   --annotation "$work/character/annotation.json" --motion /usr/share/assimp/models/BVH/01_01.bvh \
-  --fps 30 --frames 60 --no-obj --out "$work/out" 2> /dev/null
-blender --background --factory-startup --python "$src/tests/blender/check_pc2.py" -- "$work/out" 2>&1 | grep "check_pc2:"
-exit "${PIPESTATUS[0]}"
+  --fps 30 --frames 60 --no-obj --out "$work/out" 2> "$work/transfer.log" || { cat "$work/transfer.log"; exit 1; }
+# Blender's own output only when it fails (a Python error, a missing operator).
+status=0
+blender --background --factory-startup --python-exit-code 1 --python "$src/tests/blender/check_pc2.py" -- "$work/out" > "$work/blender.log" 2>&1 || status=$?
+if [ "$status" -ne 0 ]; then cat "$work/blender.log"; else grep "check_pc2:" "$work/blender.log"; fi
+exit "$status"

@@ -264,41 +264,46 @@ inline std::vector<float> read_npy_rows_f32(const std::string& path, int64_t row
   return out;
 }
 
-// Write `data` (C order, prod(shape) values) as a .npy file, atomically.
+namespace npy_detail {
+// The bytes before the data of a C-order .npy of T with this shape: magic, version 1.0 (2.0 when
+// the dict needs it), length, dict padded so that the data starts on a 64-byte boundary. Throws
+// on a negative dimension or on a big-endian host (the data is written as the host holds it).
 template <class T>
-void write_npy(const std::string& path, const T* data, const std::vector<int64_t>& shape) {
-  using namespace npy_detail;
-  int64_t count = 1;
+std::string file_header(const std::vector<int64_t>& shape, const std::string& path) {
   std::string tuple = "(";
   for (size_t i = 0; i < shape.size(); ++i) {
-    if (shape[i] < 0) throw std::invalid_argument(path + ": write_npy: negative dimension " + std::to_string(shape[i]));
-    count *= shape[i];
+    if (shape[i] < 0) throw std::invalid_argument(path + ": npy: negative dimension " + std::to_string(shape[i]));
     tuple += std::to_string(shape[i]) + (shape.size() == 1 ? "," : i + 1 < shape.size() ? ", " : "");
   }
   tuple += ")";
-  if (count > 0 && data == nullptr) throw std::invalid_argument(path + ": write_npy: null data");
-  std::string header = std::string("{'descr': '") + dtype_descr(dtype_of<T>()) + "', 'fortran_order': False, 'shape': " + tuple + ", }";
-  // Pad so that the data starts on a 64-byte boundary; the header ends with '\n'.
-  const bool v2 = header.size() + 11 > 65535;
+  if (!host_little_endian()) throw std::runtime_error(path + ": npy: big-endian hosts are not supported");
+  std::string dict = std::string("{'descr': '") + dtype_descr(dtype_of<T>()) + "', 'fortran_order': False, 'shape': " + tuple + ", }";
+  const bool v2 = dict.size() + 11 > 65535;
   const size_t prefix = v2 ? 12 : 10;
-  const size_t total = (prefix + header.size() + 1 + 63) / 64 * 64;
-  header.append(total - prefix - header.size() - 1, ' ');
-  header += '\n';
-  if (!host_little_endian()) throw std::runtime_error(path + ": write_npy: big-endian hosts are not supported");
+  const size_t total = (prefix + dict.size() + 1 + 63) / 64 * 64;
+  dict.append(total - prefix - dict.size() - 1, ' ');
+  dict += '\n';
+  const uint32_t len = uint32_t(dict.size());
+  std::string h = "\x93NUMPY";
+  h += char(v2 ? 2 : 1), h += char(0);
+  for (int i = 0; i < (v2 ? 4 : 2); ++i) h += char(len >> (8 * i) & 0xff);
+  return h + dict;
+}
+}  // namespace npy_detail
+
+// Write `data` (C order, prod(shape) values) as a .npy file, atomically.
+template <class T>
+void write_npy(const std::string& path, const T* data, const std::vector<int64_t>& shape) {
+  const std::string header = npy_detail::file_header<T>(shape, path);
+  int64_t count = 1;
+  for (int64_t d : shape) count *= d;
+  if (count > 0 && data == nullptr) throw std::invalid_argument(path + ": write_npy: null data");
   write_file_atomic(path, [&](std::ostream& out) {
-    out.write("\x93NUMPY", 6);
-    const uint32_t len = uint32_t(header.size());
-    const unsigned char ver[2] = {static_cast<unsigned char>(v2 ? 2 : 1), 0};
-    out.write(reinterpret_cast<const char*>(ver), 2);
-    const unsigned char lb[4] = {static_cast<unsigned char>(len & 0xff), static_cast<unsigned char>(len >> 8 & 0xff),
-                                 static_cast<unsigned char>(len >> 16 & 0xff), static_cast<unsigned char>(len >> 24)};
-    out.write(reinterpret_cast<const char*>(lb), v2 ? 4 : 2);
     out.write(header.data(), std::streamsize(header.size()));
     out.write(reinterpret_cast<const char*>(data), std::streamsize(count * sizeof(T)));
   });
 }
 
-// Eigen convenience: a matrix as a 2D array of its scalar type (float, double or int32), C order.
 template <class Derived>
 void write_npy(const std::string& path, const Eigen::DenseBase<Derived>& M) {
   using Scalar = typename Derived::Scalar;

@@ -9,6 +9,8 @@
 // With the local corrective (config.corrective_frame) the prior is [J^S | R | S | local bones]
 // (skinning_jacobians), f_D sees S and the bones in the face's frame instead of J^S, and its
 // output is turned into the world by R: J_k = J^S_k + R_k f_D(S_k, R_k^T bones_k, z_k, C).
+#include <numeric>
+
 #include "smf/model/config.hpp"
 #include "smf/model/split_linear.hpp"
 #include "smf/nn.hpp"
@@ -41,15 +43,15 @@ class DeformationModule : public nn::Module<T> {
                                                                                          : "the skinning prior needs the prior Jacobians"));
     const Shape want{T_, F, config_.prior_width()};
     if (prior.defined() && prior.shape() != want) shape_error("DeformationModule", prior.shape(), want, "prior Jacobians");
-    Var<T> motion = split_linear_parts(mlp.layer(0), parts(Var<T>(), z, Var<T>()), widths(), 9)[1];  // [T, h0]
+    Var<T> motion = split_linear_parts(mlp.layer(0), parts(Var<T>(), z, Var<T>()), widths(), kNoBias)[1];  // [T, h0]
     Var<T> pre = reshape(mesh_part, {1, F, h0}) + reshape(motion, {T_, 1, h0});                     // [T, F, h0]
     if (!prior.defined()) return mlp.forward_from(1, pre) + J0;                                      // [T, F, 9]
     if (!config_.local_corrective()) {
-      pre = pre + split_linear_parts(mlp.layer(0), parts(prior, Var<T>(), Var<T>()), widths(), 9)[0];  // + J^S part
+      pre = pre + split_linear_parts(mlp.layer(0), parts(prior, Var<T>(), Var<T>()), widths(), kNoBias)[0];  // + J^S part
       return mlp.forward_from(1, pre) + prior;
     }
     const Var<T> JS = slice(prior, 2, 0, 9), R = slice(prior, 2, 9, 18), S = slice(prior, 2, 18, 27);  // [T, F, 9] each
-    auto p = split_linear_parts(mlp.layer(0), parts(S, Var<T>(), Var<T>(), slice(prior, 2, 27, 90)), widths(), 9);
+    auto p = split_linear_parts(mlp.layer(0), parts(S, Var<T>(), Var<T>(), slice(prior, 2, 27, 90)), widths(), kNoBias);
     Var<T> delta = mlp.forward_from(1, pre + p[0] + p[3]);  // [T, F, 9] in the face's frame
     return JS + reshape(matmul(reshape(R, {T_, F, 3, 3}), reshape(delta, {T_, F, 3, 3})), {T_, F, 9});
   }
@@ -58,17 +60,19 @@ class DeformationModule : public nn::Module<T> {
 
  private:
   // The first layer's input: [J (or S) 9, z K*D, C c] and, local, [bones in the face's frame 63].
-  std::vector<int64_t> widths() const {
-    std::vector<int64_t> w{9, config_.motion_dim(), config_.face_feature_dim};
-    if (config_.local_corrective()) w.push_back(3 * (config_.num_keypoints - 1));
+  static std::vector<int64_t> input_widths(const SmfConfig& c) {
+    std::vector<int64_t> w{9, c.motion_dim(), c.face_feature_dim};
+    if (c.local_corrective()) w.push_back(3 * (c.num_keypoints - 1));
     return w;
   }
+  std::vector<int64_t> widths() const { return input_widths(config_); }
   std::vector<Var<T>> parts(const Var<T>& j, const Var<T>& z, const Var<T>& c, const Var<T>& bones = Var<T>()) const {
     if (config_.local_corrective()) return {j, z, c, bones};
     return {j, z, c};
   }
   static nn::MLPOptions options(const SmfConfig& c) {
-    std::vector<int64_t> w{9 + c.motion_dim() + c.face_feature_dim + (c.local_corrective() ? 3 * (c.num_keypoints - 1) : 0)};
+    const std::vector<int64_t> parts = input_widths(c);
+    std::vector<int64_t> w{std::accumulate(parts.begin(), parts.end(), int64_t(0))};
     for (int h : c.fd_hidden) w.push_back(h);
     w.push_back(9);
     return nn::MLPOptions(w).with_zero_last();

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/data/npy.hpp"
 #include "smf/geom/write_obj.hpp"
 
 namespace smf {
@@ -64,6 +65,7 @@ class StreamedFrameFile {
   StreamedFrameFile(std::string path, int64_t frames, int64_t vertices, const std::string& header)
       : path_(std::move(path)), tmp_(path_ + ".tmp"), frames_(frames), vertices_(vertices), row_(size_t(std::max<int64_t>(vertices, 0) * 3)) {
     if (frames < 0 || vertices <= 0) throw std::invalid_argument(path_ + ": a frame file needs frames >= 0 and vertices > 0");
+    if (!npy_detail::host_little_endian()) throw std::runtime_error(path_ + ": frame files are little-endian; big-endian hosts are not supported");
     out_.open(tmp_, std::ios::binary | std::ios::trunc);
     if (!out_) throw std::runtime_error(path_ + ": cannot open " + tmp_ + " for writing");
     out_.write(header.data(), std::streamsize(header.size()));
@@ -119,16 +121,6 @@ void append_le(std::string& s, U v) {  // little-endian bytes of a 4-byte int or
   std::memcpy(&u, &v, 4);
   for (int i = 0; i < 4; ++i) s += char((u >> (8 * i)) & 0xff);
 }
-// NPY 1.0 header of float32 [T, V, 3], padded so that the data starts on a 64-byte boundary.
-inline std::string npy_header(int64_t frames, int64_t vertices) {
-  std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(frames) + ", " + std::to_string(vertices) + ", 3), }";
-  const size_t total = (10 + dict.size() + 1 + 63) / 64 * 64;
-  dict.append(total - 10 - dict.size() - 1, ' ');
-  dict += '\n';
-  std::string h = "\x93NUMPY";
-  h += char(1), h += char(0), h += char(dict.size() & 0xff), h += char(dict.size() >> 8);
-  return h + dict;
-}
 // PC2 (Blender's Mesh Cache modifier, 3ds Max, Maya): "POINTCACHE2\0", version 1, points,
 // start frame, sample rate (frames per sample), samples; then float32 x y z per point and sample.
 inline std::string pc2_header(int64_t frames, int64_t vertices, float start_frame, float sample_rate) {
@@ -144,7 +136,7 @@ inline std::string pc2_header(int64_t frames, int64_t vertices, float start_fram
 class NpyFrameSink : public StreamedFrameFile {
  public:
   NpyFrameSink(std::string path, int64_t frames, int64_t vertices)
-      : StreamedFrameFile(std::move(path), frames, vertices, frame_sink_detail::npy_header(frames, vertices)) {}
+      : StreamedFrameFile(path, frames, vertices, npy_detail::file_header<float>({frames, vertices, 3}, path)) {}
 };
 
 // A .pc2 point cache of T frames of V points: one sample per frame from start_frame.

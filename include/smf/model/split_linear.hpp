@@ -13,7 +13,10 @@ namespace smf {
 
 // parts[i] has last dimension widths[i]; sum(widths) must equal layer.weight's input size.
 // Each part may be undefined (skipped: that slice of the input is zero). The bias goes with the
-// part flagged `with_bias` (by default the first).
+// part flagged `with_bias` (by default the first; kNoBias: with none, for parts added to another
+// call's result that carries it).
+constexpr std::size_t kNoBias = std::size_t(-1);
+
 template <class T>
 std::vector<Var<T>> split_linear_parts(const nn::Linear<T>& layer, const std::vector<Var<T>>& parts,
                                        const std::vector<int64_t>& widths, std::size_t with_bias = 0) {

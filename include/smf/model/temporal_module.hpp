@@ -98,7 +98,7 @@ class TemporalModule : public nn::Module<T> {
     Var<T> window_part = fixed[1] + fixed[2] + fixed[3];  // [F, h0]
     auto rate = [&](const Var<T>& h, T t) {
       Var<T> pe = Var<T>::constant(nn::sinusoidal_encoding<T>(std::vector<double>{double(t) * W_full()}, config_.time_dim, 64.0));
-      auto p = split_linear_parts(field.layer(0), {h, Var<T>(), Var<T>(), Var<T>(), pe}, widths, 5);
+      auto p = split_linear_parts(field.layer(0), {h, Var<T>(), Var<T>(), Var<T>(), pe}, widths, kNoBias);
       return field.forward_from(1, p[0] + window_part + p[4]);  // [F, 9 + A]
     };
     Var<T> h0 = config_.window_state == "reset" ? Var<T>::constant(Tensor<T>(state.h.shape())) : state.h;

@@ -2,13 +2,15 @@
 // gradcheck: compares the tape's gradients of f with central finite differences, in double.
 // f may return any shape; it is reduced to a scalar with fixed random weights R, so every output
 // element is checked at once: phi(x) = sum(f(x) * R). The difference is the 4-point stencil
-// (error O(h^4)) at h, and again at 2h: their gap is the measured error of the difference (rounding
-// and truncation together; at least one ulp of phi over h), so the check allows for what the
-// numbers show rather than for an assumed growth of rounding with |phi|. A point within 2h of a kink (relu, abs, max), or where the measured
-// error is a tenth of the gradient or more, is skipped and counted; a check that skips more than
-// max_skipped_fraction of its points fails. So a wrong gradient is never passed: at worst skipped.
+// (error O(h^4)) at h, and again at 2h: their gap is the measured error of the difference
+// (rounding and truncation together; at least one ulp of phi over h), so the check allows for what
+// the numbers show rather than for an assumed growth of rounding with |phi|. A point within 2h of
+// a kink (relu, abs, max), or where the measured error is a tenth of the gradient or more, is
+// skipped and counted; a check that skips more than max_skipped_fraction of its points fails.
+// So a wrong gradient is never passed: at worst skipped.
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -41,7 +43,7 @@ using GradcheckFunction = std::function<Var<double>(const std::vector<Var<double
 
 // Relative rounding error assumed for one evaluation of phi (double epsilon times a growth factor):
 // only to tell a kink from rounding noise; the gradient itself is judged by the measured error.
-constexpr double kRounding = 1e3 * 2.220446049250313e-16;
+constexpr double kRounding = 1e3 * std::numeric_limits<double>::epsilon();
 
 inline GradcheckResult gradcheck(const GradcheckFunction& f, std::vector<Tensor<double>> inputs,
                                  const GradcheckOptions& opt = {}) {
@@ -104,7 +106,7 @@ inline GradcheckResult gradcheck(const GradcheckFunction& f, std::vector<Tensor<
       const double numeric_2h = (-at(4 * h) + 8 * fp2 - 8 * fm2 + at(-4 * h)) / (24 * h);
       // The difference's error: as measured, and never below what one rounding of phi (an ulp of
       // the largest value, not an assumed growth) does to the stencil.
-      const double measured = std::max(std::abs(numeric - numeric_2h), 1.5 * 2.220446049250313e-16 * fmax / h);
+      const double measured = std::max(std::abs(numeric - numeric_2h), 1.5 * std::numeric_limits<double>::epsilon() * fmax / h);
       const double a = analytic[p], scale = std::max({std::abs(a), std::abs(numeric), floor});
       if (measured > 0.1 * scale) {
         ++res.skipped_noisy;
@@ -123,10 +125,10 @@ inline GradcheckResult gradcheck(const GradcheckFunction& f, std::vector<Tensor<
   if (res.checked == 0) {
     res.ok = false;
     rep << "no point was checked (all near kinks?)\n";
-  } else if (res.skipped_kinks + res.skipped_noisy > opt.max_skipped_fraction * double(res.checked + res.skipped_kinks + res.skipped_noisy)) {
+  } else if (const int skipped = res.skipped_kinks + res.skipped_noisy;
+             skipped > opt.max_skipped_fraction * double(res.checked + skipped)) {
     res.ok = false;  // a check that skips most of its points says little
-    rep << res.skipped_kinks + res.skipped_noisy << " of " << res.checked + res.skipped_kinks + res.skipped_noisy
-        << " points skipped near kinks or as noisy (more than " << opt.max_skipped_fraction
+    rep << skipped << " of " << res.checked + skipped << " points skipped near kinks or as noisy (more than " << opt.max_skipped_fraction
         << "): move the inputs off the kinks, or scale them so the differences are not rounding\n";
   }
   rep << "gradcheck: " << res.checked << " points, max relative error " << res.max_error << ", "
