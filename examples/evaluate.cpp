@@ -80,7 +80,8 @@ struct Predictor {
     const smf::SmfConfig& c = model->config;
     return path + " (" + std::to_string(c.keypoint_dim) + "D keypoints, Kinetic Codes " + (c.use_kinetic_codes ? "on" : "off") +
            ", temporal module " + (c.use_temporal ? "on" : "off") +
-           ", deformation prior " + c.deformation_prior + (c.local_corrective() ? ", corrective in each face's frame" : "") + ")";
+           ", deformation prior " + c.deformation_prior + (c.local_corrective() ? ", corrective in each face's frame" : "") +
+           (c.learned_skinning_weights() ? ", learned skinning weights" : "") + ")";
   }
 };
 

@@ -3,7 +3,7 @@
 # scripts/train_models.sh:
 #   scripts/evaluate_models.sh [DATA_DIR] [RUNS_DIR] [OUT_DIR]   (defaults /work/data/smf_v2, runs/, eval/default_model)
 # OUT_DIR/metrics.{md,csv}     L2-V, L2-dV, L2-J, L2-N per set and per motion category: SMF 3D and 2D,
-#                              no Kinetic Codes, per-frame, keypoint skinning, rest pose
+#                              no Kinetic Codes, per-frame, learned weights alone, keypoint skinning, rest pose
 # OUT_DIR/kinetic_codes.{md,csv}  Kinetic Codes reconstruction error, seen vs unseen motions
 # OUT_DIR/drift.{md,csv,png}   per-frame L2-V over all 4511 frames of CMU 01_03 (120 fps, as recorded)
 # OUT_DIR/drift_30fps/         the same clip resampled to the training data's 30 fps (1128 frames)
@@ -15,7 +15,8 @@ out="${3:-eval/default_model}"
 bash scripts/build.sh evaluate
 models=(--model "SMF (3D)=models/smf_3d.smfc" --model "SMF (2D)=models/smf_2d.smfc")
 # The ablations, where scripts/train_models.sh (or a part of it) made them.
-for ablation in "no Kinetic Codes=$runs/nokc.smfc" "per-frame (no temporal)=$runs/perframe.smfc"; do
+for ablation in "no Kinetic Codes=$runs/nokc.smfc" "per-frame (no temporal)=$runs/perframe.smfc" \
+  "learned weights alone (no corrective)=$runs/weights_only.smfc"; do
   if [ -f "${ablation#*=}" ]; then models+=(--model "$ablation"); else echo "evaluate_models: ${ablation#*=} missing, its row left out" >&2; fi
 done
 models+=(--keypoint-skinning --rest-pose)

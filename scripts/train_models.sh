@@ -3,13 +3,17 @@
 #   scripts/train_models.sh [DATA_DIR] [RUNS_DIR]      (defaults /work/data/smf_v2, runs/)
 # 1. generates the data set (16 characters: 14 humans, one with holes, one quadruped; 1000-1600
 #    faces; 10 procedural motion categories and CMU 01_01; 96 frames each; seed 1; ~15 s),
-# 2. trains four models, two at a time, one thread each (OpenMP's two threads gain less than two
-#    runs side by side): SMF 3D (1500 Kinetic Codes steps + 6000 motion-field steps) and SMF 2D
-#    (1500 + 4000), then per-frame (no temporal module) and "no Kinetic Codes" (3000 each). All use
-#    the `fast` preset, seed 1, the skinning prior (f_D corrects the keypoint skinning's Jacobians),
-#    the area-weighted Jacobian loss, window_state reset in training as in use, displacements from
-#    the character's rest keypoints (displacement_origin rest, as transfer uses them), and one step
-#    in 8 on a character's rest pose held still (the identity the tests check).
+# 2. trains five models, two at a time, one thread each (OpenMP's two threads gain less than two
+#    runs side by side). All use the `fast` preset, seed 1, the skinning prior, for the 3D models with
+#    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame), 1500
+#    Kinetic Codes steps, the area-weighted Jacobian loss, window_state reset in training as in use,
+#    displacements from the character's rest keypoints (displacement_origin rest, as transfer uses
+#    them), and one motion-field step in 8 on a character's rest pose held still (the identity the
+#    tests check). SMF 3D and its ablations (per-frame: no temporal module; no Kinetic Codes) then
+#    take 2000 motion-field steps of the small-lr recipe (lr 1e-4, Kinetic Codes at 1e-3, Jacobian
+#    weight 1e-4: eval/corrective_experiments/); "learned weights alone" stops after stage 0 (the
+#    corrective untrained: the prior by itself). SMF 2D keeps the keypoint skinning's weights (not
+#    yet retrained with learned ones) and takes 4000 motion-field steps at lr 1e-3.
 # 3. exports the weights to models/smf_3d.smfc and models/smf_2d.smfc with their logs, the
 #    ablations to RUNS_DIR/*.smfc for scripts/evaluate_models.sh.
 set -euo pipefail
@@ -24,22 +28,25 @@ train() {  # name, extra options
   local name="$1"
   shift
   OMP_NUM_THREADS=1 ./build/examples/train --dataset "$data" --out "$runs/$name" --preset fast --kc-steps 1500 --kc-batch 8 \
-    --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 \
-    --config '{"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest"}' "$@" > "$runs/$name.out" 2>&1
+    --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 "$@" > "$runs/$name.out" 2>&1
 }
-pair() {  # two trainings side by side; fails if either does
-  train $1 & local a=$!
-  train $2 & local b=$!
+base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned"'
+small_lr="{$base,\"lr\":1e-4,\"kc_lr\":1e-3,\"jacobian_weight\":1e-4}"
+pair() {  # two trainings side by side (each a quoted option list); fails if either does
+  eval "train $1" & local a=$!
+  eval "train $2" & local b=$!
   wait $a || { echo "train_models: $1 failed, see $runs/${1%% *}.out" >&2; exit 1; }
   wait $b || { echo "train_models: $2 failed, see $runs/${2%% *}.out" >&2; exit 1; }
 }
-pair "smf3d --steps 6000" "smf2d --keypoint-dim 2 --steps 4000"
-pair "perframe --no-temporal --steps 3000" "nokc --no-kinetic-codes --steps 3000"
+pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --config '{${base%,*}}'"
+pair "perframe --no-temporal --steps 2000 --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 --config '$small_lr'"
+train weights_only --kc-steps 0 --steps 0 --config "{$base}"
 export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3"; }
 export_to smf3d models/smf_3d.smfc reset
 export_to smf2d models/smf_2d.smfc reset
 export_to nokc "$runs/nokc.smfc" reset
 export_to perframe "$runs/perframe.smfc" reset
+export_to weights_only "$runs/weights_only.smfc" reset
 cp "$runs/smf3d/train_log.csv" models/smf_3d_train_log.csv
 cp "$runs/smf3d/train_log.png" models/smf_3d_train_log.png
 cp "$runs/smf3d/train_log_cm.png" models/smf_3d_train_log_cm.png

@@ -3,7 +3,8 @@
 //             (within 0.5 cm, characters at 1.7 m) on a generated character and on sydney.md2
 //             (the 2D model does not yet: marked should_fail);
 //   motion    on a character and a motion category it never saw, the bundled 3D model's vertex
-//             error is at most half the rest pose's;
+//             error is at most half the rest pose's (and below keypoint skinning's: not yet, marked
+//             should_fail);
 //   overfit   a small model trained on one sequence drives its error below 1 cm (and well below
 //             where it started) within a bounded number of steps.
 #include <doctest/doctest.h>
@@ -93,23 +94,60 @@ TEST_CASE("motion quality: the bundled 3D model driven by the target's rest keyp
 // should_fail: this test turns red the day the 2D model passes, so that the mark is removed.
 TEST_CASE("motion quality: the bundled 2D model's identity (known failure)" * doctest::should_fail()) { check_identity("smf_2d.smfc"); }
 
+// The bundled 3D model, the rest pose and keypoint skinning on an unseen human's held-out motions
+// (mean vertex error in cm at 1.7 m), computed once for the tests below.
+struct HeldOutErrors {
+  std::string category;
+  double model = 0, still = 0, skinned = 0;
+};
+const std::vector<HeldOutErrors>& held_out_errors() {
+  static const std::vector<HeldOutErrors> errors = [] {
+    const auto model = load_model_checkpoint(kModels + "smf_3d.smfc");
+    Character ch = make_character(sample_body_shape(BodyKind::Human, 4242), {1400, 4242, true}, "human");
+    const KeypointAnnotation a = character_annotation(ch);
+    const KeypointSkinning ks(ch.rest, a);
+    const double cm = centimetre_scale(ch.rest), scale = 1.7 / (ch.rest.V.col(1).maxCoeff() - ch.rest.V.col(1).minCoeff());
+    std::vector<HeldOutErrors> out;
+    for (const char* category : {"punches", "arm_raises"}) {  // held out of the bundled model's training
+      const Sequence s = animate(ch, procedural_motion(category, ch.skeleton, 64, 30, 9), a);
+      HeldOutErrors e{category};
+      e.model = model_error_cm(*model, {"unseen human", ch.rest, a}, s.keypoints, [&](int64_t f, const Mesh&) { return s.frames[size_t(f)]; });
+      BaselineMotion(ch.rest, a, scale, 3).run(model_keypoints(s.keypoints, scale, 3), [&](int64_t f, const Eigen::MatrixXd& X) {
+        e.still += cm * (X - s.frames[size_t(f)]).rowwise().norm().mean();
+      });
+      for (int f = 0; f < s.num_frames(); ++f) {
+        const Eigen::RowVectorXd g = s.keypoints.row(f);
+        e.skinned += cm * (ks.deform(g.data()) - s.frames[size_t(f)]).rowwise().norm().mean();
+      }
+      e.still /= s.num_frames(), e.skinned /= s.num_frames();
+      out.push_back(e);
+    }
+    return out;
+  }();
+  return errors;
+}
+
 TEST_CASE("motion quality: on an unseen character and motion the bundled 3D model moves the limbs (half the rest pose's error)") {
-  const auto model = load_model_checkpoint(kModels + "smf_3d.smfc");
-  Character ch = make_character(sample_body_shape(BodyKind::Human, 4242), {1400, 4242, true}, "human");
-  const KeypointAnnotation a = character_annotation(ch);
-  for (const char* category : {"punches", "arm_raises"}) {  // held out of the bundled model's training
-    const Sequence s = animate(ch, procedural_motion(category, ch.skeleton, 64, 30, 9), a);
-    const Target t{"unseen human", ch.rest, a};
-    const double e = model_error_cm(*model, t, s.keypoints, [&](int64_t f, const Mesh&) { return s.frames[size_t(f)]; });
-    double still = 0;
-    const double scale = 1.7 / (ch.rest.V.col(1).maxCoeff() - ch.rest.V.col(1).minCoeff());
-    BaselineMotion(ch.rest, a, scale, 3).run(model_keypoints(s.keypoints, scale, 3), [&](int64_t f, const Eigen::MatrixXd& X) {
-      still += centimetre_scale(ch.rest) * (X - s.frames[size_t(f)]).rowwise().norm().mean();
-    });
-    still /= s.num_frames();
-    INFO(std::string(category) << ": model " << e << " cm, rest pose " << still << " cm");
-    CHECK(e <= 0.5 * still);
+  for (const HeldOutErrors& e : held_out_errors()) {
+    INFO(e.category << ": model " << e.model << " cm, rest pose " << e.still << " cm");
+    CHECK(e.model <= 0.5 * e.still);
   }
+}
+
+// Known to fail: measured 0.866 / 0.309 cm (punches / arm raises) against keypoint skinning's
+// 0.907 / 0.258, mean 0.588 against 0.583. The model beats keypoint skinning on the mean of every
+// evaluation set (README), but not on this character's arm raises: its learned skinning weights
+// alone are at 0.278 there, and the trained corrective adds 0.03 cm (README, "What does not hold yet").
+// should_fail: this test turns red the day the model passes, so that the mark is removed.
+TEST_CASE("motion quality: on an unseen character's held-out motions the bundled 3D model beats keypoint skinning (known failure)" *
+          doctest::should_fail()) {
+  double model = 0, skinned = 0;
+  for (const HeldOutErrors& e : held_out_errors()) {
+    INFO(e.category << ": model " << e.model << " cm, keypoint skinning " << e.skinned << " cm");
+    CHECK(e.model < e.skinned);
+    model += e.model, skinned += e.skinned;
+  }
+  CHECK(model < skinned);
 }
 
 TEST_CASE("motion quality: a small model overfits one sequence below 1 cm") {

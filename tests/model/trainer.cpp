@@ -166,6 +166,40 @@ TEST_CASE("same seed, same loss curve; resuming continues it exactly; the log an
   CHECK(Trainer(c, o).run().losses != full.losses);
 }
 
+TEST_CASE("learned skinning weights: stage 0 fits them first, is checkpointed, stays frozen after, and a resumed run keeps them") {
+  const std::string data = blob_dataset("skin", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1), moving_blob("b", 16, -0.5, 0.3, 1.0, 0.4)},
+                                        {moving_blob("c", 16, 0.3, -0.2, 1.0, 0.7)});
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.deformation_prior = "skinning", c.skinning_weights = "learned", c.sw_hidden = {16};
+  const std::string out = temp_dir("skin_run");
+  TrainerOptions o = quick_options(data, out, 0, 0);
+  o.sw_steps = 40, o.sw_lr = 3e-3, o.val_every = 20;
+  const TrainingSummary s0 = Trainer(c, o).run();
+  REQUIRE(s0.log.size() == 3);  // steps 0, 20, 40
+  CHECK(s0.log[0].stage == "skinning_weights");
+  CHECK(s0.log[2].train < 0.8 * s0.log[0].train);  // mean squared vertex error, cm^2
+  CHECK(std::isfinite(s0.log[2].val_motion_cm));
+  nlohmann::json st;
+  auto m0 = load_model_checkpoint(out + "/model.smfc", &st);
+  CHECK(st["stage"] == "skinning_weights");
+  // Resumed into the other stages: the skinning weights are not trained there.
+  o.kc_steps = 2, o.steps = 3, o.resume = true;
+  Trainer resumed(c, o);
+  const TrainingSummary s1 = resumed.run();
+  CHECK(s1.losses.size() == 5);
+  auto m1 = load_model_checkpoint(out + "/model.smfc");
+  auto p0 = m0->skin_weights->named_parameters(), p1 = m1->skin_weights->named_parameters();
+  REQUIRE(!p0.empty());
+  for (std::size_t i = 0; i < p0.size(); ++i) CHECK(p0[i].second.value().array().isApprox(p1[i].second.value().array(), 0.0f));
+  bool moved = false;  // while f_D did train
+  auto d0 = m0->deformation.named_parameters(), d1 = m1->deformation.named_parameters();
+  for (std::size_t i = 0; i < d0.size(); ++i) moved |= !d0[i].second.value().array().isApprox(d1[i].second.value().array(), 0.0f);
+  CHECK(moved);
+  // The priors of the training data carry the learned weights.
+  const MeshInputs<float>& m = resumed.data().inputs(0);
+  CHECK((m.skinning->weights() - m1->skin_weights->weights(m.rest, KeypointSkinning(m.rest, m.skinning->rest_keypoints()))).cwiseAbs().maxCoeff() < 1e-12);
+}
+
 TEST_CASE("a non-finite gradient or loss stops training naming the step and the module; the last checkpoint stays") {
   const std::string data = blob_dataset("nan", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1)}, {});
   SmfConfig c = SmfConfig::preset("tiny");

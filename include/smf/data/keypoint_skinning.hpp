@@ -23,6 +23,7 @@
 //   ks.deform(g)          #V by 3, g = 66 values (22 x 3, keypoints.hpp layout)
 //   ks.lift(g2)           22 by 3 from 44 values (2D)
 //   ks.face_weights()     #F by 22, the mean of each face's vertex weights
+//   ks.set_weights(W)     other weights (#V by 22), e.g. learned ones
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -83,12 +84,7 @@ class KeypointSkinning {
 
   // g  66 values (22 keypoints x 3) of one frame -> #V by 3
   template <class S>
-  Eigen::MatrixXd deform(const S* g) const {
-    KeypointMatrix P;
-    for (int k = 0; k < kNumKeypoints; ++k)
-      for (int c = 0; c < 3; ++c) P(k, c) = double(g[3 * k + c]);
-    return deform(P);
-  }
+  Eigen::MatrixXd deform(const S* g) const { return deform(posed_keypoints(g, 3)); }
   Eigen::MatrixXd deform(const KeypointMatrix& g) const {
     if (!g.allFinite()) throw std::invalid_argument("KeypointSkinning: keypoints hold NaN or Inf");
     PosedSkeleton posed;
@@ -119,16 +115,35 @@ class KeypointSkinning {
     return P;
   }
 
+  // One frame of D-dimensional keypoints as 22 by 3 (D = 2 lifted).
+  template <class S>
+  KeypointMatrix posed_keypoints(const S* g, int D) const {
+    if (D == 2) return lift(g);
+    if (D != 3) throw std::invalid_argument("KeypointSkinning: keypoints must be 2D or 3D, got " + std::to_string(D) + "D");
+    KeypointMatrix P;
+    for (int k = 0; k < kNumKeypoints; ++k)
+      for (int c = 0; c < 3; ++c) P(k, c) = double(g[3 * k + c]);
+    return P;
+  }
   // One frame of D-dimensional keypoints (D = 2 lifted) -> #V by 3.
   template <class S>
-  Eigen::MatrixXd deform(const S* g, int D) const {
-    if (D == 3) return deform(g);
-    if (D == 2) return deform(lift(g));
-    throw std::invalid_argument("KeypointSkinning: keypoints must be 2D or 3D, got " + std::to_string(D) + "D");
+  Eigen::MatrixXd deform(const S* g, int D) const { return deform(posed_keypoints(g, D)); }
+
+  // Replaces the weights (#V by 22, rows summing to 1), e.g. by learned ones (model/skinning_weight_net.hpp).
+  void set_weights(const Eigen::MatrixXd& W) {
+    if (W.rows() != rest_V_.rows() || W.cols() != kNumKeypoints)
+      throw std::invalid_argument("KeypointSkinning::set_weights: weights are " + std::to_string(W.rows()) + "x" + std::to_string(W.cols()) +
+                                  ", expected " + std::to_string(rest_V_.rows()) + "x22");
+    for (Eigen::Index v = 0; v < W.rows(); ++v)
+      if (!W.row(v).allFinite() || (W.row(v).array() < 0).any() || std::abs(W.row(v).sum() - 1) > 1e-4)
+        throw std::invalid_argument("KeypointSkinning::set_weights: row " + std::to_string(v) + " is not finite, non-negative and summing to 1");
+    W_ = W;
   }
 
   const Eigen::MatrixXd& weights() const { return W_; }  // #V by 22
   const KeypointMatrix& rest_keypoints() const { return skeleton_.joints; }
+  const Skeleton& skeleton() const { return skeleton_; }  // the keypoint tree at the rest keypoints
+  const Eigen::MatrixXd& rest_vertices() const { return rest_V_; }
   Eigen::MatrixXd face_weights() const {                 // #F by 22
     Eigen::MatrixXd Wf(F_.rows(), kNumKeypoints);
     for (Eigen::Index f = 0; f < F_.rows(); ++f) Wf.row(f) = (W_.row(F_(f, 0)) + W_.row(F_(f, 1)) + W_.row(F_(f, 2))) / 3.0;

@@ -33,6 +33,20 @@ inline std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> joint_bones(cons
   return bones;
 }
 
+// The point of `bones` nearest to x (into q) and its distance.
+inline double nearest_bone_point(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& bones, const Eigen::Vector3d& x,
+                                 Eigen::Vector3d& q) {
+  double best = 1e30;
+  for (const auto& b : bones) {
+    const Eigen::Vector3d ab = b.second - b.first;
+    const double t = std::clamp((x - b.first).dot(ab) / std::max(ab.squaredNorm(), 1e-20), 0.0, 1.0);
+    const Eigen::Vector3d p = b.first + t * ab;
+    const double dist = (x - p).norm();
+    if (dist < best) best = dist, q = p;
+  }
+  return best;
+}
+
 // rest        mesh in the rest pose of `skel`
 // inside      solid's field (< 0 inside) for the visibility test; empty: every bone is seen
 // returns     #V by 22 weights, rows summing to 1, at most 4 non-zeros per row
@@ -50,14 +64,7 @@ inline Eigen::MatrixXd skinning_weights(const Mesh& rest, const Skeleton& skel,
     std::array<Eigen::Vector3d, kSkeletonJoints> nearest;
     double dmin = 1e30;
     for (int j = 0; j < kSkeletonJoints; ++j) {
-      d[size_t(j)] = 1e30;
-      for (const auto& b : bones[size_t(j)]) {
-        const Eigen::Vector3d ab = b.second - b.first;
-        const double t = std::clamp((x - b.first).dot(ab) / std::max(ab.squaredNorm(), 1e-20), 0.0, 1.0);
-        const Eigen::Vector3d q = b.first + t * ab;
-        const double dist = (x - q).norm();
-        if (dist < d[size_t(j)]) d[size_t(j)] = dist, nearest[size_t(j)] = q;
-      }
+      d[size_t(j)] = nearest_bone_point(bones[size_t(j)], x, nearest[size_t(j)]);
       dmin = std::min(dmin, d[size_t(j)]);
     }
     auto sees = [&](int j) {

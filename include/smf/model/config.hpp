@@ -10,6 +10,8 @@
 // corrective_frame = "local" (skinning prior, 3D) turns f_D into a correction in each face's own
 // frame: J = J^S + R f_D(S, R^T bones, z, C) with J^S = R S, so that the same bend of an elbow
 // asks for the same correction whichever way the arm points (mesh_inputs.hpp skinning_jacobians).
+// skinning_weights = "learned" replaces the prior's inverse-distance weights by learned ones
+// (model/skinning_weight_net.hpp), trained in a stage of their own before the other two.
 #include <nlohmann/json.hpp>
 #include <algorithm>
 #include <climits>
@@ -34,6 +36,12 @@ struct SmfConfig {
   // keypoints they are zero, as in training's rest-pose steps.
   std::string displacement_origin = "first_frame";
   std::string corrective_frame = "world";  // "world" or "local" (skinning prior, 3D keypoints)
+  // The skinning prior's weights: "keypoint" (inverse distance to the bones, keypoint_skinning.hpp)
+  // or "learned" (SkinningWeightNet, per vertex from the geometry around the bones; its own
+  // training stage), with sw_hidden the net's hidden widths and sw_smoothing its smoothing steps.
+  std::string skinning_weights = "keypoint";
+  std::vector<int> sw_hidden{128, 128};
+  int sw_smoothing = 4;
 
   // Kinetic Codes autoencoder.
   int kc_dim = 128, kc_layers = 2, kc_heads = 4, kc_ff = 256;
@@ -76,6 +84,7 @@ struct SmfConfig {
   int state_dim() const { return 9 + augment; }
   bool skinning_prior() const { return deformation_prior == "skinning"; }
   bool local_corrective() const { return corrective_frame == "local"; }
+  bool learned_skinning_weights() const { return skinning_weights == "learned"; }
   // Per frame and face values of the prior (skinning_jacobians): 0 (rest prior), 9 or 90 (local).
   int prior_width() const { return !skinning_prior() ? 0 : local_corrective() ? 90 : 9; }
   // [centroid 3, normal 3, WKS E] and, with the skinning prior, the face's 22 skinning weights.
@@ -125,6 +134,11 @@ struct SmfConfig {
       throw std::invalid_argument("SmfConfig: corrective_frame must be world or local, got '" + corrective_frame + "'");
     if (local_corrective() && (!skinning_prior() || keypoint_dim != 3))
       throw std::invalid_argument("SmfConfig: corrective_frame local needs the skinning prior and 3D keypoints");
+    if (skinning_weights != "keypoint" && skinning_weights != "learned")
+      throw std::invalid_argument("SmfConfig: skinning_weights must be keypoint or learned, got '" + skinning_weights + "'");
+    if (learned_skinning_weights() && !skinning_prior())
+      throw std::invalid_argument("SmfConfig: skinning_weights learned needs the skinning prior");
+    widths(sw_hidden, "sw_hidden"), in_range(sw_smoothing, 0, 100, "sw_smoothing");
     if (displacement_origin != "first_frame" && displacement_origin != "rest")
       throw std::invalid_argument("SmfConfig: displacement_origin must be first_frame or rest, got '" + displacement_origin + "'");
     if (window_state != "carry" && window_state != "reset")
@@ -158,7 +172,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,

@@ -6,7 +6,9 @@
 //   out        = forward_window(mesh, features, codes of the window, state)
 //                J = f_D(J0, z, C) [W, F, 9]; with the temporal module J += J^C (state carries);
 //                X = Poisson(J) [W, V, 3], centred
-// Stage 1 trains `codes` alone; stage 2 trains the rest with the codes frozen.
+//   skinning   = learned skinning weights (config.skinning_weights "learned"), applied to a mesh's
+//                inputs once (apply_skinning_weights) before any window
+// Stage 0 trains `skin_weights` alone, stage 1 `codes` alone; stage 2 trains the rest with both frozen.
 #include <memory>
 
 #include "smf/data/projection.hpp"
@@ -15,6 +17,7 @@
 #include "smf/model/deformation_module.hpp"
 #include "smf/model/kinetic_codes.hpp"
 #include "smf/model/mesh_inputs.hpp"
+#include "smf/model/skinning_weight_net.hpp"
 #include "smf/model/temporal_module.hpp"
 #include "smf/nn.hpp"
 
@@ -46,11 +49,27 @@ class SmfModel : public nn::Module<T> {
                      .with_head_hidden({c.pn_hidden}),
                  rng),
         deformation(c, rng),
-        temporal(c.use_temporal ? std::make_unique<TemporalModule<T>>(c, rng) : nullptr) {
+        temporal(c.use_temporal ? std::make_unique<TemporalModule<T>>(c, rng) : nullptr),
+        skin_weights(c.learned_skinning_weights() ? std::make_unique<SkinningWeightNet<T>>(c.sw_hidden, c.sw_smoothing, rng) : nullptr) {
     if (codes) this->register_module("codes", *codes);
     this->register_module("features", features);
     this->register_module("deformation", deformation);
     if (temporal) this->register_module("temporal", *temporal);
+    if (skin_weights) this->register_module("skin_weights", *skin_weights);
+  }
+
+  // With learned skinning weights, m's skinning prior takes them (and PointNet's per-face weights
+  // follow); idempotent: the net always starts from the keypoint skinning's own weights.
+  void apply_skinning_weights(MeshInputs<T>& m) const {
+    if (!skin_weights || !m.skinning) return;
+    auto ks = std::make_shared<KeypointSkinning>(m.rest, m.skinning->rest_keypoints());
+    ks->set_weights(skin_weights->weights(m.rest, *ks));
+    const Eigen::MatrixXd Wf = ks->face_weights();
+    Tensor<T>& in = m.face_inputs.mutable_value();
+    const int64_t F = m.num_faces(), C = in.shape()[1];
+    for (int64_t f = 0; f < F; ++f)
+      for (int j = 0; j < kNumKeypoints; ++j) in[f * C + C - kNumKeypoints + j] = T(Wf(f, j));
+    m.skinning = std::move(ks);
   }
 
   // gamma [T, K, D] -> gamma-delta [T, K*D] from config.displacement_origin. rest: the target's rest
@@ -96,11 +115,14 @@ class SmfModel : public nn::Module<T> {
     return {J, X};
   }
 
-  // Parameters trained in stage 2 (everything but the Kinetic Codes).
+  // Parameters trained in stage 2 (everything but the Kinetic Codes and the skinning weights).
+  static bool is_motion_field_parameter(const std::string& name) {
+    return name.rfind("codes.", 0) != 0 && name.rfind("skin_weights.", 0) != 0;
+  }
   std::vector<Var<T>> motion_field_parameters() const {
     std::vector<Var<T>> p;
     for (auto& np : this->named_parameters())
-      if (np.first.rfind("codes.", 0) != 0) p.push_back(np.second);
+      if (is_motion_field_parameter(np.first)) p.push_back(np.second);
     return p;
   }
 
@@ -109,6 +131,7 @@ class SmfModel : public nn::Module<T> {
   nn::PointNet<T> features;
   DeformationModule<T> deformation;
   std::unique_ptr<TemporalModule<T>> temporal;
+  std::unique_ptr<SkinningWeightNet<T>> skin_weights;
 
  private:
   static SmfConfig validated(const SmfConfig& c) {

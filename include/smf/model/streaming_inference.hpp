@@ -111,6 +111,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   } else {
     t.inputs = prepare_mesh_inputs<T>(scaled, c, opt.wks_cache_dir, &a);
   }
+  model.apply_skinning_weights(t.inputs);
   t.placement = KeypointPlacement(scaled, a, c.keypoint_dim, opt.placement);
   t.rest_keypoints = keypoint_positions(scaled, a);
   t.cross_fade_windows = opt.cross_fade_windows;

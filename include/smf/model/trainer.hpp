@@ -1,6 +1,11 @@
 #pragma once
 // Trainer: the two SMF training stages over a dataset folder (paper Sec. 3.5).
 //   Trainer trainer(config, options);  TrainingSummary s = trainer.run();
+// With learned skinning weights (SmfConfig::skinning_weights), stage 0 trains SkinningWeightNet
+// alone, full batch on every frame of the training sequences at once (skinning_weight_net.hpp), and
+// applies its weights to every character before the other stages; its log rows hold the mean
+// squared vertex error (cm^2) and, as val_*_cm, its root. It takes no step of the step count and
+// is checkpointed at its end (a minute or two): a run stopped inside it starts afresh.
 // Stage 1 trains the Kinetic Codes alone on the training sequences' keypoints (random crops of up
 // to kc_chunk frames, kc_batch per step), validated on the held-out sequences. Stage 2 freezes
 // them, caches every sequence's codes, and trains PointNet + f_D + the temporal module end to end
@@ -33,6 +38,7 @@
 #include "smf/data/atomic_write.hpp"
 #include "smf/data/rng.hpp"
 #include "smf/model/losses.hpp"
+#include "smf/model/skinning_weight_net.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/training_data.hpp"
 #include "smf/nn/gradients.hpp"
@@ -42,6 +48,8 @@ namespace smf {
 
 struct TrainerOptions {
   std::string dataset, out;
+  int sw_steps = 1000;                 // stage 0, full batch (only with learned skinning weights)
+  double sw_lr = 1e-3;
   int kc_steps = 1000, kc_batch = 8;   // stage 1 (ignored without Kinetic Codes)
   int steps = 1000;                    // stage 2
   int window_count = 1;                // backprop horizon, in windows
@@ -199,19 +207,24 @@ class Trainer {
     int loss_count = 0;
     double seconds_before = 0;
     std::unique_ptr<nn::Adam<float>> kc_adam, mf_adam;
+    auto seconds = [&] { return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     if (options_.resume) {
       const nlohmann::json st = nn::read_checkpoint_config(checkpoint_path()).value("training", nlohmann::json());
       if (!st.is_object() || !st.contains("step"))
         throw std::runtime_error(checkpoint_path() + ": holds no training state to resume from");
-      const bool kc = st.at("stage") == "kinetic_codes";
-      (kc ? kc_adam : mf_adam) = make_optimizer(kc);
-      load_model_checkpoint_into(checkpoint_path(), *model_, (kc ? kc_adam : mf_adam).get());
+      const bool kc = st.at("stage") == "kinetic_codes", skin = st.at("stage") == "skinning_weights";
+      if (!skin) (kc ? kc_adam : mf_adam) = make_optimizer(kc);
+      load_model_checkpoint_into(checkpoint_path(), *model_, skin ? nullptr : (kc ? kc_adam : mf_adam).get());
       step = st.at("step").get<int64_t>();
       seconds_before = st.at("seconds").get<double>();
       summary.log = st.at("log").get<std::vector<LogRow>>();
       loss_sum = st.at("loss_sum").get<double>(), loss_count = st.at("loss_count").get<int>();
+      data_->apply_skinning_weights(*model_);
+    } else if (model_->skin_weights) {
+      skinning_weights_stage(summary.log);
+      data_->apply_skinning_weights(*model_);
+      save(0, "skinning_weights", nullptr, seconds(), summary.log, 0, 0);
     }
-    auto seconds = [&] { return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     const int64_t total = total_steps();
     const int64_t end = options_.stop_after >= 0 ? std::min(total, options_.stop_after) : total;
     const int64_t first = step;
@@ -256,8 +269,84 @@ class Trainer {
   std::unique_ptr<nn::Adam<float>> make_optimizer(bool kc) const {
     std::vector<std::pair<std::string, Var<float>>> p;
     for (auto& np : model_->named_parameters())
-      if ((np.first.rfind("codes.", 0) == 0) == kc) p.push_back(np);
+      if (kc ? np.first.rfind("codes.", 0) == 0 : SmfModel<float>::is_motion_field_parameter(np.first)) p.push_back(np);
     return std::make_unique<nn::Adam<float>>(p, nn::AdamOptions().with_lr(model_->config.stage_lr(kc)));
+  }
+
+  // Stage 0: the skinning weight net on the Gram matrices of every frame of `set`'s sequences (3D), one
+  // term per character (mean squared vertex error, cm^2), averaged over characters.
+  struct SkinningTerms {
+    std::vector<Var<float>> features, base, gram;
+    std::vector<VertexSmoothing<float>> graph;
+    Var<float> loss(const SkinningWeightNet<float>& net) const {
+      Var<float> total;
+      for (size_t c = 0; c < gram.size(); ++c) {
+        Var<float> l = skinning_weight_loss(net.forward(features[c], base[c], graph[c]), gram[c]);
+        total = c ? add(total, l) : l;
+      }
+      return total * (1.0f / float(gram.size()));
+    }
+  };
+  SkinningTerms skinning_terms(const std::vector<int>& set) const {
+    std::map<int, std::unique_ptr<SkinningResidualGram>> grams;
+    std::map<int, KeypointSkinning> skinning;
+    const double cm = 100.0;  // character_height is in metres
+    for (int i : set) {
+      const TrainingSequence& s = data_->sequence(i);
+      const MeshInputs<float>& m = data_->inputs(i);
+      auto it = skinning.find(s.character);
+      if (it == skinning.end()) {
+        it = skinning.emplace(s.character, KeypointSkinning(m.rest, m.skinning->rest_keypoints())).first;
+        grams[s.character] = std::make_unique<SkinningResidualGram>(it->second);
+      }
+      // 3D keypoints also for a 2D model: the weights belong to the mesh, and a lifted pose's
+      // depth errors are no business of theirs.
+      const std::vector<Eigen::MatrixXd> frames = data_->frames(i, 0, s.frames);
+      for (int t = 0; t < s.frames; ++t) {
+        const Eigen::RowVectorXd g = s.keypoints3d.row(t);
+        grams[s.character]->add_frame(g.data(), 3, frames[size_t(t)]);
+      }
+    }
+    SkinningTerms terms;
+    for (auto& [c, ks] : skinning) {
+      const Mesh& rest = data_->character(c).inputs.rest;
+      const int64_t V = rest.num_vertices();
+      const Eigen::MatrixXd f = skinning_weight_features(rest, ks), b = skinning_base_logits(ks.weights());
+      terms.features.push_back(Var<float>::constant(to_tensor<float>(f, {V, f.cols()})));
+      terms.base.push_back(Var<float>::constant(to_tensor<float>(b, {V, kNumKeypoints})));
+      terms.gram.push_back(Var<float>::constant(grams[c]->tensor<float>(cm * cm)));
+      terms.graph.emplace_back(rest.F, V);
+    }
+    return terms;
+  }
+  void skinning_weights_stage(std::vector<LogRow>& log) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const SkinningTerms train = skinning_terms(train_), vm = skinning_terms(val_motion_), vc = skinning_terms(val_character_);
+    const SkinningWeightNet<float>& net = *model_->skin_weights;
+    nn::Adam<float> adam(net.named_parameters("skin_weights."), nn::AdamOptions().with_lr(options_.sw_lr));
+    nn::CosineSchedule sched{options_.sw_lr, model_->config.lr_min, 0, options_.sw_steps};
+    for (int step = 0; step <= options_.sw_steps; ++step) {
+      tape<float>().clear();
+      Var<float> loss = train.loss(net);
+      if (step % options_.val_every == 0 || step == options_.sw_steps) {
+        NoGradGuard guard;
+        LogRow r;
+        r.stage = "skinning_weights", r.step = step, r.train = loss.item(), r.lr = adam.lr();
+        const double a = vm.gram.empty() ? NAN : vm.loss(net).item(), b = vc.gram.empty() ? NAN : vc.loss(net).item();
+        r.val_motion = a, r.val_character = b, r.val_motion_cm = std::sqrt(a), r.val_character_cm = std::sqrt(b);
+        r.val = std::isfinite(a) && std::isfinite(b) ? 0.5 * (a + b) : std::isfinite(a) ? a : b;
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        log.push_back(r);
+        write_log(log);
+        if (options_.verbose)
+          std::fprintf(stderr, "[skin] step %d/%d rms %.3f cm val rms (motions %.3f, characters %.3f cm) %.0f s\n", step, options_.sw_steps,
+                       std::sqrt(r.train), r.val_motion_cm, r.val_character_cm, r.seconds);
+      }
+      if (step == options_.sw_steps) break;
+      adam.set_lr(sched(step));
+      backward(loss);
+      finish_step(step, loss, adam, "skinning weights");
+    }
   }
 
   // Backward is done; checks, clips and steps. Throws TrainingError on a non-finite value.

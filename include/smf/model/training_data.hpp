@@ -5,6 +5,8 @@
 //   data.character(c).inputs          MeshInputs, one per distinct rest mesh (one factorization)
 //   data.displacements(model, i)      gamma-delta [T, K*D] (config.displacement_origin)
 //   data.compute_codes(model)         z [T, K*D] per sequence from the frozen Kinetic Codes, cached
+//   data.apply_skinning_weights(model) the model's learned skinning weights in every prior
+//   data.frames(i, t0, n)             those frames, scaled, each #V by 3
 //   data.targets(i, t0, n)            X_gt [n, V, 3] and J_gt [n, F, 9] of frames [t0, t0 + n),
 //                                     streamed from frames.npy (only those rows are read)
 //   data.prior(i, t0, n)              the skinning prior's Jacobians [n, F, 9] of those frames
@@ -37,6 +39,7 @@ struct TrainingSequence {
   int character = 0;      // index into TrainingData::character()
   int frames = 0;         // T
   Tensor<float> gamma;    // [T, K, D] keypoints (scaled; projected when D = 2)
+  Eigen::MatrixXd keypoints3d;  // T by 66, scaled, never projected: skinning weights are fitted to 3D motion
   Tensor<float> codes;    // [T, K*D] motion codes z (after compute_codes)
 };
 
@@ -82,6 +85,7 @@ class TrainingData {
         if (!S.row(t).allFinite())
           throw std::runtime_error(where + "/keypoints.npy: frame " + std::to_string(t) + " holds NaN or Inf");
       S *= scale;
+      s.keypoints3d = S;
       if (config.keypoint_dim == 2) S = project_orthographic(S);
       if (config.num_keypoints * config.keypoint_dim != S.cols())
         throw std::runtime_error(where + ": " + std::to_string(S.cols()) + " keypoint values per frame, the model takes " +
@@ -99,6 +103,11 @@ class TrainingData {
   // gamma-delta [T, K*D] of sequence i as the model takes it (config.displacement_origin).
   Tensor<float> displacements(const SmfModel<float>& model, int i) const {
     return model.displacements(sequence(i).gamma, &character(sequence(i).character).rest_keypoints);
+  }
+
+  // Every character's skinning prior with the model's learned weights (SmfModel::apply_skinning_weights).
+  void apply_skinning_weights(const SmfModel<float>& model) {
+    for (auto& ch : characters_) model.apply_skinning_weights(ch.inputs);
   }
 
   // z of every sequence from the model's (frozen) Kinetic Codes, or gamma-delta without them.
@@ -132,16 +141,26 @@ class TrainingData {
     return {std::move(gamma), std::move(out)};
   }
 
-  WindowTargets targets(int i, int t0, int n) const {
+  // Frames [t0, t0 + n) of sequence i, scaled (each #V by 3), streamed from frames.npy.
+  std::vector<Eigen::MatrixXd> frames(int i, int t0, int n) const {
     const TrainingSequence& s = sequence(i);
-    const TrainingCharacter& ch = character(s.character);
-    const SequenceWindow w = loader_.window(s.name, t0, n);
+    SequenceWindow w = loader_.window(s.name, t0, n);
+    for (int t = 0; t < n; ++t) {
+      Eigen::MatrixXd& X = w.frames[size_t(t)];
+      X *= character(s.character).scale;
+      if (!X.allFinite())
+        throw std::runtime_error(loader_.root() + "/" + s.name + "/frames.npy: frame " + std::to_string(t0 + t) + " holds NaN or Inf");
+    }
+    return std::move(w.frames);
+  }
+
+  WindowTargets targets(int i, int t0, int n) const {
+    const TrainingCharacter& ch = character(sequence(i).character);
+    const std::vector<Eigen::MatrixXd> frames_in = frames(i, t0, n);
     const int64_t V = ch.inputs.num_vertices(), F = ch.inputs.num_faces();
     WindowTargets out{Tensor<float>::empty({n, V, 3}), Tensor<float>::empty({n, F, 9})};
     for (int t = 0; t < n; ++t) {
-      const Eigen::MatrixXd X = w.frames[size_t(t)] * ch.scale;
-      if (!X.allFinite())
-        throw std::runtime_error(loader_.root() + "/" + s.name + "/frames.npy: frame " + std::to_string(t0 + t) + " holds NaN or Inf");
+      const Eigen::MatrixXd& X = frames_in[size_t(t)];
       const Eigen::MatrixXd J = jacobians(ch.inputs.solver->gradient(), X);  // F x 9
       for (int64_t v = 0; v < V; ++v)
         for (int c = 0; c < 3; ++c) out.X[(t * V + v) * 3 + c] = float(X(v, c));
