@@ -4,7 +4,7 @@
 # 1. generates the data set (16 characters: 14 humans, one with holes, one quadruped; 1000-1600
 #    faces; 10 procedural motion categories and CMU 01_01; 96 frames each; seed 1; ~15 s),
 # 2. trains five models, two at a time, one thread each (OpenMP's two threads gain less than two
-#    runs side by side). All use the `fast` preset, seed 1, the skinning prior, for the 3D models with
+#    runs side by side). All use the `fast` preset, seed 1, the skinning prior with
 #    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame), 1500
 #    Kinetic Codes steps, the area-weighted Jacobian loss, window_state reset in training as in use,
 #    displacements from the character's rest keypoints (displacement_origin rest, as transfer uses
@@ -12,8 +12,8 @@
 #    tests check). SMF 3D and its ablations (per-frame: no temporal module; no Kinetic Codes) then
 #    take 2000 motion-field steps of the small-lr recipe (lr 1e-4, Kinetic Codes at 1e-3, Jacobian
 #    weight 1e-4: eval/corrective_experiments/); "learned weights alone" stops after stage 0 (the
-#    corrective untrained: the prior by itself). SMF 2D keeps the keypoint skinning's weights (not
-#    yet retrained with learned ones) and takes 4000 motion-field steps at lr 1e-3.
+#    corrective untrained: the prior by itself). SMF 2D (its skinning weights fitted to the 3D
+#    keypoints) takes 4000 motion-field steps at lr 1e-3.
 # 3. exports the weights to models/smf_3d.smfc and models/smf_2d.smfc with their logs, the
 #    ablations to RUNS_DIR/*.smfc for scripts/evaluate_models.sh.
 set -euo pipefail
@@ -38,7 +38,7 @@ pair() {  # two trainings side by side (each a quoted option list); fails if eit
   wait $a || { echo "train_models: $1 failed, see $runs/${1%% *}.out" >&2; exit 1; }
   wait $b || { echo "train_models: $2 failed, see $runs/${2%% *}.out" >&2; exit 1; }
 }
-pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --config '{${base%,*}}'"
+pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --config '{$base}'"
 pair "perframe --no-temporal --steps 2000 --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 --config '$small_lr'"
 train weights_only --kc-steps 0 --steps 0 --config "{$base}"
 export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3"; }

@@ -86,8 +86,8 @@ TEST_CASE("motion quality: the bundled 3D model driven by the target's rest keyp
   check_identity("smf_3d.smfc");
 }
 
-// Known to fail: measured 0.91 / 0.68 cm (generated human / sydney.md2) for the model trained with
-// codes from the rest keypoints (displacement_origin rest), cross-faded windows; the previous one,
+// Known to fail: measured 0.94 / 0.82 cm (generated human / sydney.md2) for the model with learned
+// skinning weights (0.91 / 0.68 before them), codes from the rest keypoints, cross-faded windows; the previous one,
 // codes from the first frame, 1.53 / 1.58 cm in one chain of windows. The 2D model's correction is
 // larger everywhere (its lifted prior is worse) and one step in 8 on the rest pose does not pin it
 // at zero there (README, "What does not hold yet").
