@@ -1,3 +1,6 @@
+// Build and run (from the repository root, Debian's tinyobjloader):
+//   g++ -O2 -fopenmp -std=c++17 -Iinclude -I/usr/include/eigen3 eval/skinning_weights/prototype.cpp -o /tmp/prototype -ltinyobjloader
+//   /tmp/prototype /work/data/smf_v2 1000 1e-3 128   # steps lr hidden
 // Prototype: learned per-vertex skinning weights from bone-relative geometry, trained across
 // characters by the exact normal-equation loss over all their training frames.
 #include <smf/data/sequence.hpp>
