@@ -123,10 +123,15 @@ Eigen::MatrixXd map_frame(const Target& t, const Eigen::MatrixXd& X, const std::
 }
 
 // centred: both frames moved to their vertex mean first (placement left out of L2-V and L2-dV,
-// as the trainer's validation measures; L2-J and L2-N do not see translation).
-void add_frame(smf::StreamingMetrics& m, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& gt, bool centred) {
-  if (!centred) return m.add(pred, gt);
-  m.add(pred.rowwise() - pred.colwise().mean(), gt.rowwise() - gt.colwise().mean());
+// as the trainer's validation measures; L2-J and L2-N do not see translation). depth_from_truth
+// (2D keypoints, which hold no depth): pred moved along z so that its vertex mean's depth is gt's,
+// else a walk towards the camera is metres off however well the body moves.
+void add_frame(smf::StreamingMetrics& m, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& gt, bool centred, bool depth_from_truth = false) {
+  if (centred) return m.add(pred.rowwise() - pred.colwise().mean(), gt.rowwise() - gt.colwise().mean());
+  if (!depth_from_truth) return m.add(pred, gt);
+  Eigen::MatrixXd p = pred;
+  p.col(2).array() += gt.col(2).mean() - pred.col(2).mean();
+  m.add(p, gt);
 }
 
 // One predictor made ready for one target.
@@ -528,7 +533,7 @@ int main(int argc, char** argv) {
         std::string line;
         for (size_t p = 0; p < P; ++p) {
           smf::StreamingMetrics m(target.rest, target.cm);
-          run(runners[p], S, [&](int64_t t, const Eigen::MatrixXd& V) { add_frame(m, V, gt.at(size_t(t)), centred); });
+          run(runners[p], S, [&](int64_t t, const Eigen::MatrixXd& V) { add_frame(m, V, gt.at(size_t(t)), centred, runners[p].dim == 2); });
           result[j][p].add(m.result());
           line += "  " + preds[p].name + " " + fmt(result[j][p].v()) + " cm";
         }
@@ -591,6 +596,7 @@ int main(int argc, char** argv) {
           << "driven by its own keypoints from its first frame and compared with its ground-truth meshes"
           << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : std::string(" as placed (") + smf::placement_name(io.placement) + " placement, placement.hpp)")
           << (max_seq > 0 ? " (at most " + std::to_string(max_seq) + " sequences per set, evenly spread)" : "") << ". "
+          << (centred ? "" : "A 2D model's frames take their depth (the vertex mean's z) from the ground truth: 2D keypoints hold none. ")
           << (cross_fade ? "Temporal windows cross-faded (two chains shifted by half a window, the default)"
                          : "Temporal windows in one chain (--no-cross-fade)") << ".\n\n";
         o << "Methods:\n\n";
@@ -736,7 +742,7 @@ int main(int argc, char** argv) {
         const Runner r = make_runner(preds[p], target, io);
         smf::StreamingMetrics m(target.rest, target.cm);
         run(r, S, [&](int64_t t, const Eigen::MatrixXd& V) {
-          add_frame(m, V, map_frame(target, gt_frame(t), "drift"), centred);
+          add_frame(m, V, map_frame(target, gt_frame(t), "drift"), centred, r.dim == 2);
           if ((t + 1) % 500 == 0) std::fprintf(stderr, "\revaluate: drift %s frame %lld/%d", preds[p].name.c_str(), (long long)t + 1, frames);
         });
         dm.push_back(m.result());

@@ -3,10 +3,11 @@
 //         [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]
 //         [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]
 //         [--no-temporal] [--keypoint-dim 2] [--prior rest|skinning] [--rest-every N] [--seed S]
-//         [--sw-steps N] [--sw-lr LR]
+//         [--sw-steps N] [--sw-lr LR] [--sw-edge-weight W]
 //   train --plot-log OUT/train_log.csv --png OUT.png     redraws a log's loss curves
 // --config is a JSON file (or inline JSON) of SmfConfig fields over the preset ({"skinning_weights":
-// "learned"} adds the skinning-weights stage, --sw-steps full-batch steps at --sw-lr). --resume continues
+// "learned"} adds the skinning-weights stage, --sw-steps full-batch steps at --sw-lr, its loss the mean
+// squared vertex error plus --sw-edge-weight times the mean squared edge-vector error). --resume continues
 // OUT/model.smfc with its own config (unless --preset/--config say otherwise, which must match).
 // Writes OUT/model.smfc, OUT/train_log.csv, OUT/train_log.png and train_log_cm.png (the motion-
 // field stage's loss and validation-error curves) and prints a summary; progress goes to stderr.
@@ -27,7 +28,7 @@ void usage() {
                "             [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]\n"
                "             [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]\n"
                "             [--no-temporal] [--keypoint-dim 2] [--prior rest|skinning] [--rest-every N] [--seed S]\n"
-               "             [--sw-steps N] [--sw-lr LR]   (the skinning-weights stage, with --config '{\"skinning_weights\":\"learned\"}')\n"
+               "             [--sw-steps N] [--sw-lr LR] [--sw-edge-weight W]   (the skinning-weights stage, with --config '{\"skinning_weights\":\"learned\"}')\n"
                "       train --plot-log OUT/train_log.csv --png OUT.png\n";
 }
 
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
       else if (a == "--steps") o.steps = std::stoi(v);
       else if (a == "--sw-steps") o.sw_steps = std::stoi(v);
       else if (a == "--sw-lr") o.sw_lr = std::stod(v);
+      else if (a == "--sw-edge-weight") o.sw_edge_weight = std::stod(v);
       else if (a == "--window-count") o.window_count = std::stoi(v);
       else if (a == "--warmup-windows") o.warmup_windows = std::stoi(v);
       else if (a == "--val-every") o.val_every = std::stoi(v);
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
     if (o.dataset.empty() || o.out.empty()) throw std::invalid_argument("--dataset and --out are required");
     if (o.kc_steps < 0 || o.steps < 0 || o.sw_steps < 0) throw std::invalid_argument("--sw-steps, --kc-steps and --steps must be >= 0");
     if (!(o.sw_lr > 0) || !std::isfinite(o.sw_lr)) throw std::invalid_argument("--sw-lr must be a positive number");
+    if (!(o.sw_edge_weight >= 0) || !std::isfinite(o.sw_edge_weight)) throw std::invalid_argument("--sw-edge-weight must be a number >= 0");
     if (o.val_every < 1 || o.ckpt_every < 1 || o.log_every < 1 || o.kc_batch < 1 || o.window_count < 1)
       throw std::invalid_argument("--val-every, --ckpt-every, --log-every, --kc-batch and --window-count must be >= 1");
   } catch (const std::exception& e) {

@@ -5,7 +5,9 @@
 #    faces; 10 procedural motion categories and CMU 01_01; 96 frames each; seed 1; ~15 s),
 # 2. trains five models, two at a time, one thread each (OpenMP's two threads gain less than two
 #    runs side by side). All use the `fast` preset, seed 1, the skinning prior with
-#    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame), 1500
+#    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame, the
+#    mean squared vertex error plus 100 times the mean squared edge-vector error), the rest gate 0.05
+#    (the correction zero where the prior leaves a face as at rest: config.hpp rest_gate), 1500
 #    Kinetic Codes steps, the area-weighted Jacobian loss, window_state reset in training as in use,
 #    displacements from the character's rest keypoints (displacement_origin rest, as transfer uses
 #    them), and one motion-field step in 8 on a character's rest pose held still (the identity the
@@ -28,9 +30,9 @@ train() {  # name, extra options
   local name="$1"
   shift
   OMP_NUM_THREADS=1 ./build/examples/train --dataset "$data" --out "$runs/$name" --preset fast --kc-steps 1500 --kc-batch 8 \
-    --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 "$@" > "$runs/$name.out" 2>&1
+    --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 --sw-edge-weight 100 "$@" > "$runs/$name.out" 2>&1
 }
-base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned"'
+base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned","rest_gate":0.05'
 small_lr="{$base,\"lr\":1e-4,\"kc_lr\":1e-3,\"jacobian_weight\":1e-4}"
 pair() {  # two trainings side by side (each a quoted option list); fails if either does
   eval "train $1" & local a=$!

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <random>
+#include <set>
 
 #include "smf/data/character.hpp"
 #include "smf/data/motion.hpp"
@@ -51,6 +52,22 @@ double skinned_mse(const KeypointSkinning& ks, const Eigen::MatrixXd& W, const S
   return sum / s.num_frames();
 }
 
+// Mean squared edge-vector error of the same (each undirected face edge once).
+double skinned_edge_mse(const KeypointSkinning& ks, const Eigen::MatrixXd& W, const Sequence& s, const Eigen::MatrixXi& F) {
+  KeypointSkinning k = ks;
+  k.set_weights(W);
+  std::set<std::pair<int, int>> edges;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) edges.emplace(std::min(F(f, c), F(f, (c + 1) % 3)), std::max(F(f, c), F(f, (c + 1) % 3)));
+  double sum = 0;
+  for (int t = 0; t < s.num_frames(); ++t) {
+    const Eigen::RowVectorXd g = s.keypoints.row(t);
+    const Eigen::MatrixXd X = k.deform(g.data()), &Y = s.frames[size_t(t)];
+    for (const auto& [a, b] : edges) sum += ((X.row(a) - X.row(b)) - (Y.row(a) - Y.row(b))).squaredNorm();
+  }
+  return sum / double(s.num_frames() * edges.size());
+}
+
 Tensor<double> tensor_of(const Eigen::MatrixXd& m) { return to_tensor<double>(m, {m.rows(), m.cols()}); }
 
 }  // namespace
@@ -92,6 +109,19 @@ TEST_CASE("SkinningWeightNet: gradcheck through the MLP, the smoothing of its lo
                                        {Tensor<double>::randn({nv, kNumKeypoints}, g, 1.0)});
   CHECK_MESSAGE(rl.ok, rl.report);
   CHECK_THROWS_AS(skinning_weight_loss(Var<double>::constant(Tensor<double>({nv, 3})), Var<double>::constant(gram)), ShapeError);
+  // The edge loss w.r.t. the weights, on a Gram built from frames.
+  SkinningResidualGram frames_gram(ks, mesh.F);
+  for (int t = 0; t < 3; ++t) {
+    Eigen::MatrixXd P = ks.rest_keypoints() + 0.05 * Eigen::MatrixXd::Random(kNumKeypoints, 3);
+    Eigen::RowVectorXd gp(3 * kNumKeypoints);
+    for (int k = 0; k < kNumKeypoints; ++k) gp.segment<3>(3 * k) = P.row(k);
+    frames_gram.add_frame(gp.data(), 3, mesh.V + 0.02 * Eigen::MatrixXd::Random(nv, 3));
+  }
+  const SkinningEdgeGram<double> edges = frames_gram.edges<double>();
+  const GradcheckResult re = gradcheck([&](const V& x) { return skinning_edge_loss(softmax(x[0], -1), edges); },
+                                       {Tensor<double>::randn({nv, kNumKeypoints}, g, 1.0)});
+  CHECK_MESSAGE(re.ok, re.report);
+  CHECK_THROWS_AS(skinning_edge_loss(Var<double>::constant(Tensor<double>({nv, 3})), edges), ShapeError);
   CHECK_THROWS_AS(net.forward(base, base, graph), ShapeError);
 }
 
@@ -130,13 +160,22 @@ TEST_CASE("VertexSmoothing: each vertex half itself, half its neighbours' mean; 
 TEST_CASE("skinning_weight_loss of a Gram built from frames is their mean squared skinning error") {
   const Animated h = animated_human("wave", 12, 41);
   const KeypointSkinning ks(h.ch.rest, h.a);
-  SkinningResidualGram gram(ks);
+  SkinningResidualGram gram(ks, h.ch.rest.F);
   add_frames(gram, h.s);
   CHECK(gram.frames() == 12);
+  const SkinningEdgeGram<double> edges = gram.edges<double>();
   for (const Eigen::MatrixXd& W : {ks.weights(), h.ch.weights}) {
-    const double loss = skinning_weight_loss(Var<double>::constant(tensor_of(W)), Var<double>::constant(gram.tensor<double>())).item();
-    CHECK(loss == doctest::Approx(skinned_mse(ks, W, h.s)).epsilon(1e-9));
+    const Var<double> w = Var<double>::constant(tensor_of(W));
+    CHECK(skinning_weight_loss(w, Var<double>::constant(gram.tensor<double>())).item() == doctest::Approx(skinned_mse(ks, W, h.s)).epsilon(1e-9));
+    CHECK(skinning_edge_loss(w, edges).item() == doctest::Approx(skinned_edge_mse(ks, W, h.s, h.ch.rest.F)).epsilon(1e-9));
   }
+  CHECK_THROWS_WITH_AS(SkinningResidualGram(ks).edges<double>(), doctest::Contains("faces"), std::invalid_argument);
+  Eigen::MatrixXi bad_faces = h.ch.rest.F;
+  bad_faces(2, 1) = -1;
+  CHECK_THROWS_WITH_AS(SkinningResidualGram(ks, bad_faces), doctest::Contains("face 2"), std::invalid_argument);
+  Eigen::RowVectorXd nan_frame = h.s.keypoints.row(0);
+  nan_frame[4] = NAN;
+  CHECK_THROWS_WITH_AS(gram.add_frame(nan_frame.data(), 3, h.s.frames[0]), doctest::Contains("non-finite"), std::invalid_argument);
   const Eigen::RowVectorXd g0 = h.s.keypoints.row(0);
   CHECK_THROWS_AS(gram.add_frame(g0.data(), 3, Eigen::MatrixXd::Zero(5, 3)), std::invalid_argument);
 }

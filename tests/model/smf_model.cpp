@@ -330,6 +330,7 @@ TEST_CASE("skinning prior: the whole pipeline passes gradcheck w.r.t. the parame
   for (const std::string frame : {"world", "local"}) {
   CAPTURE(frame);
   SkinningCase s = skinning_case(2 * SmfConfig::preset("tiny").window, frame);
+  if (frame == "world") s.c.rest_gate = 0.05;  // the gated correction
   SmfModel<double> model(s.c);
   const int W = s.c.window, T = 2 * W;
   const Var<double> prior = skinning_jacobians(s.m, s.gamma.data(), T, 3, s.c.local_corrective());
@@ -362,4 +363,37 @@ TEST_CASE("skinning prior: the whole pipeline passes gradcheck w.r.t. the parame
   CHECK_MESSAGE(r.ok, r.report);
   CHECK_MESSAGE(r.checked > 200, r.report);
   }
+}
+
+TEST_CASE("skinning prior with the rest gate: held at its rest keypoints a target is its rest mesh, whatever the corrective") {
+  SkinningCase s = skinning_case(SmfConfig::preset("tiny").window);
+  Mesh rest = tiny_mesh();
+  const Eigen::MatrixXd P = keypoint_positions(rest, smf::test::spread_annotation(int(rest.F.rows())));
+  const int T = int(s.gamma.size(0));
+  for (int t = 0; t < T; ++t)
+    for (int k = 0; k < kNumKeypoints; ++k)
+      for (int d = 0; d < 3; ++d) s.gamma[(t * kNumKeypoints + k) * 3 + d] = P(k, d);
+  const Eigen::MatrixXd centred = rest.V.rowwise() - rest.V.colwise().mean();
+  for (double gate : {0.0, 0.05}) {
+    CAPTURE(gate);
+    s.c.rest_gate = gate;
+    SmfModel<double> model(s.c);
+    std::mt19937_64 rng(8);
+    std::vector<Var<double>> params;  // random, so that the corrective is far from zero
+    for (auto& np : model.named_parameters()) params.push_back(Var<double>::constant(Tensor<double>::randn(np.second.shape(), rng, 0.3)));
+    model.set_parameters(params);
+    NoGradGuard guard;
+    TemporalState<double> state = model.initial_state(s.m);
+    const auto out = model.forward_window(s.m, model.mesh_features(s.m), Var<double>::constant(model.motion_codes(s.gamma)), state,
+                                          skinning_jacobians(s.m, s.gamma.data(), T, 3));
+    double worst = 0;
+    for (int t = 0; t < T; ++t)
+      for (Eigen::Index v = 0; v < rest.V.rows(); ++v)
+        for (int d = 0; d < 3; ++d) worst = std::max(worst, std::abs(out.X.value()[(t * rest.V.rows() + v) * 3 + d] - centred(v, d)));
+    if (gate > 0) CHECK(worst < 1e-9);
+    else CHECK(worst > 1e-3);  // without the gate the random corrective moves it
+  }
+  SmfConfig bad = SmfConfig::preset("tiny");
+  bad.rest_gate = 0.05;
+  CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("rest_gate"), std::invalid_argument);
 }

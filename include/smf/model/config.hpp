@@ -42,6 +42,11 @@ struct SmfConfig {
   std::string skinning_weights = "keypoint";
   std::vector<int> sw_hidden{128, 128};
   int sw_smoothing = 4;
+  // rest_gate > 0 (skinning prior): the correction (f_D's and the temporal module's) is scaled per
+  // frame and face by g = d^2 / (d^2 + rest_gate^2), d = |J^S - J0| (Frobenius), so that it is zero
+  // where the prior leaves a face as at rest: held at its rest keypoints a target is its rest mesh
+  // exactly. 0: no gate.
+  double rest_gate = 0;
 
   // Kinetic Codes autoencoder.
   int kc_dim = 128, kc_layers = 2, kc_heads = 4, kc_ff = 256;
@@ -139,6 +144,8 @@ struct SmfConfig {
     if (learned_skinning_weights() && !skinning_prior())
       throw std::invalid_argument("SmfConfig: skinning_weights learned needs the skinning prior");
     widths(sw_hidden, "sw_hidden"), in_range(sw_smoothing, 0, 100, "sw_smoothing");
+    finite(rest_gate, 0, false, "rest_gate");
+    if (rest_gate > 0 && !skinning_prior()) throw std::invalid_argument("SmfConfig: rest_gate needs the skinning prior");
     if (displacement_origin != "first_frame" && displacement_origin != "rest")
       throw std::invalid_argument("SmfConfig: displacement_origin must be first_frame or rest, got '" + displacement_origin + "'");
     if (window_state != "carry" && window_state != "reset")
@@ -172,7 +179,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, rest_gate, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,

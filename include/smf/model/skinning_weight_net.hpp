@@ -21,7 +21,14 @@
 // frames is w^T G w, G = sum_t E_t^T E_t. SkinningResidualGram builds G once per vertex from every
 // training frame; skinning_weight_loss() is then the exact mean squared vertex error over all
 // frames at the cost of one 22x22 quadratic form per vertex.
+//
+// A vertex loss alone leaves the weights free to differ between neighbours where the vertices
+// still land well, and the faces between them turn (L2-J, L2-N). The edge (a, b)'s vector error is
+// E_a w_a - E_b w_b, whose square summed over frames is q_a + q_b - 2 w_a^T C_ab w_b, with q the
+// vertex forms above and C_ab = sum_t E_a^T E_b: SkinningResidualGram built with the faces also
+// keeps C per edge, and skinning_edge_loss() is the exact mean squared edge-vector error.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -149,12 +156,37 @@ class SkinningWeightNet : public nn::Module<T> {
   int smoothing_;
 };
 
+// The edge part of the loss (tensors scaled like SkinningResidualGram::tensor, per edge and frame).
+template <class T>
+struct SkinningEdgeGram {
+  std::vector<int> a, b;  // #E edge ends, a < b
+  Var<T> ends;            // [V, 22, 22] sum over a vertex's edges of its Gram matrix
+  Var<T> cross;           // [E, 22, 22] C_ab
+};
+
 // Per-vertex Gram matrices G of skinning residuals over frames (above), scaled so that
-// skinning_weight_loss() is the mean over vertices and frames of the squared error times `scale`.
+// skinning_weight_loss() is the mean over vertices and frames of the squared error times `scale`;
+// with the mesh's faces F (#F by 3) also the edges' cross Gram matrices (edges()).
 class SkinningResidualGram {
  public:
   using Matrix22 = Eigen::Matrix<double, kNumKeypoints, kNumKeypoints>;
-  explicit SkinningResidualGram(const KeypointSkinning& ks) : ks_(ks), G_(size_t(ks.rest_vertices().rows()), Matrix22::Zero()) {}
+  using Residual = Eigen::Matrix<double, 3, kNumKeypoints>;
+  explicit SkinningResidualGram(const KeypointSkinning& ks, const Eigen::MatrixXi& F = Eigen::MatrixXi())
+      : ks_(ks), G_(size_t(ks.rest_vertices().rows()), Matrix22::Zero()) {
+    const Eigen::Index V = ks.rest_vertices().rows();
+    std::vector<std::pair<int, int>> e;
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        const int a = F(f, c), b = F(f, (c + 1) % 3);
+        if (a < 0 || b < 0 || a >= V || b >= V)
+          throw std::invalid_argument("SkinningResidualGram: face " + std::to_string(f) + " names a vertex outside 0.." + std::to_string(V - 1));
+        e.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    std::sort(e.begin(), e.end());
+    e.erase(std::unique(e.begin(), e.end()), e.end());
+    for (const auto& [a, b] : e) edge_a_.push_back(a), edge_b_.push_back(b);
+    C_.assign(e.size(), Matrix22::Zero());
+  }
 
   // g  one frame of D-dimensional keypoints (22 * D values); frame  #V by 3, the true vertices
   template <class S>
@@ -164,33 +196,55 @@ class SkinningResidualGram {
       throw std::invalid_argument("SkinningResidualGram: frame is " + std::to_string(frame.rows()) + "x" + std::to_string(frame.cols()) +
                                   ", expected " + std::to_string(X.rows()) + "x3");
     const KeypointMatrix P = ks_.posed_keypoints(g, D), &r = ks_.rest_keypoints();
+    if (!P.allFinite()) throw std::invalid_argument("SkinningResidualGram: frame " + std::to_string(frames_) + " has a non-finite keypoint");
     const auto R = keypoint_rotations(r, P);
+    E_.resize(size_t(X.rows()));
 #pragma omp parallel for schedule(static)
     for (Eigen::Index v = 0; v < X.rows(); ++v) {
-      Eigen::Matrix<double, 3, kNumKeypoints> E;
+      Residual& E = E_[size_t(v)];
       for (int j = 0; j < kNumKeypoints; ++j)
         E.col(j) = R[size_t(j)] * (X.row(v) - r.row(j)).transpose() + (P.row(j) - frame.row(v)).transpose();
       G_[size_t(v)].noalias() += E.transpose() * E;
     }
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index e = 0; e < Eigen::Index(C_.size()); ++e) C_[size_t(e)].noalias() += E_[size_t(edge_a_[size_t(e)])].transpose() * E_[size_t(edge_b_[size_t(e)])];
     ++frames_;
   }
   int64_t frames() const { return frames_; }
+  int64_t num_edges() const { return int64_t(C_.size()); }
 
   // [V, 22, 22], G / (V * frames) * scale
   template <class T>
   Tensor<T> tensor(double scale = 1) const {
-    const int64_t V = int64_t(G_.size());
-    Tensor<T> out = Tensor<T>::empty({V, kNumKeypoints, kNumKeypoints});
-    const double s = frames_ > 0 ? scale / (double(V) * double(frames_)) : 0.0;
-    for (int64_t v = 0; v < V; ++v)
-      for (int i = 0; i < kNumKeypoints; ++i)
-        for (int j = 0; j < kNumKeypoints; ++j) out[(v * kNumKeypoints + i) * kNumKeypoints + j] = T(s * G_[size_t(v)](i, j));
-    return out;
+    const double s = frames_ > 0 ? scale / (double(G_.size()) * double(frames_)) : 0.0;
+    return stacked<T>(G_, s);
+  }
+
+  // The edge terms, / (E * frames) * scale: skinning_edge_loss() is the mean squared edge-vector
+  // error times scale. Needs the faces at construction.
+  template <class T>
+  SkinningEdgeGram<T> edges(double scale = 1) const {
+    if (C_.empty()) throw std::invalid_argument("SkinningResidualGram: edges() needs the mesh's faces at construction");
+    const double s = frames_ > 0 ? scale / (double(C_.size()) * double(frames_)) : 0.0;
+    std::vector<Matrix22> ends(G_.size(), Matrix22::Zero());
+    for (size_t e = 0; e < C_.size(); ++e) ends[size_t(edge_a_[e])] += G_[size_t(edge_a_[e])], ends[size_t(edge_b_[e])] += G_[size_t(edge_b_[e])];
+    return {edge_a_, edge_b_, Var<T>::constant(stacked<T>(ends, s)), Var<T>::constant(stacked<T>(C_, s))};
   }
 
  private:
+  template <class T>
+  static Tensor<T> stacked(const std::vector<Matrix22>& m, double s) {  // [n, 22, 22]
+    const int64_t n = int64_t(m.size()), k = kNumKeypoints;
+    Tensor<T> out = Tensor<T>::empty({n, k, k});
+    for (int64_t v = 0; v < n; ++v)
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) out[(v * k + i) * k + j] = T(s * m[size_t(v)](i, j));
+    return out;
+  }
   const KeypointSkinning& ks_;
-  std::vector<Matrix22> G_;
+  std::vector<Matrix22> G_, C_;
+  std::vector<int> edge_a_, edge_b_;
+  std::vector<Residual> E_;  // the last frame's residuals, per vertex
   int64_t frames_ = 0;
 };
 
@@ -202,6 +256,15 @@ Var<T> skinning_weight_loss(const Var<T>& w, const Var<T>& gram) {
     shape_error("skinning_weight_loss", s, gram.shape(), "weights [V, B] and Gram matrices [V, B, B] expected, got");
   const Var<T> w3 = reshape(w, {s[0], 1, s[1]});
   return sum(mul(matmul(w3, gram), w3));
+}
+
+// w [V, 22] weights, g (SkinningResidualGram::edges) -> sum_e (q_a + q_b - 2 w_a^T C_ab w_b)
+template <class T>
+Var<T> skinning_edge_loss(const Var<T>& w, const SkinningEdgeGram<T>& g) {
+  const int64_t E = int64_t(g.a.size()), B = w.shape().rank() == 2 ? w.shape()[1] : 0;
+  if (g.cross.shape() != Shape({E, B, B})) shape_error("skinning_edge_loss", w.shape(), g.cross.shape(), "weights [V, B] and cross Gram matrices [E, B, B] expected, got");
+  const Var<T> wa = reshape(index_select(w, g.a, 0), {E, 1, B}), wb = reshape(index_select(w, g.b, 0), {E, 1, B});
+  return sub(skinning_weight_loss(w, g.ends), mul_scalar(sum(mul(matmul(wa, g.cross), wb)), T(2)));
 }
 
 }  // namespace smf

@@ -5,10 +5,12 @@
 //   features   = mesh_features(mesh)                  PointNet C [F, c] and f_D's per-face part
 //   out        = forward_window(mesh, features, codes of the window, state)
 //                J = f_D(J0, z, C) [W, F, 9]; with the temporal module J += J^C (state carries);
+//                with config.rest_gate, J = J^S + g (J - J^S), g the rest gate of the prior (config.hpp)
 //                X = Poisson(J) [W, V, 3], centred
 //   skinning   = learned skinning weights (config.skinning_weights "learned"), applied to a mesh's
 //                inputs once (apply_skinning_weights) before any window
 // Stage 0 trains `skin_weights` alone, stage 1 `codes` alone; stage 2 trains the rest with both frozen.
+#include <cmath>
 #include <memory>
 
 #include "smf/data/projection.hpp"
@@ -110,9 +112,27 @@ class SmfModel : public nn::Module<T> {
                                  TemporalState<T>& state, const Var<T>& prior = Var<T>()) const {
     Var<T> J = deformation.forward(mf.fd_part, m.J0, z, prior);  // [W, F, 9]
     if (temporal) J = temporal->forward(J, m.J0, state);
+    if (config.rest_gate > 0 && prior.defined()) {
+      const Var<T> JS = config.local_corrective() ? slice(prior, 2, 0, 9) : prior;
+      J = JS + mul(rest_gate(JS.value(), m.J0.value()), J - JS);
+    }
     const int64_t W = J.shape()[0], F = J.shape()[1];
     Var<T> X = poisson_solve(m.solver, reshape(J, {W, F, 3, 3}));
     return {J, X};
+  }
+
+  // JS [W, F, 9] the prior's Jacobians, J0 [F, 9] -> g [W, F, 1] (config.rest_gate), no gradients.
+  Var<T> rest_gate(const Tensor<T>& JS, const Tensor<T>& J0) const {
+    const int64_t W = JS.shape()[0], F = JS.shape()[1];
+    const double e2 = config.rest_gate * config.rest_gate;
+    Tensor<T> g = Tensor<T>::empty({W, F, 1});
+    for (int64_t t = 0; t < W; ++t)
+      for (int64_t f = 0; f < F; ++f) {
+        double d2 = 0;
+        for (int i = 0; i < 9; ++i) d2 += std::pow(double(JS[(t * F + f) * 9 + i]) - double(J0[f * 9 + i]), 2);
+        g[t * F + f] = T(d2 / (d2 + e2));
+      }
+    return Var<T>::constant(std::move(g));
   }
 
   // Parameters trained in stage 2 (everything but the Kinetic Codes and the skinning weights).

@@ -50,6 +50,7 @@ struct TrainerOptions {
   std::string dataset, out;
   int sw_steps = 1000;                 // stage 0, full batch (only with learned skinning weights)
   double sw_lr = 1e-3;
+  double sw_edge_weight = 0;           // stage 0's edge-vector term (skinning_edge_loss) next to the vertex term
   int kc_steps = 1000, kc_batch = 8;   // stage 1 (ignored without Kinetic Codes)
   int steps = 1000;                    // stage 2
   int window_count = 1;                // backprop horizon, in windows
@@ -274,20 +275,24 @@ class Trainer {
   }
 
   // Stage 0: the skinning weight net on the Gram matrices of every frame of `set`'s sequences (3D), one
-  // term per character (mean squared vertex error, cm^2), averaged over characters.
+  // term per character (mean squared vertex error, cm^2, plus edge_weight times the mean squared
+  // edge-vector error where the edges were built), averaged over characters.
   struct SkinningTerms {
     std::vector<Var<float>> features, base, gram;
     std::vector<VertexSmoothing<float>> graph;
-    Var<float> loss(const SkinningWeightNet<float>& net) const {
+    std::vector<SkinningEdgeGram<float>> edges;  // empty, or one per character
+    Var<float> loss(const SkinningWeightNet<float>& net, float edge_weight = 0) const {
       Var<float> total;
       for (size_t c = 0; c < gram.size(); ++c) {
-        Var<float> l = skinning_weight_loss(net.forward(features[c], base[c], graph[c]), gram[c]);
+        const Var<float> w = net.forward(features[c], base[c], graph[c]);
+        Var<float> l = skinning_weight_loss(w, gram[c]);
+        if (edge_weight > 0 && !edges.empty()) l = add(l, skinning_edge_loss(w, edges[c]) * edge_weight);
         total = c ? add(total, l) : l;
       }
       return total * (1.0f / float(gram.size()));
     }
   };
-  SkinningTerms skinning_terms(const std::vector<int>& set) const {
+  SkinningTerms skinning_terms(const std::vector<int>& set, bool with_edges = false) const {
     std::map<int, std::unique_ptr<SkinningResidualGram>> grams;
     std::map<int, KeypointSkinning> skinning;
     const double cm = 100.0;  // character_height is in metres
@@ -297,7 +302,7 @@ class Trainer {
       auto it = skinning.find(s.character);
       if (it == skinning.end()) {
         it = skinning.emplace(s.character, KeypointSkinning(m.rest, m.skinning->rest_keypoints())).first;
-        grams[s.character] = std::make_unique<SkinningResidualGram>(it->second);
+        grams[s.character] = std::make_unique<SkinningResidualGram>(it->second, with_edges ? m.rest.F : Eigen::MatrixXi());
       }
       // 3D keypoints also for a 2D model: the weights belong to the mesh, and a lifted pose's
       // depth errors are no business of theirs.
@@ -316,22 +321,25 @@ class Trainer {
       terms.base.push_back(Var<float>::constant(to_tensor<float>(b, {V, kNumKeypoints})));
       terms.gram.push_back(Var<float>::constant(grams[c]->tensor<float>(cm * cm)));
       terms.graph.emplace_back(rest.F, V);
+      if (with_edges) terms.edges.push_back(grams[c]->edges<float>(cm * cm));
     }
     return terms;
   }
   void skinning_weights_stage(std::vector<LogRow>& log) {
     const auto t0 = std::chrono::steady_clock::now();
-    const SkinningTerms train = skinning_terms(train_), vm = skinning_terms(val_motion_), vc = skinning_terms(val_character_);
+    const float edge_weight = float(options_.sw_edge_weight);
+    const SkinningTerms train = skinning_terms(train_, edge_weight > 0), vm = skinning_terms(val_motion_), vc = skinning_terms(val_character_);
     const SkinningWeightNet<float>& net = *model_->skin_weights;
     nn::Adam<float> adam(net.named_parameters("skin_weights."), nn::AdamOptions().with_lr(options_.sw_lr));
     nn::CosineSchedule sched{options_.sw_lr, model_->config.lr_min, 0, options_.sw_steps};
     for (int step = 0; step <= options_.sw_steps; ++step) {
       tape<float>().clear();
-      Var<float> loss = train.loss(net);
+      Var<float> loss = train.loss(net, edge_weight);
       if (step % options_.val_every == 0 || step == options_.sw_steps) {
         NoGradGuard guard;
         LogRow r;
-        r.stage = "skinning_weights", r.step = step, r.train = loss.item(), r.lr = adam.lr();
+        // the vertex term alone, so that the log's rms is a vertex error whatever the edge weight
+        r.stage = "skinning_weights", r.step = step, r.train = edge_weight > 0 ? train.loss(net).item() : loss.item(), r.lr = adam.lr();
         const double a = vm.gram.empty() ? NAN : vm.loss(net).item(), b = vc.gram.empty() ? NAN : vc.loss(net).item();
         r.val_motion = a, r.val_character = b, r.val_motion_cm = std::sqrt(a), r.val_character_cm = std::sqrt(b);
         r.val = std::isfinite(a) && std::isfinite(b) ? 0.5 * (a + b) : std::isfinite(a) ? a : b;
