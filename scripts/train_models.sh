@@ -5,9 +5,7 @@
 #    faces; 10 procedural motion categories and CMU 01_01; 96 frames each; seed 1; ~15 s),
 # 2. trains five models, two at a time, one thread each (OpenMP's two threads gain less than two
 #    runs side by side). All use the `fast` preset, seed 1, the skinning prior with
-#    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame, the
-#    mean squared vertex error plus 100 times the mean squared edge-vector error), the rest gate 0.05
-#    (the correction zero where the prior leaves a face as at rest: config.hpp rest_gate), 1500
+#    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame), 1500
 #    Kinetic Codes steps, the area-weighted Jacobian loss, window_state reset in training as in use,
 #    displacements from the character's rest keypoints (displacement_origin rest, as transfer uses
 #    them), and one motion-field step in 8 on a character's rest pose held still (the identity the
@@ -15,7 +13,10 @@
 #    take 2000 motion-field steps of the small-lr recipe (lr 1e-4, Kinetic Codes at 1e-3, Jacobian
 #    weight 1e-4: eval/corrective_experiments/); "learned weights alone" stops after stage 0 (the
 #    corrective untrained: the prior by itself). SMF 2D (its skinning weights fitted to the 3D
-#    keypoints) takes 4000 motion-field steps at lr 1e-3.
+#    keypoints) takes 4000 motion-field steps at lr 1e-3, with stage 0's edge-vector term (weight 100:
+#    the mean squared edge-vector error beside the vertex error) and the rest gate 0.05 (the correction
+#    zero where the prior leaves a face as at rest, config.hpp rest_gate: its identity exact). The 3D
+#    recipe with both was measured and not kept (eval/skinning_weights/README.md).
 # 3. exports the weights to models/smf_3d.smfc and models/smf_2d.smfc with their logs, the
 #    ablations to RUNS_DIR/*.smfc for scripts/evaluate_models.sh.
 set -euo pipefail
@@ -30,9 +31,9 @@ train() {  # name, extra options
   local name="$1"
   shift
   OMP_NUM_THREADS=1 ./build/examples/train --dataset "$data" --out "$runs/$name" --preset fast --kc-steps 1500 --kc-batch 8 \
-    --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 --sw-edge-weight 100 "$@" > "$runs/$name.out" 2>&1
+    --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 "$@" > "$runs/$name.out" 2>&1
 }
-base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned","rest_gate":0.05'
+base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned"'
 small_lr="{$base,\"lr\":1e-4,\"kc_lr\":1e-3,\"jacobian_weight\":1e-4}"
 pair() {  # two trainings side by side (each a quoted option list); fails if either does
   eval "train $1" & local a=$!
@@ -40,7 +41,7 @@ pair() {  # two trainings side by side (each a quoted option list); fails if eit
   wait $a || { echo "train_models: $1 failed, see $runs/${1%% *}.out" >&2; exit 1; }
   wait $b || { echo "train_models: $2 failed, see $runs/${2%% *}.out" >&2; exit 1; }
 }
-pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --config '{$base}'"
+pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --sw-edge-weight 100 --config '{$base,\"rest_gate\":0.05}'"
 pair "perframe --no-temporal --steps 2000 --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 --config '$small_lr'"
 train weights_only --kc-steps 0 --steps 0 --config "{$base}"
 export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3"; }
