@@ -52,18 +52,24 @@ struct Collect {
   }
 };
 
+// The skinning prior of frames [s, s + w) (undefined for the rest prior).
+Var<double> window_prior(const SmfModel<double>& model, const InferenceTarget<double>& t, const Tensor<double>& gamma, int64_t s, int64_t w) {
+  const SmfConfig& c = model.config;
+  return skinning_jacobians(t.inputs, gamma.data() + s * c.motion_dim(), w, int(c.keypoint_dim), c.local_corrective());
+}
+
 // The model's own path: forward_window per window (state carried), then placement and scaling back.
 std::vector<Eigen::MatrixXd> reference(const SmfModel<double>& model, const InferenceTarget<double>& t, const Tensor<double>& gamma,
                                        int64_t window) {
   NoGradGuard guard;
   const int64_t n = gamma.size(0), KD = model.config.motion_dim(), V = t.num_vertices();
-  Var<double> z = Var<double>::constant(model.motion_codes(gamma));
+  Var<double> z = Var<double>::constant(model.motion_codes(gamma, &t.rest_keypoints));
   MeshFeatures<double> mf = model.mesh_features(t.inputs);
   TemporalState<double> state = model.initial_state(t.inputs);
   std::vector<Eigen::MatrixXd> out;
   for (int64_t s = 0; s < n; s += window) {
     const int64_t w = std::min(window, n - s);
-    Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state).X.value();
+    Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state, window_prior(model, t, gamma, s, w)).X.value();
     for (int64_t f = 0; f < w; ++f) {
       ConstMatrixMap<double> Xf(X.data() + f * V * 3, V, 3);
       out.push_back(t.placement.place(Xf, gamma.data() + (s + f) * KD, gamma.data()) / t.scale);
@@ -110,7 +116,7 @@ std::vector<Eigen::MatrixXd> cross_faded_reference(const SmfModel<double>& model
                                                    const Tensor<double>& gamma) {
   NoGradGuard guard;
   const int64_t n = gamma.size(0), KD = model.config.motion_dim(), V = t.num_vertices(), W = model.config.window, H = W / 2;
-  Var<double> z = Var<double>::constant(model.motion_codes(gamma));
+  Var<double> z = Var<double>::constant(model.motion_codes(gamma, &t.rest_keypoints));
   MeshFeatures<double> mf = model.mesh_features(t.inputs);
   std::vector<Eigen::MatrixXd> sum(size_t(n), Eigen::MatrixXd::Zero(V, 3));
   std::vector<double> weight(size_t(n), 0.0);
@@ -118,7 +124,7 @@ std::vector<Eigen::MatrixXd> cross_faded_reference(const SmfModel<double>& model
     TemporalState<double> state = model.initial_state(t.inputs);
     for (int64_t s = first; s < n; s += W) {
       const int64_t w = std::min(W, n - s);
-      Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state).X.value();
+      Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state, window_prior(model, t, gamma, s, w)).X.value();
       for (int64_t f = 0; f < w; ++f) {
         const double tri = std::min(double(f) + 0.5, double(W - f) - 0.5) / double(H);
         ConstMatrixMap<double> Xf(X.data() + f * V * 3, V, 3);
@@ -153,6 +159,51 @@ TEST_CASE("streaming inference: cross-faded windows equal two shifted chains of 
       plain.run(gamma, one.sink());
       CHECK(max_diff(got.frames, one.frames) > 1e-6);
     }
+  }
+}
+
+// The skinning prior and the rest gate, 3D and 2D keypoints: streaming (cross-faded or not) equals
+// the model's own path, and the target's rest keypoints give its rest mesh whatever the corrective.
+TEST_CASE("streaming inference: skinning prior with the rest gate equals forward_window; the rest keypoints give the rest mesh") {
+  for (int D : {3, 2}) {
+    CAPTURE(D);
+    SmfConfig c = SmfConfig::preset("tiny");
+    c.keypoint_dim = D;
+    c.deformation_prior = "skinning";
+    c.rest_gate = 0.05;
+    auto model_ptr = random_model(c);
+    const SmfModel<double>& model = *model_ptr;
+    Mesh mesh = target_mesh();
+    const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
+    InferenceOptions opt;
+    opt.face_chunk = 7;
+    const int64_t n = 3 * c.window - 1;
+    for (bool cross_fade : {true, false}) {
+      CAPTURE(cross_fade);
+      opt.cross_fade_windows = cross_fade;
+      StreamingInference<double> inf(model, mesh, a, opt);
+      const InferenceTarget<double>& t = inf.target();
+      Tensor<double> gamma = random_motion(n, D);
+      for (int64_t i = 0; i < gamma.numel(); ++i) gamma[i] += t.rest_keypoints(i / D % kNumKeypoints, i % D);
+      Collect got;
+      inf.run(gamma, got.sink());
+      CHECK(max_diff(got.frames, cross_fade ? cross_faded_reference(model, t, gamma) : reference(model, t, gamma, c.window)) < 1e-9);
+      Tensor<double> still = Tensor<double>::empty({n, kNumKeypoints, D});
+      for (int64_t i = 0; i < still.numel(); ++i) still[i] = t.rest_keypoints(i / D % kNumKeypoints, i % D);
+      Collect rest;
+      inf.run(still, rest.sink());
+      for (const Eigen::MatrixXd& X : rest.frames) CHECK((X - mesh.V).cwiseAbs().maxCoeff() < 1e-9 * 100.0);
+    }
+    // Not vacuous: ungated, the same random corrective moves the mesh away from its rest pose.
+    c.rest_gate = 0;
+    SmfModel<double> ungated(c);
+    ungated.set_parameters(model.parameters());
+    StreamingInference<double> inf(ungated, mesh, a, opt);
+    Tensor<double> still = Tensor<double>::empty({n, kNumKeypoints, D});
+    for (int64_t i = 0; i < still.numel(); ++i) still[i] = inf.target().rest_keypoints(i / D % kNumKeypoints, i % D);
+    Collect moved;
+    inf.run(still, moved.sink());
+    CHECK((moved.frames[0] - mesh.V).cwiseAbs().maxCoeff() > 0.1);
   }
 }
 

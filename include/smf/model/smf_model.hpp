@@ -112,13 +112,18 @@ class SmfModel : public nn::Module<T> {
                                  TemporalState<T>& state, const Var<T>& prior = Var<T>()) const {
     Var<T> J = deformation.forward(mf.fd_part, m.J0, z, prior);  // [W, F, 9]
     if (temporal) J = temporal->forward(J, m.J0, state);
-    if (config.rest_gate > 0 && prior.defined()) {
-      const Var<T> JS = config.local_corrective() ? slice(prior, 2, 0, 9) : prior;
-      J = JS + mul(rest_gate(JS.value(), m.J0.value()), J - JS);
-    }
+    J = gate_correction(J, prior, m.J0.value());
     const int64_t W = J.shape()[0], F = J.shape()[1];
     Var<T> X = poisson_solve(m.solver, reshape(J, {W, F, 3, 3}));
     return {J, X};
+  }
+
+  // J [W, F, 9] the corrected Jacobians, prior [W, F, P] (skinning_jacobians), J0 [F, 9] ->
+  // J^S + g (J - J^S) with config.rest_gate and a skinning prior, else J. Inference applies it too.
+  Var<T> gate_correction(const Var<T>& J, const Var<T>& prior, const Tensor<T>& J0) const {
+    if (!(config.rest_gate > 0) || !prior.defined()) return J;
+    const Var<T> JS = config.local_corrective() ? slice(prior, 2, 0, 9) : prior;
+    return JS + mul(rest_gate(JS.value(), J0), J - JS);
   }
 
   // JS [W, F, 9] the prior's Jacobians, J0 [F, 9] -> g [W, F, 1] (config.rest_gate), no gradients.

@@ -155,13 +155,14 @@ class StreamingInference {
     std::vector<TemporalState<T>> state = initial_states();
     for (int64_t start = 0; start < n; start += c.window) {
       const int64_t w = std::min(int64_t(c.window), n - start);
-      Tensor<T> J = deform(codes, gamma.data(), start, w);  // [w, F, 9]
+      Var<T> prior;
+      Tensor<T> J = deform(codes, gamma.data(), start, w, prior);  // [w, F, 9]
       if (model_.temporal)
         for (size_t i = 0; i < state.size(); ++i) {
           const Tensor<T> Jc = take_chunk(J, i);
           add_chunk(J, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], state[i]).value(), Jc, nullptr);
         }
-      emit(J, gamma.data(), start, sink);
+      emit(J, prior, gamma.data(), start, sink);
     }
   }
 
@@ -178,12 +179,13 @@ class StreamingInference {
     struct Block {
       int64_t start = 0;
       Tensor<T> J, corr;  // [len, F, 9] f_D's Jacobians, weighted correctives
+      Var<T> prior;       // [len, F, P] the skinning prior (undefined: the rest prior)
       std::vector<T> weight;  // [len] sum of the weights
     };
     auto block = [&](int64_t b) {
       Block k;
       k.start = b * H;
-      k.J = deform(codes, g0, k.start, std::min(H, n - k.start));
+      k.J = deform(codes, g0, k.start, std::min(H, n - k.start), k.prior);
       k.corr = Tensor<T>(k.J.shape());
       k.weight.assign(size_t(k.J.size(0)), T(0));
       return k;
@@ -213,7 +215,7 @@ class StreamingInference {
       const int64_t F9 = target_.num_faces() * 9;
       for (int64_t v = 0; v < k.J.size(0); ++v)
         for (int64_t j = 0; j < F9; ++j) k.J[v * F9 + j] += k.corr[v * F9 + j] / k.weight[size_t(v)];
-      emit(k.J, g0, k.start, sink);
+      emit(k.J, k.prior, g0, k.start, sink);
     };
     Block prev = block(0);
     for (int64_t b = 1; b < blocks; ++b) {
@@ -233,12 +235,13 @@ class StreamingInference {
     return s;
   }
 
-  // f_D's Jacobians [w, F, 9] of frames [start, start + w), face chunk by face chunk.
-  Tensor<T> deform(const Var<T>& codes, const T* g0, int64_t start, int64_t w) const {
+  // f_D's Jacobians [w, F, 9] of frames [start, start + w), face chunk by face chunk; prior: the
+  // frames' skinning prior (skinning_jacobians; undefined for the rest prior).
+  Tensor<T> deform(const Var<T>& codes, const T* g0, int64_t start, int64_t w, Var<T>& prior) const {
     const SmfConfig& c = model_.config;
     const int64_t F = target_.num_faces(), KD = c.motion_dim();
     const Var<T> zw = slice(codes, 0, start, start + w);  // [w, K*D]
-    const Var<T> prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim), c.local_corrective());  // [w, F, 9] or none
+    prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim), c.local_corrective());  // [w, F, 9] or none
     Tensor<T> J = Tensor<T>::empty({w, F, 9});
     for (size_t i = 0; i < target_.fd_part.size(); ++i) {
       const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, target_.chunk_begin[i], target_.chunk_begin[i + 1]) : Var<T>();
@@ -266,11 +269,12 @@ class StreamingInference {
     }
   }
 
-  // The final Jacobians J [w, F, 9] of frames [start, start + w): one Poisson solve, placement,
-  // the target's units, each frame to the sink.
-  void emit(Tensor<T>& J, const T* g0, int64_t start, const FrameSink& sink) const {
+  // The corrected Jacobians J [w, F, 9] of frames [start, start + w) and their prior: the rest
+  // gate (SmfModel::gate_correction), one Poisson solve, placement, the target's units, each frame to the sink.
+  void emit(const Tensor<T>& J, const Var<T>& prior, const T* g0, int64_t start, const FrameSink& sink) const {
     const int64_t w = J.size(0), F = J.size(1), V = target_.num_vertices(), KD = model_.config.motion_dim();
-    const Tensor<T> X = poisson_solve(target_.inputs.solver, Var<T>::constant(J.reshaped({w, F, 3, 3}))).value();  // [w, V, 3]
+    const Var<T> Jg = model_.gate_correction(Var<T>::constant(J), prior, target_.inputs.J0.value());
+    const Tensor<T> X = poisson_solve(target_.inputs.solver, reshape(Jg, {w, F, 3, 3})).value();  // [w, V, 3]
     Eigen::MatrixXd out(V, 3);
     for (int64_t t = 0; t < w; ++t) {
       ConstMatrixMap<T> Xt(X.data() + t * V * 3, V, 3);
