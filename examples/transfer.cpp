@@ -7,7 +7,9 @@
 // motion's heading turned to the target's facing); --no-fit plays its keypoints as they are.
 // writes DIR/frame_0000.obj ... (one per frame, the target's units), DIR/frames.npy
 // (T x V x 3 float32), and DIR/motion.pc2 with DIR/rest.obj: a point cache in the rest OBJ's
-// vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2). Every input
+// vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2), and
+// DIR/motion.glb: the animation as glTF 2.0 binary (model/glb_frame_sink.hpp; Blender's File >
+// Import > glTF, three.js, any glTF viewer), at the motion's fps (30 when it does not say). Every input
 // is checked (checkpoint config, motion's keypoint count and dimension against the model's, mesh,
 // annotation) before any network work.
 #include <chrono>
@@ -18,6 +20,7 @@
 #include "smf/data/fit_motion.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/preview.hpp"
+#include "smf/model/glb_frame_sink.hpp"
 #include "smf/data/md2.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
@@ -98,6 +101,8 @@ int main(int argc, char** argv) {
     if (fit && motion.dim == 3) motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
     smf::NpyFrameSink npy((std::filesystem::path(out) / "frames.npy").string(), motion.num_frames(), target.num_vertices());
     smf::Pc2FrameSink pc2((std::filesystem::path(out) / "motion.pc2").string(), motion.num_frames(), target.num_vertices());
+    smf::GlbFrameSink glb((std::filesystem::path(out) / "motion.glb").string(), target.rest.F, motion.num_frames(), target.num_vertices(),
+                          motion.fps > 0 ? motion.fps : 30.0);
     smf::write_obj((std::filesystem::path(out) / "rest.obj").string(), target.rest);  // the point cache's vertex order
     smf::ObjFrameSink obj(out, target.rest.F);
     const int64_t n = motion.num_frames();
@@ -108,6 +113,7 @@ int main(int argc, char** argv) {
     inference.run(smf::motion_tensor<float>(motion), [&](int64_t t, const Eigen::MatrixXd& V) {
       npy(t, V);
       pc2(t, V);
+      glb(t, V);
       if (write_objs) obj(t, V);
       if (std::find(shown.begin(), shown.end(), t) != shown.end()) {
         shown_frames.push_back(V);
@@ -121,6 +127,7 @@ int main(int argc, char** argv) {
     });
     npy.finish();
     pc2.finish();
+    glb.finish();
     if (a.count("preview")) {
       smf::PreviewOptions po;
       po.title = std::filesystem::path(a["mesh"]).filename().string() + " <- " + std::filesystem::path(a["motion"]).filename().string();

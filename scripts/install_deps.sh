@@ -1,13 +1,30 @@
 #!/usr/bin/env bash
 # Installs the Debian packages smf needs, only those missing. Idempotent; needs root or sudo.
+#   scripts/install_deps.sh [--output-checks]
+# --output-checks also installs the real clients the output tests use where present (Blender with
+# NumPy for its glTF importer, node with the Khronos glTF validator from npm into .tools/).
 set -euo pipefail
+cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev doctest-dev libtinyobjloader-dev nlohmann-json3-dev
           libspectra-dev libsuitesparse-dev libassimp-dev assimp-testmodels)
+checks=false
+if [ "${1:-}" = "--output-checks" ]; then
+  checks=true
+  packages+=(blender python3-numpy)
+  command -v npm > /dev/null || packages+=(nodejs npm)  # a node from elsewhere (nodesource) brings its own npm
+fi
+validator() {  # the glTF validator, pinned, into .tools/node_modules (tests/blender/check_glb.sh)
+  if $checks && [ ! -d .tools/node_modules/gltf-validator ]; then
+    echo "smf: installing gltf-validator (npm) into .tools/" >&2
+    npm install --silent --no-audit --no-fund --prefix .tools gltf-validator@2.0.0-dev.3.10
+  fi
+}
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
+  validator
   exit 0
 fi
 echo "smf: installing ${missing[*]}" >&2
@@ -15,3 +32,4 @@ sudo=""
 [ "$(id -u)" -eq 0 ] || sudo="sudo"
 $sudo apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+validator

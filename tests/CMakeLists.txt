@@ -32,4 +32,9 @@ if(SMF_BUILD_EXAMPLES)
   add_test(NAME blender_pc2 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_pc2.sh $<TARGET_FILE:make_character>
                                     $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/blender_pc2)
   set_tests_properties(blender_pc2 PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_glb.sh validator $<TARGET_FILE:make_character>
+                                       $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gltf_validator)
+  add_test(NAME blender_glb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_glb.sh blender $<TARGET_FILE:make_character>
+                                    $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/blender_glb)
+  set_tests_properties(gltf_validator blender_glb PROPERTIES SKIP_RETURN_CODE 77)
 endif()

@@ -40,7 +40,7 @@ Var<double> pipeline_loss(const SmfModel<double>& model, const MeshInputs<double
     auto out = model.forward_window(m, mf, slice(z, 0, w * W, (w + 1) * W), state);
     auto Xg = slice(Var<double>::constant(X_gt), 0, w * W, (w + 1) * W);
     auto Jg = slice(Var<double>::constant(J_gt), 0, w * W, (w + 1) * W);
-    Var<double> l = smf_loss(out.X, Xg, out.J, Jg, m.bases, model.config.jacobian_weight);
+    Var<double> l = smf_loss(out.X, Xg, out.J, Jg, m.bases, model.config.jacobian_weight, model.config.velocity_weight);
     total = total.defined() ? total + l : l;
   }
   return total;
@@ -48,8 +48,29 @@ Var<double> pipeline_loss(const SmfModel<double>& model, const MeshInputs<double
 
 }  // namespace
 
+TEST_CASE("velocity loss: the mean squared error of the frame-to-frame displacements; gradcheck; one frame gives 0") {
+  const Tensor<double> X0 = smf::test::randn({4, 5, 3}), G = smf::test::randn({4, 5, 3});
+  const Tensor<double> X = centre_frames(Var<double>::constant(X0)).value(), Gc = centre_frames(Var<double>::constant(G)).value();
+  double want = 0;
+  for (int t = 1; t < 4; ++t)
+    for (int v = 0; v < 5; ++v)
+      for (int d = 0; d < 3; ++d) {
+        auto at = [&](const Tensor<double>& A, int k) { return A[(k * 5 + v) * 3 + d]; };
+        want += std::pow((at(X, t) - at(X, t - 1)) - (at(Gc, t) - at(Gc, t - 1)), 2);
+      }
+  want /= 3 * 5;
+  CHECK(velocity_loss(Var<double>::constant(X), Var<double>::constant(G)).value()[0] == doctest::Approx(want).epsilon(1e-12));
+  auto r = gradcheck([&](const V& p) { return velocity_loss(p[0], Var<double>::constant(G)); }, {X});
+  CHECK_MESSAGE(r.ok, r.report);
+  CHECK(velocity_loss(Var<double>::constant(slice(Var<double>::constant(X), 0, 0, 1).value()),
+                      Var<double>::constant(slice(Var<double>::constant(G), 0, 0, 1).value())).value()[0] == 0.0);
+  CHECK_THROWS_WITH_AS(velocity_loss(Var<double>::constant(X), Var<double>::constant(smf::test::randn({4, 6, 3}))),
+                       doctest::Contains("velocity_loss"), ShapeError);
+}
+
 TEST_CASE("the whole pipeline passes gradcheck w.r.t. the parameters of every module") {
   SmfConfig c = SmfConfig::preset("tiny");
+  c.velocity_weight = 0.5;  // the loss with every term
   SmfModel<double> model(c);
   MeshInputs<double> m = tiny_inputs(c);
   const int windows = 2, T = windows * c.window;

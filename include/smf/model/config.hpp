@@ -74,6 +74,9 @@ struct SmfConfig {
 
   // Loss and optimization.
   double jacobian_weight = 0.05;
+  // Weight of the velocity term: mean |dX - dX^gt|^2 over consecutive frames of a window (losses.hpp),
+  // what L2-dV measures; 0: the paper's loss.
+  double velocity_weight = 0;
   // Weight each face's Jacobian term by its area (over the mean area): an unweighted mean is
   // carried by a few sliver faces (measured: median term 0.29, p99 199 on the generated set).
   bool area_weighted_jacobian_loss = false;
@@ -128,7 +131,7 @@ struct SmfConfig {
     if (kc_overlap < 0 || kc_overlap * 2 >= kc_chunk)
       throw std::invalid_argument("SmfConfig: kc_overlap must be in [0, kc_chunk / 2)");
     widths(fd_hidden, "fd_hidden"), widths(fc_hidden, "fc_hidden");
-    finite(jacobian_weight, 0, false, "jacobian_weight"), finite(lr, 0, true, "lr"), finite(lr_min, 0, false, "lr_min");
+    finite(jacobian_weight, 0, false, "jacobian_weight"), finite(velocity_weight, 0, false, "velocity_weight"), finite(lr, 0, true, "lr"), finite(lr_min, 0, false, "lr_min");
     finite(kc_lr, 0, false, "kc_lr");
     finite(grad_clip, 0, true, "grad_clip"), finite(character_height, 0, true, "character_height");
     if (deformation_prior != "rest" && deformation_prior != "skinning")
@@ -183,7 +186,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoi
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,
-                                                jacobian_weight, area_weighted_jacobian_loss,
+                                                jacobian_weight, velocity_weight, area_weighted_jacobian_loss,
                                                 lr, lr_min, kc_lr, grad_clip, character_height, seed)
 
 inline nlohmann::json config_to_json(const SmfConfig& c) { return nlohmann::json(c); }

@@ -2,6 +2,7 @@
 // The SMF training loss (DESIGN.md, "Loss"):
 //   L = mean_{k,v} |X_k,v - X^gt_k,v|^2 (both mean-centred per frame)
 //     + alpha * mean_{k,f} |(J_k,f - J^gt_k,f) B_f|_F^2
+//     + beta * mean_{k>0,v} |(X_k - X_k-1) - (X^gt_k - X^gt_k-1)|^2   (velocity, beta = 0 in the paper)
 #include "smf/tensor.hpp"
 
 namespace smf {
@@ -31,10 +32,22 @@ Var<T> restricted_jacobian_loss(const Var<T>& J, const Var<T>& J_gt, const Tenso
   return sum_of_squares(matmul(D, Var<T>::constant(bases))) * (T(1) / T(W * F));
 }
 
+// X [W, V, 3] centred, X_gt centred here: mean over consecutive frame pairs and vertices of the
+// squared error of the frame-to-frame displacement (zero for one frame).
+template <class T>
+Var<T> velocity_loss(const Var<T>& X, const Var<T>& X_gt) {
+  if (X.shape() != X_gt.shape() || X.shape().rank() != 3) shape_error("velocity_loss", X.shape(), X_gt.shape());
+  const int64_t W = X.shape()[0];
+  if (W < 2) return sum_of_squares(X) * T(0);
+  const Var<T> D = X - centre_frames(X_gt);                            // [W, V, 3]
+  return mse(slice(D, 0, 1, W), slice(D, 0, 0, W - 1)) * T(3);
+}
+
 template <class T>
 Var<T> smf_loss(const Var<T>& X, const Var<T>& X_gt, const Var<T>& J, const Var<T>& J_gt, const Tensor<T>& bases,
-                double jacobian_weight) {
-  return vertex_loss(X, X_gt) + restricted_jacobian_loss(J, J_gt, bases) * T(jacobian_weight);
+                double jacobian_weight, double velocity_weight = 0) {
+  Var<T> L = vertex_loss(X, X_gt) + restricted_jacobian_loss(J, J_gt, bases) * T(jacobian_weight);
+  return velocity_weight > 0 ? L + velocity_loss(X, X_gt) * T(velocity_weight) : L;
 }
 
 }  // namespace smf

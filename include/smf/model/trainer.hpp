@@ -119,7 +119,7 @@ inline SequenceEvaluation evaluate_sequence(const SmfModel<float>& model, const 
     auto out = model.forward_window(m, mf, slice(z, 0, t0, t0 + n), state, data.prior(i, t0, n));
     Var<float> Xg = Var<float>::constant(gt.X);
     e.loss += double(smf_loss(out.X, Xg, out.J, Var<float>::constant(gt.J), m.loss_bases(model.config.area_weighted_jacobian_loss),
-                              model.config.jacobian_weight).value()[0]) * n;
+                              model.config.jacobian_weight, model.config.velocity_weight).value()[0]) * n;
     const Tensor<float> Xc = centre_frames(Xg).value();
     for (int t = 0; t < n; ++t) {
       auto frame = [&](const Tensor<float>& X) {
@@ -419,7 +419,7 @@ class Trainer {
     MeshFeatures<float> mf = model_->mesh_features(m);
     auto out = model_->forward_window(m, mf, z, state, skinning_jacobians(m, gamma.data(), W, model_->config.keypoint_dim, model_->config.local_corrective()));
     Var<float> loss = smf_loss(out.X, Var<float>::constant(gt.X), out.J, Var<float>::constant(gt.J),
-                               m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight);
+                               m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight, model_->config.velocity_weight);
     backward(loss);
     finish_step(step, loss, adam, "motion field (rest pose)");
     return loss.value()[0];
@@ -454,7 +454,7 @@ class Trainer {
       const int a = (first + w) * len;
       auto out = model_->forward_window(m, mf, slice(z, 0, a, a + len), state, data_->prior(i, a, len));
       Var<float> l = smf_loss(out.X, slice(Xg, 0, w * len, (w + 1) * len), out.J, slice(Jg, 0, w * len, (w + 1) * len),
-                              m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight);
+                              m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight, model_->config.velocity_weight);
       total = total.defined() ? total + l : l;
     }
     total = total * (1.0f / float(h));
