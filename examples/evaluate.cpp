@@ -4,10 +4,13 @@
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
 //            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--no-cross-fade]
-//            [--placement absolute|relative] [--genus1-seed S] --out DIR
+//            [--placement absolute|relative] [--genus1-seed S] [--render] --out DIR
 //   --centred compares frames moved to their vertex means (placement errors left out)
 //   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
 //   --placement how predictions (and the rest pose) are placed, placement.hpp (default absolute)
+//   --render    OUT/render/SET_SEQUENCE.png for the first sequence of each set: at a third and two
+//               thirds of it, the truth beside each method coloured by its vertex error (green 0 cm,
+//               red 2 cm and above; data/preview.hpp), front and side views
 //   evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]
 //            redraws drift curves (several runs in one plot); scripts/plot_drift wraps it
 // Every sequence is driven exactly as in training: its keypoints (keypoints.npy, extracted from
@@ -30,8 +33,11 @@
 //                     performing the seen human motion categories
 //   quadruped         quadruped sequences not trained on
 //   md2               sydney.md2 on its own MD2 animations
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -45,6 +51,7 @@
 #include "smf/data/dataset_loader.hpp"
 #include "smf/data/md2.hpp"
 #include "smf/data/png_plot.hpp"
+#include "smf/data/preview.hpp"
 #include "smf/data/retarget.hpp"
 #include "smf/data/sequence.hpp"
 #include "smf/model/evaluation.hpp"
@@ -62,7 +69,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
             << "                [--md2 sydney.md2 --md2-annotation sydney.json]\n"
             << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-start N] [--drift-frames N] [--drift-models A,B]\n"
             << "                 [--drift-faces N] [--drift-seed S]]\n"
-            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--no-cross-fade] [--placement absolute|relative] [--genus1-seed S] --out DIR\n"
+            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--no-cross-fade] [--placement absolute|relative] [--genus1-seed S] [--render] --out DIR\n"
             << "       evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]\n";
   std::exit(2);
 }
@@ -126,12 +133,40 @@ Eigen::MatrixXd map_frame(const Target& t, const Eigen::MatrixXd& X, const std::
 // as the trainer's validation measures; L2-J and L2-N do not see translation). depth_from_truth
 // (2D keypoints, which hold no depth): pred moved along z so that its vertex mean's depth is gt's,
 // else a walk towards the camera is metres off however well the body moves.
-void add_frame(smf::StreamingMetrics& m, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& gt, bool centred, bool depth_from_truth = false) {
-  if (centred) return m.add(pred.rowwise() - pred.colwise().mean(), gt.rowwise() - gt.colwise().mean());
-  if (!depth_from_truth) return m.add(pred, gt);
+// Returns pred and gt as they are compared.
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> compared(const Eigen::MatrixXd& pred, const Eigen::MatrixXd& gt, bool centred, bool depth_from_truth) {
+  if (centred) return {pred.rowwise() - pred.colwise().mean(), gt.rowwise() - gt.colwise().mean()};
+  if (!depth_from_truth) return {pred, gt};
   Eigen::MatrixXd p = pred;
   p.col(2).array() += gt.col(2).mean() - pred.col(2).mean();
-  m.add(p, gt);
+  return {p, gt};
+}
+
+void add_frame(smf::StreamingMetrics& m, const Eigen::MatrixXd& pred, const Eigen::MatrixXd& gt, bool centred, bool depth_from_truth = false) {
+  const auto c = compared(pred, gt, centred, depth_from_truth);
+  m.add(c.first, c.second);
+}
+
+// The --render sheet of one sequence: per shown frame the truth, then each method coloured by its
+// vertex error (cm). shown[i] frame numbers; truth[i]; pred[p][i] as compared.
+void write_render(const std::string& path, const std::string& title, const Eigen::MatrixXi& F, double cm, const std::vector<int64_t>& shown,
+                  const std::vector<Eigen::MatrixXd>& truth, const std::vector<std::string>& names,
+                  const std::vector<std::vector<Eigen::MatrixXd>>& pred) {
+  std::vector<Eigen::MatrixXd> frames;
+  std::vector<int64_t> numbers;
+  smf::PreviewOptions o;
+  o.cell = 180, o.error_max = 2.0, o.title = title + ": vertex error, green 0 to red 2 cm";
+  for (size_t i = 0; i < shown.size(); ++i) {
+    frames.push_back(truth[i]), numbers.push_back(shown[i]);
+    o.labels.push_back("truth, frame " + std::to_string(shown[i])), o.vertex_errors.emplace_back();
+    for (size_t p = 0; p < names.size(); ++p) {
+      const Eigen::VectorXd e = cm * (pred[p][i] - truth[i]).rowwise().norm();
+      char label[160];
+      std::snprintf(label, sizeof label, "%s %.2f cm", names[p].c_str(), e.mean());
+      frames.push_back(pred[p][i]), numbers.push_back(shown[i]), o.labels.push_back(label), o.vertex_errors.push_back(e);
+    }
+  }
+  smf::write_preview_png(path, F, frames, numbers, {}, o);
 }
 
 // One predictor made ready for one target.
@@ -294,7 +329,7 @@ int plot_drift_only(std::map<std::string, std::string>& a) {
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a;
   std::vector<std::string> model_args;
-  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false, cross_fade = true;
+  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false, cross_fade = true, render = false;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--rest-pose") { rest_pose = true; continue; }
@@ -303,6 +338,7 @@ int main(int argc, char** argv) {
     if (k == "--no-codes") { no_codes = true; continue; }
     if (k == "--centred") { centred = true; continue; }
     if (k == "--no-cross-fade") { cross_fade = false; continue; }
+    if (k == "--render") { render = true; continue; }
     if (k == "--help" || k == "-h") usage("help");
     if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
     if (k == "--model") { model_args.push_back(argv[++i]); continue; }
@@ -501,6 +537,7 @@ int main(int argc, char** argv) {
 
     // 3. Per target: each predictor prepared once, then its sequences.
     std::vector<std::vector<smf::MetricsTotal>> result(jobs.size(), std::vector<smf::MetricsTotal>(P));
+    std::set<std::string> rendered_sets;
     std::fprintf(stderr, "evaluate: %zu sequences on %zu targets, %zu predictors\n", jobs.size(), targets.size(), P);
     size_t done = 0;
     for (size_t ti = 0; ti < targets.size(); ++ti) {
@@ -530,12 +567,32 @@ int main(int argc, char** argv) {
           for (auto& X : raw) gt.push_back(map_frame(target, X, a["md2"]));
         }
         if (!S.allFinite()) throw std::runtime_error(job.sequence + ": keypoints hold NaN or Inf");
+        std::vector<int64_t> shown;  // --render: the first sequence of each set, at 1/3 and 2/3
+        if (render && rendered_sets.insert(job.set).second)
+          shown = gt.size() < 3 ? std::vector<int64_t>{0} : std::vector<int64_t>{int64_t(gt.size()) / 3, 2 * int64_t(gt.size()) / 3};
+        std::vector<std::vector<Eigen::MatrixXd>> shown_pred(P);
+        std::vector<Eigen::MatrixXd> shown_truth;
         std::string line;
         for (size_t p = 0; p < P; ++p) {
           smf::StreamingMetrics m(target.rest, target.cm);
-          run(runners[p], S, [&](int64_t t, const Eigen::MatrixXd& V) { add_frame(m, V, gt.at(size_t(t)), centred, runners[p].dim == 2); });
+          run(runners[p], S, [&](int64_t t, const Eigen::MatrixXd& V) {
+            const auto c = compared(V, gt.at(size_t(t)), centred, runners[p].dim == 2);
+            m.add(c.first, c.second);
+            if (std::find(shown.begin(), shown.end(), t) == shown.end()) return;
+            shown_pred[p].push_back(c.first);
+            if (p == 0) shown_truth.push_back(c.second);
+          });
           result[j][p].add(m.result());
           line += "  " + preds[p].name + " " + fmt(result[j][p].v()) + " cm";
+        }
+        if (!shown.empty()) {
+          std::vector<std::string> names;
+          for (const Predictor& p : preds) names.push_back(p.name);
+          std::string file = job.set + "_" + job.sequence;
+          for (char& ch : file)
+            if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') ch = '_';
+          std::filesystem::create_directories(out + "/render");
+          write_render(out + "/render/" + file + ".png", job.set + " / " + job.sequence, target.rest.F, target.cm, shown, shown_truth, names, shown_pred);
         }
         ++done;
         std::fprintf(stderr, "evaluate: [%zu/%zu] %s %s (%zu frames, %.1f s):%s\n", done, jobs.size(), job.set.c_str(), job.sequence.c_str(),

@@ -5,6 +5,7 @@
 # OUT_DIR/metrics.{md,csv}     L2-V, L2-dV, L2-J, L2-N per set and per motion category: SMF 3D and 2D,
 #                              no Kinetic Codes, per-frame, learned weights alone, keypoint skinning, rest pose
 # OUT_DIR/kinetic_codes.{md,csv}  Kinetic Codes reconstruction error, seen vs unseen motions
+# OUT_DIR/render/*.png         the first sequence of each set: truth | each method coloured by vertex error
 # OUT_DIR/drift.{md,csv,png}   per-frame L2-V over all 4511 frames of CMU 01_03 (120 fps, as recorded)
 # OUT_DIR/drift_30fps/         the same clip resampled to the training data's 30 fps (1128 frames)
 set -euo pipefail
@@ -22,11 +23,12 @@ done
 models+=(--keypoint-skinning --rest-pose)
 bvh=/usr/share/assimp/models/BVH/01_03.bvh
 OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --md2 /usr/share/assimp/models/MD2/sydney.md2 \
-  --md2-annotation data/annotations/sydney.json --max-sequences 8 --drift-bvh "$bvh" --out "$out" &
+  --md2-annotation data/annotations/sydney.json --max-sequences 8 --drift-bvh "$bvh" --render --out "$out" &
 a=$!
 OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --no-sets --no-codes --drift-bvh "$bvh" \
   --drift-fps 30 --out "$out/drift_30fps" &
 b=$!
 wait $a
 wait $b
+python3 scripts/compress_png.py "$out"/render/*.png  # the heat maps, a few hundred KB -> tens
 echo "evaluate_models: wrote $out/{metrics,kinetic_codes,drift}.md and $out/drift_30fps/drift.md"

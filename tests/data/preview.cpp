@@ -54,3 +54,39 @@ TEST_CASE("preview: written as a PNG; bad input is refused") {
   bad(0, 0) = NAN;
   CHECK_THROWS_WITH_AS(write_preview_png(path, m.F, {bad}, {0}), doctest::Contains("finite"), std::invalid_argument);
 }
+
+TEST_CASE("preview: vertex errors colour a column on the heat ramp (green at 0, red at error_max and above)") {
+  const Mesh m = icosphere(2);
+  Eigen::VectorXd err(m.V.rows());
+  for (Eigen::Index v = 0; v < err.size(); ++v) err[v] = m.V(v, 0) < 0 ? 0.0 : 5.0;  // left half right, right half wrong
+  PreviewOptions opt;
+  opt.cell = 100;
+  opt.vertex_errors = {Eigen::VectorXd(), err};  // the first column shaded as usual
+  opt.error_max = 2;
+  opt.labels = {"truth", "a method with a long name"};
+  const auto c = preview_canvas(m.F, {m.V, m.V}, {0, 0}, {}, opt);
+  const int top = 8;
+  int shaded = 0, heat_low = 0, heat_high = 0, other = 0;
+  for (int y = top; y < top + 100; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const int p = c.px[size_t(y) * size_t(c.w) + size_t(x)];
+      if (p < preview_detail::kShadeBase) continue;
+      if (x < 100) {
+        shaded += p < preview_detail::kHeatBase;
+        other += p >= preview_detail::kHeatBase;
+        continue;
+      }
+      const int level = (p - preview_detail::kHeatBase) / preview_detail::kHeatLights;
+      if (p < preview_detail::kHeatBase) ++other;
+      else if (x < 150 - 15 && level == 0) ++heat_low;  // the left half of the sphere: error 0
+      else if (x > 150 + 15 && level == preview_detail::kHeatLevels - 1) ++heat_high;  // error 5 > error_max
+      else if (std::abs(x - 150) > 15) ++other;  // faces across x = 0 (about 14 px) mix both
+    }
+  CHECK(shaded > 500);
+  CHECK(heat_low > 200);
+  CHECK(heat_high > 200);
+  CHECK(other == 0);
+  CHECK(preview_palette().size() == 256);
+  opt.vertex_errors = {err.head(5), err};
+  CHECK_THROWS_WITH_AS(preview_canvas(m.F, {m.V, m.V}, {0, 0}, {}, opt), doctest::Contains("column 0 has 5 vertex errors"), std::invalid_argument);
+}

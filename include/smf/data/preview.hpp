@@ -3,7 +3,9 @@
 // one column per chosen frame, the front view (seen from +Z: x to the right, y up) above the side
 // view (seen from +X, the character's left: -z to the right), flat-shaded by a z-buffer
 // software rasterizer, keypoints drawn as dots, the frame number under each column. Every view
-// shares one scale and one floor line, so a body that slides or shrinks shows it.
+// shares one scale and one floor line, so a body that slides or shrinks shows it. With per-vertex
+// errors (PreviewOptions::vertex_errors) a column is coloured by them instead (8 levels from green,
+// 0, to red, error_max and above; lit the same way), the heat map of evaluate --render.
 //   write_preview_png(path, F, frames, frame_numbers, keypoints, options)   written atomically
 //   preview_canvas(...)  the same sheet as palette indices (preview_palette()), for tests
 //     F          #F by 3 faces
@@ -26,12 +28,17 @@ namespace smf {
 struct PreviewOptions {
   int cell = 220;           // pixels per view (square)
   std::string title;        // written above the sheet
+  std::vector<std::string> labels;  // under each column instead of "frame N" (empty: frame numbers)
+  std::vector<Eigen::VectorXd> vertex_errors;  // per column #V errors, or empty (shaded); empty: none
+  double error_max = 1;     // the top of the heat ramp, in the errors' units
 };
 
 namespace preview_detail {
 using namespace png_plot_detail;
 constexpr int kShades = 200;       // palette entries 16 .. 16 + kShades - 1: the body's grey-blue ramp
 constexpr uint8_t kShadeBase = 16, kDot = kFirstSeries + 3;  // dots in the plot palette's red
+constexpr int kHeatLevels = 8, kHeatLights = 5;              // entries 216 .. 255: level x light
+constexpr uint8_t kHeatBase = kShadeBase + kShades;
 }  // namespace preview_detail
 
 // The body's shades are palette entries kShadeBase and up.
@@ -42,6 +49,12 @@ inline std::vector<std::array<uint8_t, 3>> preview_palette() {
     const double t = 0.25 + 0.75 * s / (preview_detail::kShades - 1.0);
     pal.push_back({uint8_t(90 * t + 20), uint8_t(140 * t + 25), uint8_t(200 * t + 30)});
   }
+  for (int h = 0; h < preview_detail::kHeatLevels; ++h)  // green -> yellow -> red
+    for (int l = 0; l < preview_detail::kHeatLights; ++l) {
+      const double t = h / (preview_detail::kHeatLevels - 1.0), lit = 0.55 + 0.45 * l / (preview_detail::kHeatLights - 1.0);
+      const double r = t < 0.5 ? 2 * t : 1, g = t < 0.5 ? 1 : 2 * (1 - t);
+      pal.push_back({uint8_t(lit * (40 + 215 * r)), uint8_t(lit * (40 + 180 * g)), uint8_t(lit * 40)});
+    }
   return pal;
 }
 
@@ -52,6 +65,13 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
   if (frames.empty()) throw std::invalid_argument("write_preview_png: no frames to draw");
   if (frame_numbers.size() != frames.size() || (!keypoints.empty() && keypoints.size() != frames.size()))
     throw std::invalid_argument("write_preview_png: frames, frame numbers and keypoints differ in count");
+  if ((!opt.labels.empty() && opt.labels.size() != frames.size()) || (!opt.vertex_errors.empty() && opt.vertex_errors.size() != frames.size()))
+    throw std::invalid_argument("write_preview_png: labels or vertex errors differ in count from the frames");
+  for (size_t i = 0; i < opt.vertex_errors.size(); ++i)
+    if (opt.vertex_errors[i].size() && opt.vertex_errors[i].size() != frames[i].rows())
+      throw std::invalid_argument("write_preview_png: column " + std::to_string(i) + " has " + std::to_string(opt.vertex_errors[i].size()) +
+                                  " vertex errors for " + std::to_string(frames[i].rows()) + " vertices");
+  if (!(opt.error_max > 0)) throw std::invalid_argument("write_preview_png: error_max must be positive");
   for (const auto& X : frames)
     if (X.cols() != 3 || (F.size() && F.maxCoeff() >= X.rows()) || !X.allFinite())
       throw std::invalid_argument("write_preview_png: a frame is not a finite #V by 3 pose of the faces");
@@ -78,13 +98,20 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
       };
       std::fill(depth.begin(), depth.end(), -std::numeric_limits<float>::infinity());
       const Eigen::MatrixXd& X = frames[size_t(i)];
+      const Eigen::VectorXd* err = opt.vertex_errors.empty() || !opt.vertex_errors[size_t(i)].size() ? nullptr : &opt.vertex_errors[size_t(i)];
       for (Eigen::Index f = 0; f < F.rows(); ++f) {
         const Eigen::RowVector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), e = X.row(F(f, 2));
         const Eigen::Vector3d nrm = (b - a).cross(e - a).transpose();
         if (nrm.norm() == 0) continue;
         const Eigen::Vector3d to_viewer = view == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
         const double lit = std::abs(nrm.normalized().dot((to_viewer + Eigen::Vector3d(0.3, 0.5, 0.3)).normalized()));
-        const uint8_t colour = uint8_t(preview_detail::kShadeBase + std::min(preview_detail::kShades - 1, int(lit * preview_detail::kShades)));
+        uint8_t colour = uint8_t(preview_detail::kShadeBase + std::min(preview_detail::kShades - 1, int(lit * preview_detail::kShades)));
+        if (err) {  // the face's mean vertex error on the heat ramp
+          const double e = ((*err)[F(f, 0)] + (*err)[F(f, 1)] + (*err)[F(f, 2)]) / 3;
+          const int level = std::clamp(int(preview_detail::kHeatLevels * e / opt.error_max), 0, preview_detail::kHeatLevels - 1);
+          const int light = std::min(preview_detail::kHeatLights - 1, int(lit * preview_detail::kHeatLights));
+          colour = uint8_t(preview_detail::kHeatBase + level * preview_detail::kHeatLights + light);
+        }
         double x[3], y[3], d[3];
         project(a, x[0], y[0], d[0]), project(b, x[1], y[1], d[1]), project(e, x[2], y[2], d[2]);
         const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
@@ -116,8 +143,9 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
               if (a * a + b * b <= 5) c.set(int(kx) + a, int(ky) + b, preview_detail::kDot);
         }
     }
-    const std::string num = "frame " + std::to_string(frame_numbers[size_t(i)]);
-    c.text(i * cell + (cell - text_width(num, 2)) / 2, top + 2 * cell + 4, num, kBlack, 2);
+    const std::string num = opt.labels.empty() ? "frame " + std::to_string(frame_numbers[size_t(i)]) : opt.labels[size_t(i)];
+    const int size = text_width(num, 2) <= cell - 4 ? 2 : 1;  // long labels in the small font
+    c.text(i * cell + (cell - text_width(num, size)) / 2, top + 2 * cell + 4, num, kBlack, size);
     if (i > 0) c.line(i * cell, top, i * cell, top + 2 * cell, kGrey);
   }
   return c;
