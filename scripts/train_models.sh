@@ -13,8 +13,10 @@
 #    take 2000 motion-field steps of the small-lr recipe (lr 1e-4, Kinetic Codes at 1e-3, Jacobian
 #    weight 1e-4: eval/corrective_experiments/); "learned weights alone" stops after stage 0 (the
 #    corrective untrained: the prior by itself). SMF 2D (its skinning weights fitted to the 3D
-#    keypoints) takes 4000 motion-field steps at lr 1e-3. Stage 0's edge-vector term (--sw-edge-weight)
-#    and the rest gate (config rest_gate) were measured on both and not kept (eval/skinning_weights/README.md).
+#    keypoints) takes 4000 motion-field steps at lr 1e-3, with stage 0's edge-vector term (weight 100:
+#    the mean squared edge-vector error beside the vertex error) and the rest gate 0.05 (the correction
+#    zero where the prior leaves a face as at rest, config.hpp rest_gate: its identity exact). On the
+#    3D model neither gains (measured: eval/skinning_weights/README.md), so its recipe keeps neither.
 # 3. exports the weights to models/smf_3d.smfc and models/smf_2d.smfc with their logs, the
 #    ablations to RUNS_DIR/*.smfc for scripts/evaluate_models.sh.
 set -euo pipefail
@@ -39,7 +41,7 @@ pair() {  # two trainings side by side (each a quoted option list); fails if eit
   wait $a || { echo "train_models: $1 failed, see $runs/${1%% *}.out" >&2; exit 1; }
   wait $b || { echo "train_models: $2 failed, see $runs/${2%% *}.out" >&2; exit 1; }
 }
-pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --config '{$base}'"
+pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --sw-edge-weight 100 --config '{$base,\"rest_gate\":0.05}'"
 pair "perframe --no-temporal --steps 2000 --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 --config '$small_lr'"
 train weights_only --kc-steps 0 --steps 0 --config "{$base}"
 export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3"; }

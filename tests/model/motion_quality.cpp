@@ -1,7 +1,7 @@
 // Does a model move the mesh? The three checks a model that returns the rest pose fails:
 //   identity  driven by the target's own rest keypoints, a bundled model returns the rest mesh
-//             (within 0.5 cm, characters at 1.7 m) on a generated character and on sydney.md2
-//             (the 2D model does not yet: marked should_fail);
+//             (within 0.5 cm, characters at 1.7 m) on a generated character and on sydney.md2,
+//             both bundled models;
 //   motion    on a character and a motion category it never saw, the bundled 3D model's vertex
 //             error is at most half the rest pose's (and below keypoint skinning's: not yet, marked
 //             should_fail);
@@ -86,13 +86,12 @@ TEST_CASE("motion quality: the bundled 3D model driven by the target's rest keyp
   check_identity("smf_3d.smfc");
 }
 
-// Known to fail: measured 0.94 / 0.82 cm (generated human / sydney.md2) for the model with learned
-// skinning weights (0.91 / 0.68 before them), codes from the rest keypoints, cross-faded windows; the previous one,
-// codes from the first frame, 1.53 / 1.58 cm in one chain of windows. The 2D model's correction is
-// larger everywhere (its lifted prior is worse) and one step in 8 on the rest pose does not pin it
-// at zero there (README, "What does not hold yet").
-// should_fail: this test turns red the day the 2D model passes, so that the mark is removed.
-TEST_CASE("motion quality: the bundled 2D model's identity (known failure)" * doctest::should_fail()) { check_identity("smf_2d.smfc"); }
+// The 2D model is trained with the rest gate (config rest_gate): where its lifted prior leaves a
+// face as at rest the correction is zero, so this holds exactly (measured 0.000 cm on both; the
+// model before the gate, 0.94 / 0.82 cm).
+TEST_CASE("motion quality: the bundled 2D model driven by the target's rest keypoints returns the rest mesh (identity)") {
+  check_identity("smf_2d.smfc");
+}
 
 // The bundled 3D model, the rest pose and keypoint skinning on an unseen human's held-out motions
 // (mean vertex error in cm at 1.7 m), computed once for the tests below.
