@@ -11,12 +11,14 @@
 #    them), and one motion-field step in 8 on a character's rest pose held still (the identity the
 #    tests check). SMF 3D and its ablations (per-frame: no temporal module; no Kinetic Codes) then
 #    take 2000 motion-field steps of the small-lr recipe (lr 1e-4, Kinetic Codes at 1e-3, Jacobian
-#    weight 1e-4: eval/corrective_experiments/); "learned weights alone" stops after stage 0 (the
+#    weight 1e-4: eval/corrective_experiments/) with the rest gate 0.05 (below) and the velocity term
+#    (config velocity_weight 50: against the gate alone, L2-dV 4-13% lower on S1-S5 and equal on S6,
+#    L2-V lower on every set); "learned weights alone" stops after stage 0 (the
 #    corrective untrained: the prior by itself). SMF 2D (its skinning weights fitted to the 3D
 #    keypoints) takes 4000 motion-field steps at lr 1e-3, with stage 0's edge-vector term (weight 100:
 #    the mean squared edge-vector error beside the vertex error) and the rest gate 0.05 (the correction
-#    zero where the prior leaves a face as at rest, config.hpp rest_gate: its identity exact). On the
-#    3D model neither gains (measured: eval/skinning_weights/README.md), so its recipe keeps neither.
+#    zero where the prior leaves a face as at rest, config.hpp rest_gate: its identity exact). The 3D
+#    models take the gate but not the edge term (with it their L2-V rose: eval/skinning_weights/README.md).
 # 3. exports the weights to models/smf_3d.smfc and models/smf_2d.smfc with their logs, the
 #    ablations to RUNS_DIR/*.smfc for scripts/evaluate_models.sh.
 set -euo pipefail
@@ -34,7 +36,7 @@ train() {  # name, extra options
     --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 "$@" > "$runs/$name.out" 2>&1
 }
 base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned"'
-small_lr="{$base,\"lr\":1e-4,\"kc_lr\":1e-3,\"jacobian_weight\":1e-4}"
+small_lr="{$base,\"lr\":1e-4,\"kc_lr\":1e-3,\"jacobian_weight\":1e-4,\"rest_gate\":0.05,\"velocity_weight\":50}"
 pair() {  # two trainings side by side (each a quoted option list); fails if either does
   eval "train $1" & local a=$!
   eval "train $2" & local b=$!
