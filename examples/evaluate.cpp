@@ -162,7 +162,7 @@ void write_render(const std::string& path, const std::string& title, const Eigen
     for (size_t p = 0; p < names.size(); ++p) {
       const Eigen::VectorXd e = cm * (pred[p][i] - truth[i]).rowwise().norm();
       char label[160];
-      std::snprintf(label, sizeof label, "%s %.2f cm", names[p].c_str(), e.mean());
+      std::snprintf(label, sizeof label, "%.2f cm %s", e.mean(), names[p].c_str());  // the figure first: a long name is cut
       frames.push_back(pred[p][i]), numbers.push_back(shown[i]), o.labels.push_back(label), o.vertex_errors.push_back(e);
     }
   }

@@ -143,8 +143,9 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
               if (a * a + b * b <= 5) c.set(int(kx) + a, int(ky) + b, preview_detail::kDot);
         }
     }
-    const std::string num = opt.labels.empty() ? "frame " + std::to_string(frame_numbers[size_t(i)]) : opt.labels[size_t(i)];
-    const int size = text_width(num, 2) <= cell - 4 ? 2 : 1;  // long labels in the small font
+    std::string num = opt.labels.empty() ? "frame " + std::to_string(frame_numbers[size_t(i)]) : opt.labels[size_t(i)];
+    const int size = text_width(num, 2) <= cell - 4 ? 2 : 1;  // long labels in the small font, cut to the column
+    while (text_width(num, size) > cell - 4) num.pop_back();
     c.text(i * cell + (cell - text_width(num, size)) / 2, top + 2 * cell + 4, num, kBlack, size);
     if (i > 0) c.line(i * cell, top, i * cell, top + 2 * cell, kGrey);
   }
