@@ -13,12 +13,7 @@ if [ "${1:-}" = "--output-checks" ]; then
   packages+=(blender python3-numpy)
   command -v npm > /dev/null || packages+=(nodejs npm)  # a node from elsewhere (nodesource) brings its own npm
 fi
-validator() {  # the glTF validator, pinned, into .tools/node_modules (tests/blender/check_glb.sh)
-  if $checks && [ ! -d .tools/node_modules/gltf-validator ]; then
-    echo "smf: installing gltf-validator (npm) into .tools/" >&2
-    npm install --silent --no-audit --no-fund --prefix .tools gltf-validator@2.0.0-dev.3.10
-  fi
-}
+validator() { if $checks; then bash scripts/install_gltf_validator.sh; fi; }
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -10,7 +10,6 @@
 //   skinning   = learned skinning weights (config.skinning_weights "learned"), applied to a mesh's
 //                inputs once (apply_skinning_weights) before any window
 // Stage 0 trains `skin_weights` alone, stage 1 `codes` alone; stage 2 trains the rest with both frozen.
-#include <cmath>
 #include <memory>
 
 #include "smf/data/projection.hpp"
@@ -134,7 +133,10 @@ class SmfModel : public nn::Module<T> {
     for (int64_t t = 0; t < W; ++t)
       for (int64_t f = 0; f < F; ++f) {
         double d2 = 0;
-        for (int i = 0; i < 9; ++i) d2 += std::pow(double(JS[(t * F + f) * 9 + i]) - double(J0[f * 9 + i]), 2);
+        for (int i = 0; i < 9; ++i) {
+          const double d = double(JS[(t * F + f) * 9 + i]) - double(J0[f * 9 + i]);
+          d2 += d * d;
+        }
         g[t * F + f] = T(d2 / (d2 + e2));
       }
     return Var<T>::constant(std::move(g));
