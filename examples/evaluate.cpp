@@ -44,7 +44,7 @@
 #include <set>
 #include <sstream>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/atomic_file.hpp"
 #include "smf/data/bvh.hpp"
 #include "smf/data/bvh_keypoints.hpp"
 #include "smf/data/character.hpp"
@@ -511,7 +511,7 @@ int main(int argc, char** argv) {
       for (const std::string& c : smf::motion_categories(smf::BodyKind::HumanWithHole))
         if (std::count(held_out.begin(), held_out.end(), c) == 0) cats.push_back(c);
       for (const std::string& c : spread(cats, max_seq)) {
-        generated.push_back(smf::animate(ch, smf::procedural_motion(c, ch.skeleton, frames, fps, seed + 2 + generated.size()), ann));
+        generated.push_back(smf::animate(ch, smf::procedural_motion(c, ch.skeleton, frames, fps, seed + 2 + generated.size()), ann, loader.secondary_motion()));
         jobs.push_back(Job{"unseen_genus1", "genus1_human-" + c, c, t, -1, 0, int(generated.size()) - 1});
       }
       for (SetInfo& si : sets)
@@ -782,14 +782,11 @@ int main(int argc, char** argv) {
       int frames = int(num("drift-frames", 0));
       if (frames <= 0 || frames > clip.num_frames() - start) frames = clip.num_frames() - start;
       const smf::Motion motion = smf::retarget_bvh(clip, smf::cmu_joint_map(), ch.skeleton, start, frames);
-      auto gt_frame = [&](int64_t t) {
-        return smf::linear_blend_skinning(ch.rest.V, ch.weights, ch.skeleton, smf::forward_kinematics(ch.skeleton, motion.poses[size_t(t)]));
-      };
-      Eigen::MatrixXd S(frames, 3 * smf::kNumKeypoints);
-      for (int t = 0; t < frames; ++t) {
-        const Eigen::MatrixXd K = smf::keypoint_positions(gt_frame(t), ch.rest.F, ann);
-        for (int k = 0; k < smf::kNumKeypoints; ++k) S.block<1, 3>(t, 3 * k) = K.row(k);
-      }
+      // the ground truth and its keypoints as the data set makes them (animate, with its
+      // secondary motion): frames of a few thousand vertices, kept
+      const smf::Sequence gt = smf::animate(ch, motion, ann, loader.secondary_motion());
+      auto gt_frame = [&](int64_t t) -> const Eigen::MatrixXd& { return gt.frames.at(size_t(t)); };
+      const Eigen::MatrixXd& S = gt.keypoints;
       const Target target = make_target("drift_human (seed " + std::to_string(seed) + ")", ch.rest, ann);
       std::fprintf(stderr, "evaluate: drift: frames %d-%d of %s at %.0f fps on a new %lld-face human\n", start, start + frames - 1,
                    a["drift-bvh"].c_str(), clip.fps(), (long long)target.rest.F.rows());

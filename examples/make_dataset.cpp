@@ -13,10 +13,10 @@
 #include "smf/data/dataset.hpp"
 
 namespace {
-std::vector<std::string> split_list(const std::string& s) {
+std::vector<std::string> split_list(const std::string& s, char sep = ',') {
   std::vector<std::string> out;
   std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
+  for (std::string item; std::getline(ss, item, sep);)
     if (!item.empty()) out.push_back(item);
   return out;
 }
@@ -24,6 +24,8 @@ void usage() {
   std::cerr << "usage: make_dataset OUT_DIR [--seed N] [--characters N] [--holed N] [--quadrupeds N]\n"
                "                    [--faces MIN:MAX] [--frames N] [--fps F] [--motions a,b,...]\n"
                "                    [--bvh a.bvh,...] [--test-motions FRACTION] [--test-characters FRACTION]\n"
+               "                    [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]]  soft tissue lagging the skinning\n"
+               "                    (default off; 1 = up to ~3 cm on a jump at the fleshiest vertex, 3 Hz, damping 0.3)\n"
                "motions: ";
   for (const auto& m : smf::motion_categories(smf::BodyKind::Human)) std::cerr << m << ' ';
   std::cerr << "\n";
@@ -52,7 +54,13 @@ int main(int argc, char** argv) {
       else if (a == "--bvh") o.bvh = split_list(v);
       else if (a == "--test-motions") o.test_motion_fraction = std::stod(v);
       else if (a == "--test-characters") o.test_character_fraction = std::stod(v);
-      else if (a == "--faces") {
+      else if (a == "--secondary-motion") {
+        const std::vector<std::string> p = split_list(v, ':');
+        if (p.empty() || p.size() > 3) throw std::invalid_argument("--secondary-motion wants AMPLITUDE[:HZ[:DAMPING]], got '" + v + "'");
+        o.secondary_motion.amplitude = std::stod(p[0]);
+        if (p.size() > 1) o.secondary_motion.frequency = std::stod(p[1]);
+        if (p.size() > 2) o.secondary_motion.damping = std::stod(p[2]);
+      } else if (a == "--faces") {
         const size_t c = v.find(':');
         if (c == std::string::npos) throw std::invalid_argument("--faces wants MIN:MAX, got '" + v + "'");
         o.min_faces = std::stoi(v.substr(0, c));

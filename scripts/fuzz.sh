@@ -1,21 +1,31 @@
 #!/usr/bin/env bash
 # Fuzzes the file readers with clang's libFuzzer under ASan + UBSan (tests/fuzz/fuzz_readers.cpp):
 #   scripts/fuzz.sh [SECONDS per target, default 60] [TARGET ...]   (default: all of them)
-# Seeds come from the repository and Debian's assimp-testmodels; corpora grow in build/fuzz/corpus/,
-# findings land in build/fuzz/findings/ and fail the script. Needs clang (apt-get install clang).
+# Seeds come from the repository, Debian's assimp-testmodels and a one-character data set made by
+# build/examples/make_dataset when it is there; corpora grow in build/fuzz/corpus/, findings land in
+# build/fuzz/findings/ and fail the script. Needs clang (apt-get install clang): without it the
+# script exits 77 (ctest's skip; the fuzz_readers test runs it for 10 s per reader).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(npy npy_rows bvh joint_map md2 obj annotation coco checkpoint)
+[ ${#targets[@]} -gt 0 ] || targets=(npy npy_rows bvh joint_map md2 obj annotation coco openpose checkpoint dataset_split
+                                      sequence_meta assimp_gltf assimp_dae)
+command -v clang++ > /dev/null || { echo "fuzz: clang++ not installed (apt-get install clang): skipped" >&2; exit 77; }
 out=build/fuzz
 mkdir -p "$out/findings"
 bin="$out/fuzz_readers"
 if [ ! -x "$bin" ] || [ -n "$(find include tests/fuzz -newer "$bin" -name '*.[hc]pp' | head -1)" ]; then
   echo "fuzz: building $bin" >&2
-  clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-    -Iinclude -I/usr/include/eigen3 tests/fuzz/fuzz_readers.cpp -o "$bin" -ltinyobjloader
+  clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -DSMF_HAVE_ASSIMP \
+    -Iinclude -I/usr/include/eigen3 tests/fuzz/fuzz_readers.cpp -o "$bin.tmp" -ltinyobjloader -lassimp
+  mv "$bin.tmp" "$bin"
+fi
+seed_data="$out/seed_dataset"
+if [ ! -f "$seed_data/split.json" ] && [ -x build/examples/make_dataset ]; then
+  build/examples/make_dataset "$seed_data" --characters 1 --holed 0 --quadrupeds 0 --faces 300:300 --frames 2 \
+    --motions walk --secondary-motion 1 > /dev/null 2>&1 || true
 fi
 seed() {  # target -> seed files
   case "$1" in
@@ -26,7 +36,12 @@ seed() {  # target -> seed files
     obj) ls /usr/share/assimp/models/OBJ/*.obj 2>/dev/null | head -3 ;;
     annotation) ls data/annotations/*.json | head -2 ;;
     coco) echo tests/data/files/coco_results.json ;;
+    openpose) ls tests/data/files/*openpose*.json 2>/dev/null ;;
     checkpoint) echo models/smf_3d.smfc ;;
+    dataset_split) echo "$seed_data/split.json" ;;
+    sequence_meta) ls "$seed_data"/*/meta.json 2>/dev/null | head -1 ;;
+    assimp_gltf) find /usr/share/assimp/models/glTF2 -name "*.gltf" 2>/dev/null | sort | head -3 ;;
+    assimp_dae) ls /usr/share/assimp/models/Collada/*.dae 2>/dev/null | head -3 ;;
   esac
 }
 status=0

@@ -7,14 +7,14 @@ add_library(smf_test_main OBJECT main.cpp)
 target_link_libraries(smf_test_main PUBLIC smf::smf doctest::doctest smf_project_options)
 target_include_directories(smf_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(layer tensor nn geom ode data model)
+foreach(layer io tensor nn geom ode data model)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(layer_sources)
     add_executable(smf_test_${layer} ${layer_sources})
     # One translation unit per batch of test files: the Eigen and tape templates are compiled
     # once per batch instead of once per file, which is most of the suite's build time.
     # (geom, data and model tests keep file-local helpers of the same names: file by file.)
-    if(layer STREQUAL "tensor" OR layer STREQUAL "nn" OR layer STREQUAL "ode")
+    if(layer STREQUAL "io" OR layer STREQUAL "tensor" OR layer STREQUAL "nn" OR layer STREQUAL "ode")
       set_target_properties(smf_test_${layer} PROPERTIES UNITY_BUILD ${SMF_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
     endif()
     target_link_libraries(smf_test_${layer} PRIVATE smf_test_main)
@@ -26,6 +26,13 @@ foreach(layer tensor nn geom ode data model)
 endforeach()
 
 add_subdirectory(packaging)
+
+# The readers under libFuzzer with ASan + UBSan, 10 s each (skipped without clang); longer runs:
+# scripts/fuzz.sh SECONDS. Not in the sanitized build (it is one already).
+if(NOT SMF_SANITIZE)
+  add_test(NAME fuzz_readers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 10)
+  set_tests_properties(fuzz_readers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200)
+endif()
 
 # Output checked in a real client where one is installed (skipped with the reason otherwise).
 if(SMF_BUILD_EXAMPLES)

@@ -1,7 +1,6 @@
 #pragma once
 // The data layer: readers (NPY, BVH, MD2, rigged assets), keypoints and annotations, 2D keypoints,
 // procedural characters and the dataset format.
-#include "smf/data/atomic_write.hpp"
 #include "smf/data/bvh.hpp"
 #include "smf/data/bvh_keypoints.hpp"
 #include "smf/data/coco.hpp"
@@ -28,6 +27,11 @@
 #include "smf/data/sequence.hpp"
 #include "smf/data/skeleton.hpp"
 #include "smf/data/skinning.hpp"
+#include "smf/data/secondary_motion.hpp"
+#include "smf/data/keypoint_skinning.hpp"
+#include "smf/data/fit_motion.hpp"
+#include "smf/data/png_plot.hpp"
+#include "smf/data/preview.hpp"
 #ifdef SMF_HAVE_ASSIMP
 #include "smf/data/assimp_scene.hpp"
 #endif

@@ -1,10 +1,21 @@
 #pragma once
-// The SMF model: Kinetic Codes, per-face features, f_D, the temporal module, losses.
+// The SMF model and what runs it: Kinetic Codes, per-face features, f_D, the temporal module,
+// losses, checkpoints, training, streaming inference with its placement and frame sinks, evaluation.
 #include "smf/model/config.hpp"
 #include "smf/model/kinetic_codes.hpp"
 #include "smf/model/split_linear.hpp"
 #include "smf/model/deformation_module.hpp"
 #include "smf/model/temporal_module.hpp"
+#include "smf/model/skinning_weight_net.hpp"
 #include "smf/model/mesh_inputs.hpp"
 #include "smf/model/losses.hpp"
 #include "smf/model/smf_model.hpp"
+#include "smf/model/model_checkpoint.hpp"
+#include "smf/model/training_data.hpp"
+#include "smf/model/trainer.hpp"
+#include "smf/model/motion_input.hpp"
+#include "smf/model/placement.hpp"
+#include "smf/model/frame_sink.hpp"
+#include "smf/model/glb_frame_sink.hpp"
+#include "smf/model/streaming_inference.hpp"
+#include "smf/model/evaluation.hpp"

@@ -1,5 +1,6 @@
 #pragma once
 // The umbrella header: every layer of smf.
+#include "smf/io.hpp"
 #include "smf/tensor.hpp"
 #include "smf/ode.hpp"
 #include "smf/nn.hpp"

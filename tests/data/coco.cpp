@@ -84,7 +84,7 @@ TEST_CASE("damaged COCO files give clear errors") {
   CHECK(error_of(nlohmann::json::array({bad})).find("'nose' is missing in every frame") != std::string::npos);
   const std::string p = (std::filesystem::temp_directory_path() / "smf_test_coco.json").string();
   std::ofstream(p) << "[{\"image_id\": 1,";
-  CHECK_THROWS_WITH_AS(smf::read_coco_keypoints(p), doctest::Contains("invalid JSON"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(smf::read_coco_keypoints(p), doctest::Contains("COCO keypoint file is not valid JSON"), std::runtime_error);
   std::remove(p.c_str());
 }
 

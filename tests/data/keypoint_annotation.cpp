@@ -83,7 +83,7 @@ TEST_CASE("keypoint annotation JSON round-trip and damaged files") {
   std::remove(p.c_str());
 
   nlohmann::json j = smf::to_json(a);
-  CHECK(read_error("{\"pelvis\": [1, 2", 44).find("invalid JSON") != std::string::npos);
+  CHECK(read_error("{\"pelvis\": [1, 2", 44).find("keypoint annotation is not valid JSON") != std::string::npos);
   CHECK(read_error("[1, 2]", 44).find("expected a JSON object") != std::string::npos);
   j.erase("neck");
   CHECK(read_error(j.dump(), 44).find("'neck' is missing") != std::string::npos);

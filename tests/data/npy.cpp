@@ -7,6 +7,8 @@
 #include <fstream>
 #include <limits>
 
+#include "support/temp_dir.hpp"
+
 namespace {
 
 std::string temp_path(const std::string& name) {
@@ -75,7 +77,7 @@ TEST_CASE("npy round-trips float32, float64 and int32 with shape") {
 
   // Data starts on a 64-byte boundary and no temporary is left behind.
   CHECK((std::filesystem::file_size(pi) - 16) % 64 == 0);
-  CHECK_FALSE(std::filesystem::exists(pi + ".tmp"));
+  CHECK_FALSE(smf_test::has_temporary(pi));
 
   // Empty arrays and scalars.
   smf::write_npy<float>(pf, nullptr, {0, 3});

@@ -5,6 +5,7 @@
 #include <iterator>
 
 #include "smf/data/png_plot.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace smf;
 
@@ -87,7 +88,7 @@ TEST_CASE("png_plot: a valid palette PNG with the series drawn in their colours"
   CHECK(count[png_plot_detail::kFirstSeries] > 300);      // "up" spans the plot's width
   CHECK(count[png_plot_detail::kFirstSeries + 1] > 300);  // "flat" too
   CHECK(count[png_plot_detail::kFirstSeries + 2] == 0);
-  CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+  CHECK_FALSE(smf_test::has_temporary(path));
   std::filesystem::remove(path);
 }
 

@@ -57,7 +57,7 @@ TEST_CASE("a sequence round-trips through disk") {
   for (int t = 0; t < 12; ++t) CHECK((r.frames[size_t(t)] - s.frames[size_t(t)]).cwiseAbs().maxCoeff() < 1e-5);
   CHECK((r.keypoints - s.keypoints).cwiseAbs().maxCoeff() < 1e-5);
   for (int k = 0; k < kNumKeypoints; ++k) CHECK(r.annotation.faces[size_t(k)] == s.annotation.faces[size_t(k)]);
-  CHECK(!fs::exists(dir.path / "seq" / "frames.npy.tmp"));
+  CHECK_FALSE(smf_test::has_temporary(dir.path / "seq" / "frames.npy"));
 }
 
 TEST_CASE("damaged sequence files give clear errors") {

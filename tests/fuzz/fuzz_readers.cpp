@@ -1,6 +1,7 @@
 // libFuzzer harness for the file readers (clang, -fsanitize=fuzzer,address,undefined; built and run
 // by scripts/fuzz.sh). One binary, the reader chosen by SMF_FUZZ_TARGET:
-//   npy npy_rows bvh joint_map md2 obj annotation coco checkpoint
+//   npy npy_rows bvh joint_map md2 obj annotation coco openpose checkpoint dataset_split
+//   sequence_meta, and with assimp (-DSMF_HAVE_ASSIMP) assimp_gltf assimp_dae
 // Each input is written to a file and read the way the programs read it. A reader may reject the
 // input with a std::exception (that is a clear error); anything else a sanitizer or libFuzzer
 // reports (a crash, a leak, undefined behaviour, a hang, > 2 GB) is a finding.
@@ -9,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -18,40 +20,83 @@
 #include "smf/data/bvh.hpp"
 #include "smf/data/bvh_keypoints.hpp"
 #include "smf/data/coco.hpp"
+#include "smf/data/dataset_loader.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/md2.hpp"
 #include "smf/data/npy.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
+#ifdef SMF_HAVE_ASSIMP
+#include "smf/data/assimp_scene.hpp"
+// an asset as transfer reads one: the rest mesh, then each animation at its start and end
+void read_asset(const std::string& p) {
+  const smf::RiggedAsset a(p);
+  for (int i = 0; i < std::min(a.num_animations(), 4); ++i) {
+    a.pose(i, 0.0);
+    a.pose(i, a.animation_duration(i));
+  }
+}
+#endif
 
 namespace {
 
-const std::map<std::string, std::function<void(const std::string&)>>& readers() {
-  static const std::map<std::string, std::function<void(const std::string&)>> r = {
-      {"npy", [](const std::string& p) { smf::read_npy(p); }},
+struct Reader {
+  std::string file;  // the input's file name (its extension picks the format for some readers)
+  std::function<void(const std::string& dir, const std::string& path)> read;
+};
+
+const std::map<std::string, Reader>& readers() {
+  static const std::map<std::string, Reader> r = {
+      {"npy", {"in.npy", [](const std::string&, const std::string& p) { smf::read_npy(p); }}},
       {"npy_rows",
-       [](const std::string& p) {
-         std::vector<int64_t> shape;
-         smf::read_npy_rows_f32(p, 1, 2, &shape);
-       }},
-      {"bvh", [](const std::string& p) { smf::read_bvh(p); }},
-      {"joint_map", [](const std::string& p) { smf::read_bvh_joint_map(p); }},
-      {"md2", [](const std::string& p) { smf::read_md2(p); }},
+       {"in.npy",
+        [](const std::string&, const std::string& p) {
+          std::vector<int64_t> shape;
+          smf::read_npy_rows_f32(p, 1, 2, &shape);
+        }}},
+      {"bvh", {"in.bvh", [](const std::string&, const std::string& p) { smf::read_bvh(p); }}},
+      {"joint_map", {"in.json", [](const std::string&, const std::string& p) { smf::read_bvh_joint_map(p); }}},
+      {"md2", {"in.md2", [](const std::string&, const std::string& p) { smf::read_md2(p); }}},
       {"obj",
-       [](const std::string& p) {
-         smf::ValidateOptions quiet;
-         quiet.quiet = true;
-         smf::read_obj(p, nullptr, quiet);
-       }},
-      {"annotation", [](const std::string& p) { smf::read_keypoint_annotation(p, 1000); }},
-      {"coco", [](const std::string& p) { smf::read_coco_as_keypoints22(p); }},
-      {"checkpoint", [](const std::string& p) { smf::load_model_checkpoint(p); }},
+       {"in.obj",
+        [](const std::string&, const std::string& p) {
+          smf::ValidateOptions quiet;
+          quiet.quiet = true;
+          smf::read_obj(p, nullptr, quiet);
+        }}},
+      {"annotation", {"in.json", [](const std::string&, const std::string& p) { smf::read_keypoint_annotation(p, 1000); }}},
+      {"coco", {"in.json", [](const std::string&, const std::string& p) { smf::read_coco_as_keypoints22(p); }}},
+      {"openpose", {"in_keypoints.json", [](const std::string&, const std::string& p) { smf::read_openpose_keypoints({p, p}); }}},
+      {"checkpoint", {"in.smfc", [](const std::string&, const std::string& p) { smf::load_model_checkpoint(p); }}},
+      // a data set's split.json (its sequence folders absent: each is refused by name)
+      {"dataset_split",
+       {"split.json",
+        [](const std::string& dir, const std::string&) {
+          const smf::DatasetLoader d(dir);
+          d.secondary_motion();
+          for (const char* part : {"train", "test"})
+            for (const std::string& seq : d.sequences(part)) try {
+                d.num_frames(seq);
+              } catch (const std::exception&) {
+              }
+        }}},
+      // a sequence folder's meta.json, as the loader reads it
+      {"sequence_meta",
+       {"seq/meta.json",
+        [](const std::string& dir, const std::string&) {
+          const nlohmann::json m = smf::read_sequence_meta(dir + "/seq");
+          smf::keypoint_annotation_from_json(m["annotation"], m["faces"].get<int>(), "meta.json annotation");
+        }}},
+#ifdef SMF_HAVE_ASSIMP
+      {"assimp_gltf", {"in.gltf", [](const std::string&, const std::string& p) { read_asset(p); }}},
+      {"assimp_dae", {"in.dae", [](const std::string&, const std::string& p) { read_asset(p); }}},
+#endif
   };
   return r;
 }
 
-std::function<void(const std::string&)> reader;
-std::string path;
+Reader reader;
+std::string dir, path;
 
 }  // namespace
 
@@ -65,9 +110,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     std::exit(2);
   }
   reader = it->second;
-  const std::string ext = it->first == "npy_rows" ? "npy" : it->first == "annotation" || it->first == "coco" || it->first == "joint_map" ? "json"
-                          : it->first == "checkpoint" ? "smfc" : it->first;
-  path = "/tmp/smf_fuzz_" + std::to_string(::getpid()) + "." + ext;
+  dir = "/tmp/smf_fuzz_" + std::to_string(::getpid());
+  path = dir + "/" + reader.file;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   return 0;
 }
 
@@ -77,7 +122,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
   }
   try {
-    reader(path);
+    reader.read(dir, path);
   } catch (const std::exception&) {
     // rejected with a message: fine
   }

@@ -8,6 +8,7 @@
 
 #include "smf/geom/primitives.hpp"
 #include "smf/geom/write_obj.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 std::string temp_path(const std::string& name) {
@@ -29,7 +30,7 @@ TEST_CASE("write_obj then read_obj round-trips (float precision)") {
   smf::Mesh m = smf::torus(2.0, 0.5, 16, 8);
   std::string p = temp_path("torus.obj");
   smf::write_obj(p, m);
-  CHECK(!std::filesystem::exists(p + ".tmp"));
+  CHECK_FALSE(smf_test::has_temporary(p));
   smf::Mesh r = smf::read_obj(p, nullptr, quiet());
   CHECK(r.F == m.F);
   CHECK((r.V - m.V).cwiseAbs().maxCoeff() < 1e-6);

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "smf/geom/primitives.hpp"
+#include "support/temp_dir.hpp"
 
 TEST_CASE("face_wks: invariant under rotation, translation and uniform scale") {
   smf::Mesh m = smf::genus2(2);
@@ -36,7 +37,7 @@ TEST_CASE("face_wks: cached on disk under the mesh hash, damaged caches recomput
   Eigen::MatrixXd W = smf::face_wks(m, opt);
   const std::string path = smf::wks_cache_path(m, opt);
   REQUIRE(std::filesystem::exists(path));
-  CHECK(!std::filesystem::exists(path + ".tmp"));
+  CHECK_FALSE(smf_test::has_temporary(path));
   CHECK(smf::face_wks(m, opt) == W);
   // A different mesh has a different key.
   smf::Mesh other = m;

@@ -93,8 +93,7 @@ TEST_CASE("glb frame sink: every frame comes back from its group's base and morp
     glb.finish();
   }
   REQUIRE(fs::exists(path));
-  CHECK_FALSE(fs::exists(path + ".tmp"));
-  CHECK_FALSE(fs::exists(path + ".frames.tmp"));
+  CHECK_FALSE(smf_test::has_temporary(path));
   const Glb g = read_glb(path);
   REQUIRE(g.json["meshes"].size() == 3);
   CHECK(g.json["meshes"][2]["primitives"][0]["targets"].size() == 2);

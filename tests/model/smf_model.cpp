@@ -102,6 +102,47 @@ TEST_CASE("the whole pipeline passes gradcheck w.r.t. the parameters of every mo
   }
 }
 
+TEST_CASE("temporal_frame_input and temporal_motion_input: f_C driven frame by frame passes gradcheck (midpoint's sub-steps between frames)") {
+  struct Case {
+    bool frame, motion;
+    const char* method;
+  };
+  for (const Case k : {Case{true, false, "euler"}, Case{true, false, "midpoint"}, Case{false, true, "euler"}, Case{true, true, "midpoint"}}) {
+    CAPTURE(k.frame);
+    CAPTURE(k.motion);
+    CAPTURE(k.method);
+    SmfConfig c = SmfConfig::preset("tiny");
+    c.temporal_frame_input = k.frame, c.temporal_motion_input = k.motion, c.ode_method = k.method;
+    nn::Rng init(3);
+    TemporalModule<double> tm(c, init);
+    const int64_t F = 3, W = c.window;
+    auto J0 = Var<double>::constant(smf::test::randn({F, 9}, 0.5));
+    auto weights = Var<double>::constant(smf::test::randn({W, F, 9}));
+    std::mt19937_64 rng(7);
+    std::vector<Tensor<double>> inputs{smf::test::randn({W, F, 9}, 0.5), smf::test::randn({W, c.motion_dim()}, 0.05)};
+    for (auto& np : tm.named_parameters()) inputs.push_back(Tensor<double>::randn(np.second.shape(), rng, 0.3));
+    auto f = [&](const V& p) {
+      tm.set_parameters(V(p.begin() + 2, p.end()));
+      TemporalState<double> state = tm.initial_state(F);
+      const Var<double> motion = k.motion ? p[1] : Var<double>();
+      Var<double> first = tm.forward(p[0], J0, state, motion);  // two windows: the state and E_C carry
+      return sum(mul(first + tm.forward(p[0], J0, state, motion), weights));
+    };
+    GradcheckOptions opt;
+    opt.max_points_per_input = 6;
+    auto r = gradcheck(f, inputs, opt);
+    CHECK_MESSAGE(r.ok, r.report);
+    CHECK_MESSAGE(r.checked > 100, r.report);
+  }
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.temporal_motion_input = true;
+  nn::Rng init(3);
+  TemporalModule<double> tm(c, init);
+  TemporalState<double> state = tm.initial_state(3);
+  auto J = Var<double>::constant(smf::test::randn({c.window, 3, 9})), J0 = Var<double>::constant(smf::test::randn({3, 9}));
+  CHECK_THROWS_WITH_AS(tm.forward(J, J0, state), doctest::Contains("needs the window's keypoint displacements"), ShapeError);
+}
+
 TEST_CASE("at initialization f_D and W_p are zero: the pipeline reproduces the rest pose") {
   SmfConfig c = SmfConfig::preset("tiny");
   SmfModel<double> model(c);

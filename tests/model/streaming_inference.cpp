@@ -13,6 +13,7 @@
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/streaming_inference.hpp"
 #include "support/random_tensor.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace smf;
 namespace fs = std::filesystem;
@@ -64,12 +65,13 @@ std::vector<Eigen::MatrixXd> reference(const SmfModel<double>& model, const Infe
   NoGradGuard guard;
   const int64_t n = gamma.size(0), KD = model.config.motion_dim(), V = t.num_vertices();
   Var<double> z = Var<double>::constant(model.motion_codes(gamma, &t.rest_keypoints));
+  Var<double> d = Var<double>::constant(model.displacements(gamma, &t.rest_keypoints));
   MeshFeatures<double> mf = model.mesh_features(t.inputs);
   TemporalState<double> state = model.initial_state(t.inputs);
   std::vector<Eigen::MatrixXd> out;
   for (int64_t s = 0; s < n; s += window) {
     const int64_t w = std::min(window, n - s);
-    Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state, window_prior(model, t, gamma, s, w)).X.value();
+    Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state, window_prior(model, t, gamma, s, w), slice(d, 0, s, s + w)).X.value();
     for (int64_t f = 0; f < w; ++f) {
       ConstMatrixMap<double> Xf(X.data() + f * V * 3, V, 3);
       out.push_back(t.placement.place(Xf, gamma.data() + (s + f) * KD, gamma.data()) / t.scale);
@@ -117,6 +119,7 @@ std::vector<Eigen::MatrixXd> cross_faded_reference(const SmfModel<double>& model
   NoGradGuard guard;
   const int64_t n = gamma.size(0), KD = model.config.motion_dim(), V = t.num_vertices(), W = model.config.window, H = W / 2;
   Var<double> z = Var<double>::constant(model.motion_codes(gamma, &t.rest_keypoints));
+  Var<double> d = Var<double>::constant(model.displacements(gamma, &t.rest_keypoints));
   MeshFeatures<double> mf = model.mesh_features(t.inputs);
   std::vector<Eigen::MatrixXd> sum(size_t(n), Eigen::MatrixXd::Zero(V, 3));
   std::vector<double> weight(size_t(n), 0.0);
@@ -124,7 +127,7 @@ std::vector<Eigen::MatrixXd> cross_faded_reference(const SmfModel<double>& model
     TemporalState<double> state = model.initial_state(t.inputs);
     for (int64_t s = first; s < n; s += W) {
       const int64_t w = std::min(W, n - s);
-      Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state, window_prior(model, t, gamma, s, w)).X.value();
+      Tensor<double> X = model.forward_window(t.inputs, mf, slice(z, 0, s, s + w), state, window_prior(model, t, gamma, s, w), slice(d, 0, s, s + w)).X.value();
       for (int64_t f = 0; f < w; ++f) {
         const double tri = std::min(double(f) + 0.5, double(W - f) - 0.5) / double(H);
         ConstMatrixMap<double> Xf(X.data() + f * V * 3, V, 3);
@@ -137,27 +140,31 @@ std::vector<Eigen::MatrixXd> cross_faded_reference(const SmfModel<double>& model
   return sum;
 }
 
-TEST_CASE("streaming inference: cross-faded windows equal two shifted chains of forward_window, blended") {
-  SmfConfig c = SmfConfig::preset("tiny");  // window 4
-  auto model_ptr = random_model(c);
-  const SmfModel<double>& model = *model_ptr;
-  Mesh mesh = target_mesh();
-  const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
-  for (int64_t n : {int64_t(1), int64_t(3), int64_t(2 * c.window), int64_t(3 * c.window - 1)}) {
-    CAPTURE(n);
-    const Tensor<double> gamma = random_motion(n, 3);
-    InferenceOptions opt;
-    opt.face_chunk = 7;
-    StreamingInference<double> inf(model, mesh, a, opt);
-    Collect got;
-    inf.run(gamma, got.sink());
-    CHECK(max_diff(got.frames, cross_faded_reference(model, inf.target(), gamma)) < 1e-9);
-    if (n > c.window) {  // not the single chain's frames: the second chain takes part
-      opt.cross_fade_windows = false;
-      StreamingInference<double> plain(model, mesh, a, opt);
-      Collect one;
-      plain.run(gamma, one.sink());
-      CHECK(max_diff(got.frames, one.frames) > 1e-6);
+TEST_CASE("streaming inference: cross-faded windows equal two shifted chains of forward_window, blended (f_C with the frame and motion inputs too)") {
+  for (bool driven : {false, true}) {
+    CAPTURE(driven);
+    SmfConfig c = SmfConfig::preset("tiny");  // window 4
+    c.temporal_frame_input = c.temporal_motion_input = driven;
+    auto model_ptr = random_model(c);
+    const SmfModel<double>& model = *model_ptr;
+    Mesh mesh = target_mesh();
+    const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
+    for (int64_t n : {int64_t(1), int64_t(3), int64_t(2 * c.window), int64_t(3 * c.window - 1)}) {
+      CAPTURE(n);
+      const Tensor<double> gamma = random_motion(n, 3);
+      InferenceOptions opt;
+      opt.face_chunk = 7;
+      StreamingInference<double> inf(model, mesh, a, opt);
+      Collect got;
+      inf.run(gamma, got.sink());
+      CHECK(max_diff(got.frames, cross_faded_reference(model, inf.target(), gamma)) < 1e-9);
+      if (n > c.window) {  // not the single chain's frames: the second chain takes part
+        opt.cross_fade_windows = false;
+        StreamingInference<double> plain(model, mesh, a, opt);
+        Collect one;
+        plain.run(gamma, one.sink());
+        CHECK(max_diff(got.frames, one.frames) > 1e-6);
+      }
     }
   }
 }
@@ -412,6 +419,6 @@ TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when com
     CHECK_THROWS_AS(unfinished.finish(), std::logic_error);
   }
   CHECK_FALSE(fs::exists(dir / "partial.npy"));
-  CHECK_FALSE(fs::exists(dir / "partial.npy.tmp"));
+  CHECK_FALSE(smf_test::has_temporary(dir / "partial.npy"));
   fs::remove_all(dir);
 }

@@ -21,4 +21,16 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
 };
 
+// Whether a temporary of `file` (io/atomic_file.hpp: "<file>.tmp.<pid>", or a writer's own
+// "<file>.<part>.tmp") is left beside it.
+inline bool has_temporary(const std::filesystem::path& file) {
+  const std::string stem = file.filename().string();
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(file.parent_path(), ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(stem + ".", 0) == 0 && name.find(".tmp") != std::string::npos) return true;
+  }
+  return false;
+}
+
 }  // namespace smf_test

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/io/read_json.hpp"
 #include "smf/data/bvh.hpp"
 #include "smf/data/keypoints.hpp"
 
@@ -80,14 +81,7 @@ inline BvhJointMap bvh_joint_map_from_json(const nlohmann::json& j, const std::s
 }
 
 inline BvhJointMap read_bvh_joint_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open joint map");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": invalid JSON: " + e.what());
-  }
+  const nlohmann::json j = read_json_file(path, "joint map");
   return bvh_joint_map_from_json(j, path);
 }
 

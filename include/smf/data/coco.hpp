@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/io/read_json.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/data/warning.hpp"
 
@@ -163,14 +164,7 @@ inline CocoSequence coco_sequence_from_json(const nlohmann::json& j, const std::
 }
 
 inline CocoSequence read_coco_keypoints(const std::string& path, double min_confidence = 0.0) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open COCO keypoint file");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": invalid JSON: " + e.what());
-  }
+  const nlohmann::json j = read_json_file(path, "COCO keypoint file");
   return coco_sequence_from_json(j, path, min_confidence);
 }
 
@@ -193,14 +187,7 @@ inline CocoSequence read_openpose_keypoints(const std::vector<std::string>& fram
   s.confidence = Eigen::MatrixXd::Zero(T, kNumCocoKeypoints);
   for (Eigen::Index t = 0; t < T; ++t) {
     const std::string& path = frame_files[size_t(t)];
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open OpenPose keypoint file");
-    nlohmann::json j;
-    try {
-      in >> j;
-    } catch (const nlohmann::json::parse_error& e) {
-      throw std::runtime_error(path + ": invalid JSON: " + e.what());
-    }
+    const nlohmann::json j = read_json_file(path, "OpenPose keypoint file");
     if (!j.is_object() || !j.contains("people") || !j["people"].is_array())
       throw std::runtime_error(path + ": expected an OpenPose object with a \"people\" list");
     s.image_ids.push_back(int64_t(t));

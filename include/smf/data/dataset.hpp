@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/atomic_file.hpp"
 #include "smf/data/character.hpp"
 #include "smf/data/motion.hpp"
 #include "smf/data/retarget.hpp"
@@ -40,6 +40,7 @@ struct DatasetOptions {
   std::vector<std::string> bvh;       // mocap files retargeted onto every human (one category each)
   double test_motion_fraction = 0.2;  // of the categories (at least one when there are two)
   double test_character_fraction = 0.25;
+  SecondaryMotionOptions secondary_motion;  // soft tissue lagging the skinned path (off by default)
 };
 
 // progress(done, total, what), called after each sequence
@@ -57,6 +58,7 @@ inline void check_dataset_options(const DatasetOptions& o) {
   if (!(o.fps > 0 && o.fps <= 1000)) bad("fps must be in (0, 1000]");
   if (!(o.test_motion_fraction >= 0 && o.test_motion_fraction < 1) || !(o.test_character_fraction >= 0 && o.test_character_fraction < 1))
     bad("test fractions must be in [0, 1)");
+  check_secondary_motion(o.secondary_motion, o.fps);
   const auto human = motion_categories(BodyKind::Human);
   for (const auto& m : o.motions)
     if (std::find(human.begin(), human.end(), m) == human.end()) bad("unknown motion category '" + m + "'");
@@ -105,6 +107,9 @@ inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions&
 
   nlohmann::json split;
   split["seed"] = opt.seed;
+  if (opt.secondary_motion.amplitude > 0)  // evaluate generates its extra sequences the same way
+    split["secondary_motion"] = {{"amplitude", opt.secondary_motion.amplitude}, {"frequency", opt.secondary_motion.frequency},
+                                 {"damping", opt.secondary_motion.damping}};
   split["characters"] = nlohmann::json::object();
   std::vector<std::string> names;
   std::vector<std::pair<std::string, std::string>> seqs;  // (sequence, character) ...
@@ -132,7 +137,7 @@ inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions&
         motions.push_back(std::move(m));
       }
     for (const Motion& m : motions) {
-      Sequence s = animate(ch, m, ann);
+      Sequence s = animate(ch, m, ann, opt.secondary_motion);
       s.extra["character_seed"] = cseed;
       const std::string seq = name + "-" + m.category;
       write_sequence(dir + "/" + seq, s);

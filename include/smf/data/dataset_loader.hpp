@@ -16,6 +16,7 @@
 #include "smf/data/npy.hpp"
 #include "smf/data/sequence.hpp"
 #include "smf/geom/read_obj.hpp"
+#include "smf/io/read_json.hpp"
 
 namespace smf {
 
@@ -30,13 +31,8 @@ class DatasetLoader {
  public:
   explicit DatasetLoader(std::string root) : root_(std::move(root)) {
     const std::string path = root_ + "/split.json";
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open (not a dataset folder?)");
-    try {
-      in >> split_;
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
-    }
+    split_ = read_json_file(path, "the data set's split (not a dataset folder?)");
+    if (!split_.is_object()) throw std::runtime_error(path + ": expected a JSON object");
     for (const char* by : {"by_motion", "by_character"})
       for (const char* part : {"train", "test"})
         if (!split_.contains(by) || !split_[by].contains(part) || !split_[by][part].is_array())
@@ -45,6 +41,20 @@ class DatasetLoader {
 
   const std::string& root() const { return root_; }
   const nlohmann::json& split() const { return split_; }
+
+  // The soft tissue's secondary motion the data set was made with (amplitude 0: none), so that
+  // sequences generated beside it (evaluate's) match it.
+  SecondaryMotionOptions secondary_motion() const {
+    SecondaryMotionOptions o;
+    if (!split_.contains("secondary_motion")) return o;
+    const nlohmann::json& j = split_["secondary_motion"];
+    try {
+      o.amplitude = j.at("amplitude").get<double>(), o.frequency = j.at("frequency").get<double>(), o.damping = j.at("damping").get<double>();
+    } catch (const std::exception& e) {
+      throw std::runtime_error(root_ + "/split.json: 'secondary_motion' needs numbers amplitude, frequency, damping (" + e.what() + ")");
+    }
+    return o;
+  }
 
   // split "train" or "test"; by "motion" (held-out categories) or "character"
   std::vector<std::string> sequences(const std::string& split, const std::string& by = "motion") const {

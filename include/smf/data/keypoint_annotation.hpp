@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/read_json.hpp"
+#include "smf/io/atomic_file.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/geom/face_centroids.hpp"
 #include "smf/geom/mesh.hpp"
@@ -68,14 +69,7 @@ inline nlohmann::json to_json(const KeypointAnnotation& a) {
 }
 
 inline KeypointAnnotation read_keypoint_annotation(const std::string& path, int num_faces = -1) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open keypoint annotation");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": invalid JSON: " + e.what());
-  }
+  const nlohmann::json j = read_json_file(path, "keypoint annotation");
   return keypoint_annotation_from_json(j, num_faces, path);
 }
 
@@ -214,14 +208,7 @@ inline KeypointJoints keypoint_joints_from_json(const nlohmann::json& j, double 
 }
 
 inline KeypointJoints read_keypoint_joints(const std::string& path, double default_radius) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open joints file");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::runtime_error(path + ": invalid JSON: " + e.what());
-  }
+  const nlohmann::json j = read_json_file(path, "joints file");
   return keypoint_joints_from_json(j, default_radius, path);
 }
 

@@ -12,7 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/atomic_file.hpp"
+#include "smf/io/bytes.hpp"
 
 namespace smf {
 
@@ -57,13 +58,6 @@ inline const char* dtype_descr(NpyDtype d) {
 }
 inline const char* dtype_name(NpyDtype d) {
   return d == NpyDtype::Float32 ? "float32" : d == NpyDtype::Float64 ? "float64" : "int32";
-}
-
-inline bool host_little_endian() {
-  const uint16_t one = 1;
-  unsigned char c;
-  std::memcpy(&c, &one, 1);
-  return c == 1;
 }
 
 // Text of the value for `key` in the header dict, e.g. "'<f4'" or "(3, 4)" or "False".

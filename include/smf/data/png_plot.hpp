@@ -15,7 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/atomic_file.hpp"
+#include "smf/io/bytes.hpp"
 
 namespace smf {
 
@@ -118,20 +119,6 @@ struct Canvas {
 };
 inline int text_width(const std::string& s, int scale = 2) { return int(s.size()) * 6 * scale; }
 
-inline uint32_t crc32(const uint8_t* p, size_t n, uint32_t c = 0xffffffffu) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t v = i;
-      for (int k = 0; k < 8; ++k) v = v & 1 ? 0xedb88320u ^ (v >> 1) : v >> 1;
-      t[i] = v;
-    }
-    return t;
-  }();
-  for (size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xff] ^ (c >> 8);
-  return c;
-}
-
 inline void put32(std::vector<uint8_t>& b, uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) b.push_back(uint8_t(v >> s));
 }
@@ -141,7 +128,7 @@ inline void chunk(std::ostream& out, const char* type, const std::vector<uint8_t
   put32(b, uint32_t(data.size()));
   b.insert(b.end(), type, type + 4);
   b.insert(b.end(), data.begin(), data.end());
-  put32(b, crc32(b.data() + 4, b.size() - 4) ^ 0xffffffffu);
+  put32(b, crc32(b.data() + 4, b.size() - 4));
   out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
 }
 

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/atomic_file.hpp"
 #include "smf/data/png_plot.hpp"
 
 namespace smf {

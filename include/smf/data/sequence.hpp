@@ -11,12 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/atomic_file.hpp"
 #include "smf/data/character.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/data/motion.hpp"
 #include "smf/data/npy.hpp"
+#include "smf/data/secondary_motion.hpp"
+#include "smf/io/read_json.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/geom/write_obj.hpp"
 
@@ -51,8 +53,10 @@ inline KeypointAnnotation character_annotation(const Character& ch) {
   return a;
 }
 
-// Deform a character by a motion (linear blend skinning) and extract its keypoints.
-inline Sequence animate(const Character& ch, const Motion& motion, const KeypointAnnotation& annotation) {
+// Deform a character by a motion (linear blend skinning, then the soft tissue's secondary motion
+// when its amplitude is above 0) and extract its keypoints from the deformed surface.
+inline Sequence animate(const Character& ch, const Motion& motion, const KeypointAnnotation& annotation,
+                        const SecondaryMotionOptions& secondary = {}) {
   validate_keypoint_annotation(annotation, ch.rest.num_faces(), ch.name);
   Sequence s;
   s.character = ch.name;
@@ -63,6 +67,10 @@ inline Sequence animate(const Character& ch, const Motion& motion, const Keypoin
   s.annotation = annotation;
   s.frames.reserve(size_t(motion.num_frames()));
   for (const Pose& p : motion.poses) s.frames.push_back(linear_blend_skinning(ch.rest.V, ch.weights, ch.skeleton, forward_kinematics(ch.skeleton, p)));
+  if (secondary.amplitude > 0) {
+    add_secondary_motion(s.frames, flesh_weights(ch.rest, ch.skeleton), motion.fps, secondary);
+    s.extra["secondary_motion"] = {{"amplitude", secondary.amplitude}, {"frequency", secondary.frequency}, {"damping", secondary.damping}};
+  }
   s.keypoints = keypoint_sequence(s.frames, ch.rest.F, annotation);
   s.extra["kind"] = body_kind_name(ch.skeleton.shape.kind);
   return s;
@@ -103,14 +111,7 @@ inline void write_sequence(const std::string& dir, const Sequence& s) {
 // meta.json of a sequence folder, with its required fields checked.
 inline nlohmann::json read_sequence_meta(const std::string& dir) {
   const std::string path = dir + "/meta.json";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open sequence metadata");
-  nlohmann::json meta;
-  try {
-    in >> meta;
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
-  }
+  nlohmann::json meta = read_json_file(path, "sequence metadata");
   if (!meta.is_object()) throw std::runtime_error(path + ": expected a JSON object");
   for (const char* key : {"fps", "source", "character", "motion", "frames", "vertices", "faces", "annotation"})
     if (!meta.contains(key)) throw std::runtime_error(path + ": missing field '" + key + "'");

@@ -23,6 +23,7 @@
 #include "smf/geom/laplace_eigenpairs.hpp"
 #include "smf/geom/mesh.hpp"
 #include "smf/geom/mesh_hash.hpp"
+#include "smf/io/atomic_file.hpp"
 
 namespace smf {
 
@@ -80,10 +81,7 @@ inline bool read_wks_cache(const std::string& path, uint64_t hash, Eigen::Index 
 }
 
 inline void write_wks_cache(const std::string& path, uint64_t hash, int k, const Eigen::MatrixXd& W) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error("face_wks: cannot write the cache file " + tmp);
+  write_file_atomic(path, [&](std::ostream& out) {
     const int64_t r = W.rows(), c = W.cols(), kk = k;
     out.write(kWksMagic, 8).write(reinterpret_cast<const char*>(&hash), 8).write(reinterpret_cast<const char*>(&r), 8);
     out.write(reinterpret_cast<const char*>(&c), 8).write(reinterpret_cast<const char*>(&kk), 8);
@@ -95,11 +93,7 @@ inline void write_wks_cache(const std::string& path, uint64_t hash, int k, const
       sum = (sum ^ b) * 1099511628211ull;
     }
     out.write(reinterpret_cast<const char*>(&sum), 8);
-    if (!out) throw std::runtime_error("face_wks: writing the cache file " + tmp + " failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("face_wks: cannot rename " + tmp + " to " + path + ": " + ec.message());
+  });
 }
 }  // namespace detail
 

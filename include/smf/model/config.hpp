@@ -71,6 +71,13 @@ struct SmfConfig {
   // trained on short sequences carries a state it never saw on long ones; "reset" keeps every
   // window in the state range of training, so it is the safe choice for long motions.
   std::string window_state = "carry";
+  // f_C also takes the frame's own Jacobians J(t) (temporal_module.hpp): the ODE is driven by the
+  // motion frame by frame; false: the paper's f_C, which sees the window's frames only through
+  // E_P's one token per face.
+  bool temporal_frame_input = false;
+  // f_C also takes the frame's keypoint displacements and their first and second differences:
+  // what drives motion that lags the pose (soft tissue), which Jacobians cannot show.
+  bool temporal_motion_input = false;
 
   // Loss and optimization.
   double jacobian_weight = 0.05;
@@ -185,7 +192,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoi
                                                 use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, rest_gate, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
-                                                enc_ff, augment, fc_hidden, time_dim, ode_method, window_state,
+                                                enc_ff, augment, fc_hidden, time_dim, ode_method, window_state, temporal_frame_input, temporal_motion_input,
                                                 jacobian_weight, velocity_weight, area_weighted_jacobian_loss,
                                                 lr, lr_min, kc_lr, grad_clip, character_height, seed)
 

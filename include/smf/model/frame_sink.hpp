@@ -18,12 +18,14 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "smf/data/npy.hpp"
 #include "smf/geom/write_obj.hpp"
+#include "smf/io/atomic_file.hpp"
 
 namespace smf {
 
@@ -63,21 +65,11 @@ class ObjFrameSink {
 class StreamedFrameFile {
  public:
   StreamedFrameFile(std::string path, int64_t frames, int64_t vertices, const std::string& header)
-      : path_(std::move(path)), tmp_(path_ + ".tmp"), frames_(frames), vertices_(vertices), row_(size_t(std::max<int64_t>(vertices, 0) * 3)) {
+      : path_(std::move(path)), frames_(frames), vertices_(vertices), row_(size_t(std::max<int64_t>(vertices, 0) * 3)) {
     if (frames < 0 || vertices <= 0) throw std::invalid_argument(path_ + ": a frame file needs frames >= 0 and vertices > 0");
-    if (!npy_detail::host_little_endian()) throw std::runtime_error(path_ + ": frame files are little-endian; big-endian hosts are not supported");
-    out_.open(tmp_, std::ios::binary | std::ios::trunc);
-    if (!out_) throw std::runtime_error(path_ + ": cannot open " + tmp_ + " for writing");
-    out_.write(header.data(), std::streamsize(header.size()));
-  }
-  StreamedFrameFile(const StreamedFrameFile&) = delete;
-  StreamedFrameFile& operator=(const StreamedFrameFile&) = delete;
-  ~StreamedFrameFile() {
-    if (!finished_) {
-      out_.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp_, ec);
-    }
+    if (!host_little_endian()) throw std::runtime_error(path_ + ": frame files are little-endian; big-endian hosts are not supported");
+    file_ = std::make_unique<AtomicFile>(path_);
+    file_->stream().write(header.data(), std::streamsize(header.size()));
   }
 
   void operator()(int64_t t, const Eigen::MatrixXd& V) {
@@ -88,29 +80,26 @@ class StreamedFrameFile {
                                   " values, expected " + std::to_string(vertices_) + " by 3");
     for (int64_t v = 0; v < vertices_; ++v)
       for (int c = 0; c < 3; ++c) row_[size_t(v * 3 + c)] = float(V(v, c));
-    out_.write(reinterpret_cast<const char*>(row_.data()), std::streamsize(row_.size() * sizeof(float)));
-    if (!out_) throw std::runtime_error(path_ + ": write failed at frame " + std::to_string(t));
+    std::ostream& out = file_->stream();
+    out.write(reinterpret_cast<const char*>(row_.data()), std::streamsize(row_.size() * sizeof(float)));
+    if (!out) throw std::runtime_error(path_ + ": write failed at frame " + std::to_string(t));
     ++written_;
   }
 
   // Closes the file and renames it into place; throws when frames are missing.
   void finish() {
-    if (finished_) return;
+    if (file_->committed()) return;
     if (written_ != frames_)
       throw std::logic_error(path_ + ": " + std::to_string(written_) + " of " + std::to_string(frames_) + " frames written");
-    out_.close();
-    if (!out_) throw std::runtime_error(path_ + ": closing " + tmp_ + " failed");
-    std::filesystem::rename(tmp_, path_);
-    finished_ = true;
+    file_->commit();
   }
   int64_t frames_written() const { return written_; }
 
  private:
-  std::string path_, tmp_;
+  std::string path_;
   int64_t frames_, vertices_, written_ = 0;
   std::vector<float> row_;
-  std::ofstream out_;
-  bool finished_ = false;
+  std::unique_ptr<AtomicFile> file_;  // uncommitted at destruction: its temporary is removed
 };
 
 namespace frame_sink_detail {

@@ -12,8 +12,8 @@
 //
 // Streaming: each frame's 2 x V x 3 floats go to a temporary sibling as they come (only the
 // per-frame min/max stays in memory); finish() checks all T frames came, writes the header, the
-// JSON and the binary chunk to `path`.tmp and renames it into place. An unfinished sink removes
-// its temporaries. Times are t / fps seconds; Y up, the target's own units (as frames.npy).
+// JSON and the binary chunk atomically (io/atomic_file.hpp). An unfinished sink removes its
+// temporary. Times are t / fps seconds; Y up, the target's own units (as frames.npy).
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -30,6 +30,7 @@
 
 #include "smf/data/npy.hpp"
 #include "smf/geom/vertex_normals.hpp"
+#include "smf/io/atomic_file.hpp"
 
 namespace smf {
 
@@ -44,7 +45,7 @@ class GlbFrameSink {
     if (group < 1) throw std::invalid_argument(path_ + ": group must be at least 1 frame");
     if (F_.cols() != 3 || F_.rows() < 1 || F_.minCoeff() < 0 || F_.maxCoeff() >= vertices)
       throw std::invalid_argument(path_ + ": faces must be #F by 3 indices into the " + std::to_string(vertices) + " vertices");
-    if (!npy_detail::host_little_endian()) throw std::runtime_error(path_ + ": .glb is little-endian; big-endian hosts are not supported");
+    if (!host_little_endian()) throw std::runtime_error(path_ + ": .glb is little-endian; big-endian hosts are not supported");
     const double bytes = double(frames) * double(block_bytes()) * 2 + double(F_.size()) * 4 + double(frames) * (4 + 4 * double(group)) + 1e6;
     if (bytes > double(std::numeric_limits<uint32_t>::max()))
       throw std::invalid_argument(path_ + ": " + std::to_string(frames) + " frames of " + std::to_string(vertices) +
@@ -58,7 +59,6 @@ class GlbFrameSink {
     std::error_code ec;
     data_.close();
     std::filesystem::remove(data_tmp_, ec);
-    if (!finished_) std::filesystem::remove(path_ + ".tmp", ec);
   }
 
   // V  #V by 3, frame t (in order)
@@ -89,19 +89,14 @@ class GlbFrameSink {
     const uint64_t frame_bytes = uint64_t(frames_) * 2 * block_bytes(), bin = frame_bytes + tail.size();
     const uint64_t total = 12 + 8 + json.size() + 8 + bin;
     if (total > std::numeric_limits<uint32_t>::max()) throw std::runtime_error(path_ + ": the .glb would exceed 4 GB");
-    const std::string tmp = path_ + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error(path_ + ": cannot open " + tmp + " for writing");
+    write_file_atomic(path_, [&](std::ostream& out) {
       put_u32(out, 0x46546C67), put_u32(out, 2), put_u32(out, uint32_t(total));  // "glTF", version 2
       put_u32(out, uint32_t(json.size())), put_u32(out, 0x4E4F534A), out.write(json.data(), std::streamsize(json.size()));  // JSON
       put_u32(out, uint32_t(bin)), put_u32(out, 0x004E4942);                                                              // BIN
       std::ifstream in(data_tmp_, std::ios::binary);
       out << in.rdbuf();
       out.write(tail.data(), std::streamsize(tail.size()));
-      if (!out) throw std::runtime_error(path_ + ": writing " + tmp + " failed");
-    }
-    std::filesystem::rename(tmp, path_);
+    });
     finished_ = true;
   }
 

@@ -107,10 +107,12 @@ class SmfModel : public nn::Module<T> {
 
   // z [W, K*D] for one window -> its Jacobians and centred vertices. prior [W, F, 9]: the
   // skinning prior's Jacobians of the window (skinning_jacobians), undefined for the rest prior.
+  // delta [W, K*D]: the window's keypoint displacements (displacements()), which the temporal
+  // module takes with config.temporal_motion_input (z itself without Kinetic Codes).
   WindowOutput<T> forward_window(const MeshInputs<T>& m, const MeshFeatures<T>& mf, const Var<T>& z,
-                                 TemporalState<T>& state, const Var<T>& prior = Var<T>()) const {
+                                 TemporalState<T>& state, const Var<T>& prior = Var<T>(), const Var<T>& delta = Var<T>()) const {
     Var<T> J = deformation.forward(mf.fd_part, m.J0, z, prior);  // [W, F, 9]
-    if (temporal) J = temporal->forward(J, m.J0, state);
+    if (temporal) J = temporal->forward(J, m.J0, state, delta.defined() || codes ? delta : z);
     J = gate_correction(J, prior, m.J0.value());
     const int64_t W = J.shape()[0], F = J.shape()[1];
     Var<T> X = poisson_solve(m.solver, reshape(J, {W, F, 3, 3}));

@@ -150,8 +150,11 @@ class StreamingInference {
       shape_error("StreamingInference", "codes must be [" + std::to_string(n) + ", " + std::to_string(KD) + "], got " + z.shape().str());
     NoGradGuard guard;
     const Var<T> codes = Var<T>::constant(z);
+    // the temporal module's motion input (config.temporal_motion_input): the displacements
+    const Var<T> delta = c.temporal_motion_input ? Var<T>::constant(model_.displacements(gamma, &target_.rest_keypoints)) : Var<T>();
+    auto motion = [&](int64_t start, int64_t len) { return delta.defined() ? slice(delta, 0, start, start + len) : Var<T>(); };
     if (model_.temporal && target_.cross_fade_windows && c.window >= 2 && c.window % 2 == 0)
-      return run_cross_faded(codes, gamma.data(), n, sink);
+      return run_cross_faded(codes, gamma.data(), n, sink, motion);
     std::vector<TemporalState<T>> state = initial_states();
     for (int64_t start = 0; start < n; start += c.window) {
       const int64_t w = std::min(int64_t(c.window), n - start);
@@ -160,7 +163,7 @@ class StreamingInference {
       if (model_.temporal)
         for (size_t i = 0; i < state.size(); ++i) {
           const Tensor<T> Jc = take_chunk(J, i);
-          add_chunk(J, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], state[i]).value(), Jc, nullptr);
+          add_chunk(J, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], state[i], motion(start, w)).value(), Jc, nullptr);
         }
       emit(J, prior, gamma.data(), start, sink);
     }
@@ -173,7 +176,8 @@ class StreamingInference {
   // every frame's correctives are the chains' mean weighted by a triangle over each window
   // (1 at its middle, 1/W at its ends), so no window edge shows. Frames [0, H) have
   // the first chain only. f_D runs once per frame; the temporal module twice.
-  void run_cross_faded(const Var<T>& codes, const T* g0, int64_t n, const FrameSink& sink) const {
+  template <class Motion>
+  void run_cross_faded(const Var<T>& codes, const T* g0, int64_t n, const FrameSink& sink, const Motion& motion) const {
     const int64_t H = model_.config.window / 2, blocks = (n + H - 1) / H;
     std::vector<TemporalState<T>> state[2] = {initial_states(), initial_states()};
     struct Block {
@@ -202,7 +206,7 @@ class StreamingInference {
       std::vector<TemporalState<T>>& chain = state[(a.start / H) % 2];
       for (size_t i = 0; i < chain.size(); ++i) {
         const Tensor<T> Jc = take_chunk(J, i);
-        add_chunk(C, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], chain[i]).value(), Jc, &w);
+        add_chunk(C, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], chain[i], motion(a.start, la + lb)).value(), Jc, &w);
       }
       for (int64_t u = 0; u < la + lb; ++u) {
         Block& k = u < la ? a : *b;

@@ -35,7 +35,7 @@
 #include <limits>
 #include <sstream>
 
-#include "smf/data/atomic_write.hpp"
+#include "smf/io/atomic_file.hpp"
 #include "smf/data/rng.hpp"
 #include "smf/model/losses.hpp"
 #include "smf/model/skinning_weight_net.hpp"
@@ -111,12 +111,12 @@ inline SequenceEvaluation evaluate_sequence(const SmfModel<float>& model, const 
   const Eigen::MatrixXd rest = m.rest.V.rowwise() - m.rest.V.colwise().mean();
   MeshFeatures<float> mf = model.mesh_features(m);
   TemporalState<float> state = model.initial_state(m);
-  Var<float> z = Var<float>::constant(s.codes);
+  Var<float> z = Var<float>::constant(s.codes), delta = Var<float>::constant(s.delta);
   SequenceEvaluation e;
   for (int t0 = 0; t0 < s.frames; t0 += W) {
     const int n = std::min(W, s.frames - t0);
     const WindowTargets gt = data.targets(i, t0, n);
-    auto out = model.forward_window(m, mf, slice(z, 0, t0, t0 + n), state, data.prior(i, t0, n));
+    auto out = model.forward_window(m, mf, slice(z, 0, t0, t0 + n), state, data.prior(i, t0, n), slice(delta, 0, t0, t0 + n));
     Var<float> Xg = Var<float>::constant(gt.X);
     e.loss += double(smf_loss(out.X, Xg, out.J, Var<float>::constant(gt.J), m.loss_bases(model.config.area_weighted_jacobian_loss),
                               model.config.jacobian_weight, model.config.velocity_weight).value()[0]) * n;
@@ -410,14 +410,16 @@ class Trainer {
     const MeshInputs<float>& m = data_->inputs(i);
     const int W = model_->config.window;
     auto [gamma, gt] = data_->rest_window(data_->sequence(i).character, W);
-    Var<float> z;
+    Var<float> z, delta;
     {
       NoGradGuard guard;  // the codes are frozen in this stage
-      z = Var<float>::constant(model_->motion_codes(gamma, &data_->character(data_->sequence(i).character).rest_keypoints));
+      const Tensor<float> d = model_->displacements(gamma, &data_->character(data_->sequence(i).character).rest_keypoints);
+      z = Var<float>::constant(model_->codes ? model_->codes->encode_sequence(d) : d), delta = Var<float>::constant(d);
     }
     TemporalState<float> state = model_->initial_state(m);
     MeshFeatures<float> mf = model_->mesh_features(m);
-    auto out = model_->forward_window(m, mf, z, state, skinning_jacobians(m, gamma.data(), W, model_->config.keypoint_dim, model_->config.local_corrective()));
+    auto out = model_->forward_window(m, mf, z, state, skinning_jacobians(m, gamma.data(), W, model_->config.keypoint_dim, model_->config.local_corrective()),
+                                      delta);
     Var<float> loss = smf_loss(out.X, Var<float>::constant(gt.X), out.J, Var<float>::constant(gt.J),
                                m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight, model_->config.velocity_weight);
     backward(loss);
@@ -437,13 +439,13 @@ class Trainer {
     const int h = full == 0 ? 1 : std::min(options_.window_count, full), len = full == 0 ? s.frames : W;
     const int first = full == 0 ? 0 : rng.below(full - h + 1);
     const int warm = options_.warmup_windows < 0 ? first : std::min(first, options_.warmup_windows);
-    Var<float> z = Var<float>::constant(s.codes);
+    Var<float> z = Var<float>::constant(s.codes), delta = Var<float>::constant(s.delta);
     TemporalState<float> state = model_->initial_state(m);
     if (model_->temporal && warm > 0) {
       NoGradGuard guard;
       MeshFeatures<float> mf0 = model_->mesh_features(m);
       for (int w = first - warm; w < first; ++w)
-        model_->forward_window(m, mf0, slice(z, 0, w * W, (w + 1) * W), state, data_->prior(i, w * W, W));
+        model_->forward_window(m, mf0, slice(z, 0, w * W, (w + 1) * W), state, data_->prior(i, w * W, W), slice(delta, 0, w * W, (w + 1) * W));
       state.detach();
     }
     MeshFeatures<float> mf = model_->mesh_features(m);
@@ -452,7 +454,7 @@ class Trainer {
     Var<float> total;
     for (int w = 0; w < h; ++w) {
       const int a = (first + w) * len;
-      auto out = model_->forward_window(m, mf, slice(z, 0, a, a + len), state, data_->prior(i, a, len));
+      auto out = model_->forward_window(m, mf, slice(z, 0, a, a + len), state, data_->prior(i, a, len), slice(delta, 0, a, a + len));
       Var<float> l = smf_loss(out.X, slice(Xg, 0, w * len, (w + 1) * len), out.J, slice(Jg, 0, w * len, (w + 1) * len),
                               m.loss_bases(model_->config.area_weighted_jacobian_loss), model_->config.jacobian_weight, model_->config.velocity_weight);
       total = total.defined() ? total + l : l;

@@ -41,6 +41,7 @@ struct TrainingSequence {
   Tensor<float> gamma;    // [T, K, D] keypoints (scaled; projected when D = 2)
   Eigen::MatrixXd keypoints3d;  // T by 66, scaled, never projected: skinning weights are fitted to 3D motion
   Tensor<float> codes;    // [T, K*D] motion codes z (after compute_codes)
+  Tensor<float> delta;    // [T, K*D] keypoint displacements gamma-delta (after compute_codes)
 };
 
 struct WindowTargets {
@@ -110,9 +111,13 @@ class TrainingData {
     for (auto& ch : characters_) model.apply_skinning_weights(ch.inputs);
   }
 
-  // z of every sequence from the model's (frozen) Kinetic Codes, or gamma-delta without them.
+  // z of every sequence from the model's (frozen) Kinetic Codes, or gamma-delta without them;
+  // gamma-delta itself beside it (the temporal module's motion input).
   void compute_codes(const SmfModel<float>& model) {
-    for (auto& s : sequences_) s.codes = model.motion_codes(s.gamma, &character(s.character).rest_keypoints);
+    for (auto& s : sequences_) {
+      s.delta = model.displacements(s.gamma, &character(s.character).rest_keypoints);
+      s.codes = model.codes ? model.codes->encode_sequence(s.delta) : s.delta;
+    }
   }
 
   Var<float> prior(int i, int t0, int n) const {

@@ -23,6 +23,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "smf/io/atomic_file.hpp"
+#include "smf/io/bytes.hpp"
 #include "smf/nn/adam.hpp"
 #include "smf/nn/module.hpp"
 
@@ -46,28 +48,6 @@ struct Checkpoint {
 
 namespace detail {
 
-inline uint32_t crc32(const unsigned char* p, std::size_t n, uint32_t crc = 0) {
-  static const auto table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xFF] ^ (crc >> 8);
-  return ~crc;
-}
-
-inline bool host_is_little_endian() {
-  const uint16_t one = 1;
-  unsigned char b;
-  std::memcpy(&b, &one, 1);
-  return b == 1;
-}
-
 // Appends little-endian values to a byte buffer.
 struct ByteWriter {
   std::vector<unsigned char> bytes;
@@ -75,7 +55,7 @@ struct ByteWriter {
   void put(U v) {
     unsigned char b[sizeof(U)];
     std::memcpy(b, &v, sizeof(U));
-    if (!host_is_little_endian()) std::reverse(b, b + sizeof(U));
+    if (!host_little_endian()) std::reverse(b, b + sizeof(U));
     bytes.insert(bytes.end(), b, b + sizeof(U));
   }
   void put_bytes(const void* p, std::size_t n) {
@@ -105,7 +85,7 @@ struct ByteReader {
     need(sizeof(U), what);
     unsigned char b[sizeof(U)];
     std::memcpy(b, bytes.data() + pos, sizeof(U));
-    if (!host_is_little_endian()) std::reverse(b, b + sizeof(U));
+    if (!host_little_endian()) std::reverse(b, b + sizeof(U));
     pos += sizeof(U);
     U v;
     std::memcpy(&v, b, sizeof(U));
@@ -136,7 +116,7 @@ void put_tensor(ByteWriter& w, const std::string& name, const Tensor<T>& t) {
   w.put<uint8_t>(std::is_same_v<T, float> ? 1 : 2);
   w.put<uint8_t>(uint8_t(t.rank()));
   for (int i = 0; i < t.rank(); ++i) w.put<uint64_t>(uint64_t(t.size(i)));
-  if (host_is_little_endian()) w.put_bytes(t.data(), t.bytes());
+  if (host_little_endian()) w.put_bytes(t.data(), t.bytes());
   else
     for (int64_t i = 0; i < t.numel(); ++i) w.put<T>(t[i]);
   w.put_crc_since(start);
@@ -197,21 +177,6 @@ inline std::vector<unsigned char> read_file_bytes(const std::string& path) {
   return bytes;
 }
 
-// Writes bytes to path.tmp.<pid>, flushes them to disk, then renames over path.
-inline void write_file_atomically(const std::string& path, const std::vector<unsigned char>& bytes) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw CheckpointError("checkpoint '" + path + "': cannot create temporary file '" + tmp + "'");
-  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  ok = std::fflush(f) == 0 && ok;
-  ok = ::fsync(::fileno(f)) == 0 && ok;
-  ok = std::fclose(f) == 0 && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw CheckpointError("checkpoint '" + path + "': writing failed (disk full or no permission?)");
-  }
-}
-
 struct ParsedHeader {
   nlohmann::json config, optimizer;
   uint32_t n_tensors = 0, n_optimizer = 0;
@@ -265,7 +230,11 @@ void write_checkpoint(const std::string& path, const Checkpoint<T>& c) {
   for (auto& nt : c.tensors) detail::put_tensor(w, nt.first, nt.second);
   for (auto& nt : c.optimizer_tensors) detail::put_tensor(w, nt.first, nt.second);
   w.put_crc_since(0);
-  detail::write_file_atomically(path, w.bytes);
+  try {
+    write_file_atomic(path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(w.bytes.data()), std::streamsize(w.bytes.size())); });
+  } catch (const std::runtime_error& e) {
+    throw CheckpointError(std::string("checkpoint ") + e.what());
+  }
 }
 
 // Reads and checks a whole checkpoint; tensors are converted to T.
