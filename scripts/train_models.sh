@@ -46,10 +46,12 @@ pair() {  # two trainings side by side (each a quoted option list); fails if eit
 pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --sw-edge-weight 100 --config '{$base,\"rest_gate\":0.05}'"
 pair "perframe --no-temporal --steps 2000 --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 --config '$small_lr'"
 train weights_only --kc-steps 0 --steps 0 --config "{$base}"
-export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3"; }
-export_to smf3d models/smf_3d.smfc reset
-export_to smf2d models/smf_2d.smfc reset
-export_to nokc "$runs/nokc.smfc" reset
+export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3" "${@:4}"; }
+# the models with a corrective filter it over frames (config.hpp corrective_smoothing; eval/probes/);
+# the per-frame ablation stays per frame, and learned weights alone have no corrective
+export_to smf3d models/smf_3d.smfc reset --corrective-smoothing 0.9
+export_to smf2d models/smf_2d.smfc reset --corrective-smoothing 0.9
+export_to nokc "$runs/nokc.smfc" reset --corrective-smoothing 0.9
 export_to perframe "$runs/perframe.smfc" reset
 export_to weights_only "$runs/weights_only.smfc" reset
 cp "$runs/smf3d/train_log.csv" models/smf_3d_train_log.csv

@@ -214,6 +214,66 @@ TEST_CASE("streaming inference: skinning prior with the rest gate equals forward
   }
 }
 
+TEST_CASE("streaming inference: corrective_smoothing filters the gated correction over frames, never the prior; rest keypoints give the rest mesh") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.deformation_prior = "skinning";
+  c.rest_gate = 0.05;
+  auto model_ptr = random_model(c);
+  const SmfModel<double>& model = *model_ptr;
+  const double smoothing = 0.8;
+  c.corrective_smoothing = smoothing;
+  SmfModel<double> smooth(c);
+  smooth.set_parameters(model.parameters());
+  Mesh mesh = target_mesh();
+  const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
+  InferenceOptions opt;
+  opt.face_chunk = 7;
+  opt.cross_fade_windows = false;
+  StreamingInference<double> inf(smooth, mesh, a, opt), plain(model, mesh, a, opt);
+  const InferenceTarget<double>& t = inf.target();
+  const int64_t n = 3 * c.window - 1, F = t.num_faces(), V = t.num_vertices(), KD = c.motion_dim();
+  Tensor<double> gamma = random_motion(n, 3);
+  for (int64_t i = 0; i < gamma.numel(); ++i) gamma[i] += t.rest_keypoints(i / 3 % kNumKeypoints, i % 3);
+  Collect got, unfiltered;
+  inf.run(gamma, got.sink());
+  plain.run(gamma, unfiltered.sink());
+  // The reference: the unsmoothed model's gated Jacobians window by window, c = J - J^S filtered
+  // from c_s(0) = c(0), then the Poisson solve and the placement.
+  NoGradGuard guard;
+  Var<double> z = Var<double>::constant(model.motion_codes(gamma, &t.rest_keypoints));
+  MeshFeatures<double> mf = model.mesh_features(t.inputs);
+  TemporalState<double> state = model.initial_state(t.inputs);
+  std::vector<double> cs;
+  std::vector<Eigen::MatrixXd> want;
+  for (int64_t s0 = 0; s0 < n; s0 += c.window) {
+    const int64_t w = std::min(int64_t(c.window), n - s0);
+    const Var<double> prior = window_prior(model, t, gamma, s0, w);
+    const Tensor<double> J = model.forward_window(t.inputs, mf, slice(z, 0, s0, s0 + w), state, prior).J.value();
+    for (int64_t f = 0; f < w; ++f) {
+      Tensor<double> Jf = Tensor<double>::empty({1, F, 3, 3});
+      for (int64_t j = 0; j < F * 9; ++j) {
+        const double js = prior.value()[f * F * 9 + j], corr = J[f * F * 9 + j] - js;
+        if (cs.size() < size_t(F * 9)) cs.push_back(corr);
+        cs[size_t(j)] = smoothing * cs[size_t(j)] + (1 - smoothing) * corr;
+        Jf[j] = js + cs[size_t(j)];
+      }
+      const Tensor<double> X = poisson_solve(t.inputs.solver, Var<double>::constant(Jf)).value();
+      ConstMatrixMap<double> Xf(X.data(), V, 3);
+      want.push_back(t.placement.place(Xf, gamma.data() + (s0 + f) * KD, gamma.data()) / t.scale);
+    }
+  }
+  CHECK(max_diff(got.frames, want) < 1e-9);
+  CHECK(max_diff(got.frames, unfiltered.frames) > 1e-4);  // the filter did something
+  CHECK((got.frames[0] - unfiltered.frames[0]).cwiseAbs().maxCoeff() < 1e-9);  // from c_s(0) = c(0)
+  Tensor<double> still = Tensor<double>::empty({n, kNumKeypoints, 3});
+  for (int64_t i = 0; i < still.numel(); ++i) still[i] = t.rest_keypoints(i / 3 % kNumKeypoints, i % 3);
+  Collect rest;
+  inf.run(still, rest.sink());
+  for (const Eigen::MatrixXd& X : rest.frames) CHECK((X - mesh.V).cwiseAbs().maxCoeff() < 1e-9 * 100.0);
+  c.deformation_prior = "rest", c.rest_gate = 0;
+  CHECK_THROWS_WITH_AS(SmfModel<double>{c}, doctest::Contains("corrective_smoothing needs the skinning prior"), std::invalid_argument);
+}
+
 TEST_CASE("streaming inference: without the temporal module, streaming equals one forward_window on the whole motion") {
   SmfConfig c = SmfConfig::preset("tiny");
   c.use_temporal = false;

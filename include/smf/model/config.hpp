@@ -47,6 +47,11 @@ struct SmfConfig {
   // where the prior leaves a face as at rest: held at its rest keypoints a target is its rest mesh
   // exactly. 0: no gate.
   double rest_gate = 0;
+  // corrective_smoothing a in [0, 1) (skinning prior): at inference (StreamingInference) the
+  // correction c = J - J^S (after the gate) is filtered over frames, c_s(t) = a c_s(t-1) + (1-a) c(t),
+  // from c_s(0) = c(0). The per-frame correction carries the motion codes' frame-to-frame noise
+  // (eval/probes/README.md); the prior itself is never delayed. 0: none (training never applies it).
+  double corrective_smoothing = 0;
 
   // Kinetic Codes autoencoder.
   int kc_dim = 128, kc_layers = 2, kc_heads = 4, kc_ff = 256;
@@ -156,6 +161,9 @@ struct SmfConfig {
     widths(sw_hidden, "sw_hidden"), in_range(sw_smoothing, 0, 100, "sw_smoothing");
     finite(rest_gate, 0, false, "rest_gate");
     if (rest_gate > 0 && !skinning_prior()) throw std::invalid_argument("SmfConfig: rest_gate needs the skinning prior");
+    if (!(corrective_smoothing >= 0 && corrective_smoothing < 1))
+      throw std::invalid_argument("SmfConfig: corrective_smoothing must be in [0, 1), got " + std::to_string(corrective_smoothing));
+    if (corrective_smoothing > 0 && !skinning_prior()) throw std::invalid_argument("SmfConfig: corrective_smoothing needs the skinning prior");
     if (displacement_origin != "first_frame" && displacement_origin != "rest")
       throw std::invalid_argument("SmfConfig: displacement_origin must be first_frame or rest, got '" + displacement_origin + "'");
     if (window_state != "carry" && window_state != "reset")
@@ -189,7 +197,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, rest_gate, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, rest_gate, corrective_smoothing, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state, temporal_frame_input, temporal_motion_input,

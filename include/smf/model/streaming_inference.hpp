@@ -156,6 +156,7 @@ class StreamingInference {
     if (model_.temporal && target_.cross_fade_windows && c.window >= 2 && c.window % 2 == 0)
       return run_cross_faded(codes, gamma.data(), n, sink, motion);
     std::vector<TemporalState<T>> state = initial_states();
+    Tensor<T> smoothed;  // config.corrective_smoothing's filtered correction of the last frame
     for (int64_t start = 0; start < n; start += c.window) {
       const int64_t w = std::min(int64_t(c.window), n - start);
       Var<T> prior;
@@ -165,7 +166,7 @@ class StreamingInference {
           const Tensor<T> Jc = take_chunk(J, i);
           add_chunk(J, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], state[i], motion(start, w)).value(), Jc, nullptr);
         }
-      emit(J, prior, gamma.data(), start, sink);
+      emit(J, prior, gamma.data(), start, sink, smoothed);
     }
   }
 
@@ -180,6 +181,7 @@ class StreamingInference {
   void run_cross_faded(const Var<T>& codes, const T* g0, int64_t n, const FrameSink& sink, const Motion& motion) const {
     const int64_t H = model_.config.window / 2, blocks = (n + H - 1) / H;
     std::vector<TemporalState<T>> state[2] = {initial_states(), initial_states()};
+    Tensor<T> smoothed;  // as in run_codes
     struct Block {
       int64_t start = 0;
       Tensor<T> J, corr;  // [len, F, 9] f_D's Jacobians, weighted correctives
@@ -219,7 +221,7 @@ class StreamingInference {
       const int64_t F9 = target_.num_faces() * 9;
       for (int64_t v = 0; v < k.J.size(0); ++v)
         for (int64_t j = 0; j < F9; ++j) k.J[v * F9 + j] += k.corr[v * F9 + j] / k.weight[size_t(v)];
-      emit(k.J, k.prior, g0, k.start, sink);
+      emit(k.J, k.prior, g0, k.start, sink, smoothed);
     };
     Block prev = block(0);
     for (int64_t b = 1; b < blocks; ++b) {
@@ -275,9 +277,11 @@ class StreamingInference {
 
   // The corrected Jacobians J [w, F, 9] of frames [start, start + w) and their prior: the rest
   // gate (SmfModel::gate_correction), one Poisson solve, placement, the target's units, each frame to the sink.
-  void emit(const Tensor<T>& J, const Var<T>& prior, const T* g0, int64_t start, const FrameSink& sink) const {
+  // smoothed [F, 9]: the filtered correction of the frame before `start` (empty before the first)
+  void emit(const Tensor<T>& J, const Var<T>& prior, const T* g0, int64_t start, const FrameSink& sink, Tensor<T>& smoothed) const {
     const int64_t w = J.size(0), F = J.size(1), V = target_.num_vertices(), KD = model_.config.motion_dim();
-    const Var<T> Jg = model_.gate_correction(Var<T>::constant(J), prior, target_.inputs.J0.value());
+    Var<T> Jg = model_.gate_correction(Var<T>::constant(J), prior, target_.inputs.J0.value());
+    if (model_.config.corrective_smoothing > 0) Jg = Var<T>::constant(smooth_correction(Jg.value(), prior, smoothed));
     const Tensor<T> X = poisson_solve(target_.inputs.solver, reshape(Jg, {w, F, 3, 3})).value();  // [w, V, 3]
     Eigen::MatrixXd out(V, 3);
     for (int64_t t = 0; t < w; ++t) {
@@ -286,6 +290,25 @@ class StreamingInference {
       out = (Xt.template cast<double>().rowwise() + tau) / target_.scale;
       sink(start + t, out);
     }
+  }
+
+  // J [w, F, 9] corrected Jacobians, prior [w, F, P] -> J^S + c_s frame by frame (config.corrective_smoothing)
+  Tensor<T> smooth_correction(const Tensor<T>& J, const Var<T>& prior, Tensor<T>& smoothed) const {
+    const int64_t w = J.size(0), F9 = J.size(1) * 9, P = prior.shape()[2];
+    const T a = T(model_.config.corrective_smoothing);
+    const Tensor<T>& S = prior.value();
+    Tensor<T> out = J;
+    if (smoothed.numel() != F9) {  // the first frame: c_s(0) = c(0)
+      smoothed = Tensor<T>::empty({J.size(1), 9});
+      for (int64_t j = 0; j < F9; ++j) smoothed[j] = J[j] - S[(j / 9) * P + j % 9];
+    }
+    for (int64_t t = 0; t < w; ++t)
+      for (int64_t j = 0; j < F9; ++j) {
+        const T js = S[(t * F9 / 9 + j / 9) * P + j % 9];
+        smoothed[j] = a * smoothed[j] + (T(1) - a) * (J[t * F9 + j] - js);
+        out[t * F9 + j] = js + smoothed[j];
+      }
+    return out;
   }
 
   void check_motion(const Tensor<T>& gamma) const {
