@@ -34,7 +34,7 @@ Decoded decode(const std::string& path) {
     const uint32_t n = be32(b, at);
     const std::string type(b.begin() + ptrdiff_t(at + 4), b.begin() + ptrdiff_t(at + 8));
     REQUIRE(at + 12 + n <= b.size());
-    CHECK((png_plot_detail::crc32(b.data() + at + 4, n + 4) ^ 0xffffffffu) == be32(b, at + 8 + n));
+    CHECK(crc32(b.data() + at + 4, n + 4) == be32(b, at + 8 + n));
     const std::vector<uint8_t> data(b.begin() + ptrdiff_t(at + 8), b.begin() + ptrdiff_t(at + 8 + n));
     if (type == "IHDR") {
       d.width = be32(data, 0), d.height = be32(data, 4);
