@@ -11,7 +11,7 @@ seconds="${1:-60}"
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(npy npy_rows bvh joint_map md2 obj annotation coco openpose checkpoint dataset_split
-                                      sequence_meta assimp_gltf assimp_dae)
+                                      sequence_meta)  # assimp_gltf, assimp_dae: by name (Debian's libassimp leaks on damaged glTF)
 command -v clang++ > /dev/null || { echo "fuzz: clang++ not installed (apt-get install clang): skipped" >&2; exit 77; }
 out=build/fuzz
 mkdir -p "$out/findings"
@@ -50,7 +50,11 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   for f in $(seed "$t"); do [ -f "$f" ] && cp -n "$f" "$corpus/" 2>/dev/null || true; done
   echo "fuzz: $t for ${seconds}s" >&2
-  if ! SMF_FUZZ_TARGET="$t" "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  # Debian's libassimp (uninstrumented, outside the project) leaks on some damaged glTF files:
+  # its leaks are not findings; its crashes and everything in smf still are.
+  leaks=1
+  case "$t" in assimp_*) leaks=0 ;; esac
+  if ! ASAN_OPTIONS="detect_leaks=$leaks" SMF_FUZZ_TARGET="$t" "$bin" -detect_leaks="$leaks" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
       -artifact_prefix="$out/findings/$t-" -print_final_stats=1 "$corpus" > "$out/$t.log" 2>&1; then
     echo "fuzz: $t FOUND something: $out/$t.log, $out/findings/$t-*" >&2
     status=1
