@@ -1,0 +1,380 @@
+#pragma once
+// auto_annotate_humanoid(V, F) -> the 22 SMPL-order keypoints of a standing humanoid (T- or
+// A-pose, Y up, any facing about Y, any tessellation, several components, any genus), found from
+// the geometry alone, with a confidence per keypoint and the keypoint faces (annotation_from_joints
+// with the radius rule of the generated characters: 1.35 x the joint's depth below the surface).
+// A mesh it cannot read as a humanoid is refused with AutoAnnotationRefused, naming the keypoint
+// that failed and why.
+//
+// How (all in a frame scaled to 1.7 m, soles at y = 0; distances are shortest paths on
+// vertex_graph, components joined at their nearest vertices):
+//  1. Extremities: farthest-point sampling from the vertex nearest the surface's centroid; a
+//     humanoid has five clear ones (the sixth is much nearer): the highest is the head top, the
+//     two lowest the toes, the other two the finger tips (refused when these lie as low as the
+//     feet: four legs).
+//  2. Crotch: the vertex minimising the larger of its distances to the two toes (where the legs
+//     meet). Facing: the toes point forward from the shins (horizontal slices); left is +X.
+//  3. Legs: horizontal slices of each leg (the faces nearer to its toe than to the other toe): the
+//     knee and upper thigh centres; hip height = crotch + the thigh's radius; ankle and foot at
+//     fixed heights above the sole, on the shin's line and towards the toe.
+//  4. Arms: rings at growing distance t from each finger tip (contour_centroid of the distance
+//     field): their centres are the arm's axis; the ring's length jumps where it reaches the
+//     torso (the armpit): shoulder there, wrist a hand's length from the tip, elbow between.
+//  5. Trunk: pelvis above the hips; spine1-3 and neck at fixed fractions from the pelvis to the
+//     neck (the neck as far above the pelvis as the shoulders are over 0.9), on the centres of
+//     horizontal slices of the trunk (arms and legs masked out); head above the neck; collars
+//     between neck and shoulders.
+// The fractions follow the project's skeleton (data/skeleton.hpp) and were tuned on generated
+// characters of seeds 1-8 (eval/annotation/README.md measures others, genus-1 ones, sydney.md2).
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "smf/data/contour_centroid.hpp"
+#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints.hpp"
+#include "smf/data/vertex_graph.hpp"
+#include "smf/geom/face_areas.hpp"
+
+namespace smf {
+
+// Thrown when the mesh cannot be read as a humanoid; `keypoint` is the one that failed.
+struct AutoAnnotationRefused : std::runtime_error {
+  int keypoint;
+  AutoAnnotationRefused(int k, const std::string& why)
+      : std::runtime_error("cannot annotate as a humanoid: keypoint '" + keypoint_names()[size_t(k)] + "': " + why), keypoint(k) {}
+};
+
+// What the landmarks measured, in the working frame (1.7 m tall, soles at y = 0, metres), for
+// reports and tuning: named values and each arm's axis (ring centres at t = 0.01, 0.02, ... m from
+// the finger tip, canonical frame: x left, y up, z front).
+struct AutoAnnotationTrace {
+  std::vector<std::pair<std::string, double>> values;
+  std::array<std::vector<Eigen::RowVector3d>, 2> arm_axis;  // left, right
+  Eigen::MatrixXd joints;  // 22 by 3, the working frame
+  Eigen::RowVector3d origin = Eigen::RowVector3d::Zero();  // working = ((mesh - origin) * scale) * rotation
+  double scale = 1;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+};
+
+struct AutoAnnotationOptions {
+  double min_confidence = 0.5;  // refuse when a keypoint's confidence is below this
+  double radius_scale = 1.35;   // annotation radius = radius_scale x joint depth (character_annotation's rule)
+  AutoAnnotationTrace* trace = nullptr;  // filled when set
+};
+
+struct AutoAnnotation {
+  Eigen::MatrixXd joints;                      // 22 by 3 interior joint positions, mesh coordinates
+  std::array<double, kNumKeypoints> confidence{};  // 0..1 per keypoint
+  std::array<std::string, kNumKeypoints> basis;    // what each keypoint rests on, for the report
+  KeypointAnnotation annotation;               // the keypoint faces
+  Eigen::Vector3d facing = Eigen::Vector3d::UnitZ();  // the character's front, mesh coordinates
+  Eigen::Vector3d left = Eigen::Vector3d::UnitX();
+};
+
+namespace auto_annotation_detail {
+
+constexpr double kHeight = 1.7;       // the working frame's height
+constexpr double kSpineBehind = 0.012;  // the spine lies this far behind the trunk section's centre
+constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
+
+inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
+
+// Faces with at least two of their vertices satisfying pred.
+template <class Pred>
+std::vector<char> face_mask(const Eigen::MatrixXi& F, Pred pred) {
+  std::vector<char> m(size_t(F.rows()), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) m[size_t(f)] = int(pred(F(f, 0))) + int(pred(F(f, 1))) + int(pred(F(f, 2))) >= 2;
+  return m;
+}
+
+}  // namespace auto_annotation_detail
+
+// V  #V by 3 vertices (Y up, standing), F  #F by 3 faces
+inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                             const AutoAnnotationOptions& opt = {}) {
+  using namespace auto_annotation_detail;
+  const int nv = int(V.rows());
+  if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument("auto_annotate_humanoid: V and F must have 3 columns");
+  if (F.rows() < 20) throw std::invalid_argument("auto_annotate_humanoid: the mesh has " + std::to_string(F.rows()) + " faces; too few for a body");
+  if (F.minCoeff() < 0 || F.maxCoeff() >= nv)
+    throw std::invalid_argument("auto_annotate_humanoid: a face index is outside [0, " + std::to_string(nv) + ")");
+  if (!V.allFinite()) throw std::invalid_argument("auto_annotate_humanoid: a vertex is not finite");
+  enum { kPelvis = 0, kLHip = 1, kRHip = 2, kSpine1 = 3, kLKnee = 4, kRKnee = 5, kSpine2 = 6, kLAnkle = 7, kRAnkle = 8,
+         kSpine3 = 9, kLFoot = 10, kRFoot = 11, kNeck = 12, kLCollar = 13, kRCollar = 14, kHead = 15, kLShoulder = 16,
+         kRShoulder = 17, kLElbow = 18, kRElbow = 19, kLWrist = 20, kRWrist = 21 };
+
+  // --- working frame: soles on y = 0, 1.7 m tall, centred in x and z.
+  std::vector<char> used(size_t(nv), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) used[size_t(F(f, c))] = 1;
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int v = 0; v < nv; ++v)
+    if (used[size_t(v)]) lo = lo.cwiseMin(V.row(v)), hi = hi.cwiseMax(V.row(v));
+  const double height = hi.y() - lo.y();
+  if (!(height > 0)) throw std::invalid_argument("auto_annotate_humanoid: the mesh is flat along Y (Y must be up)");
+  const double s = kHeight / height;
+  const Eigen::RowVector3d origin(0.5 * (lo.x() + hi.x()), lo.y(), 0.5 * (lo.z() + hi.z()));
+  Eigen::MatrixXd U = (V.rowwise() - origin) * s;
+  for (int v = 0; v < nv; ++v)
+    if (!used[size_t(v)]) U.row(v).setZero();
+
+  const VertexGraph G = vertex_graph(U, F);
+  const Eigen::VectorXd A = face_areas(U, F);
+  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) centroid += A[f] * (U.row(F(f, 0)) + U.row(F(f, 1)) + U.row(F(f, 2))) / 3.0;
+  centroid /= std::max(A.sum(), 1e-300);
+  int seed = -1;
+  for (int v = 0; v < nv; ++v)
+    if (used[size_t(v)] && (seed < 0 || (U.row(v) - centroid).squaredNorm() < (U.row(seed) - centroid).squaredNorm())) seed = v;
+
+  // --- 1. five extremities by farthest-point sampling.
+  Eigen::VectorXd dmin = graph_distances(G, {seed});
+  std::vector<int> tip;
+  std::vector<Eigen::VectorXd> dist;
+  std::vector<double> gap;
+  for (int i = 0; i < 6; ++i) {
+    int best = -1;
+    for (int v = 0; v < nv; ++v)
+      if (used[size_t(v)] && std::isfinite(dmin[v]) && (best < 0 || dmin[v] > dmin[best])) best = v;
+    gap.push_back(dmin[best]);
+    if (i == 5) break;
+    tip.push_back(best);
+    dist.push_back(graph_distances(G, {best}));
+    dmin = dmin.cwiseMin(dist.back());
+  }
+  std::vector<int> order = {0, 1, 2, 3, 4};  // by height of the tip
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return U(tip[size_t(a)], 1) < U(tip[size_t(b)], 1); });
+  const int iFa = order[0], iFb = order[1], iHa = order[2], iHb = order[3], iHead = order[4];
+  // Which keypoint names the 5th extremity's role (the weakest) in a refusal.
+  auto role_keypoint = [&](int i) { return i == iHead ? int(kHead) : (i == iFa || i == iFb) ? int(kLFoot) : int(kLWrist); };
+  const double c_ext = clamp01((1.0 - gap[5] / gap[4]) / 0.2);
+  if (c_ext < opt.min_confidence) {
+    std::ostringstream m;
+    m.precision(2);
+    m << "no fifth distinct extremity: after the head, hands and feet, the next farthest point is " << gap[5] / gap[4]
+      << " times as far as the fifth (a humanoid's is at most 0.85); the mesh has no clear limbs";
+    throw AutoAnnotationRefused(role_keypoint(4), m.str());
+  }
+  auto tipy = [&](int i) { return U(tip[size_t(i)], 1); };
+  if (tipy(iHead) < 0.85 * kHeight)
+    throw AutoAnnotationRefused(kHead, "the highest extremity is not at the top of the mesh");
+  if (tipy(iFb) > 0.15 * kHeight)
+    throw AutoAnnotationRefused(kLFoot, "two of the extremities should be feet at the bottom of the mesh; the second lowest is at " +
+                                            std::to_string(int(100 * tipy(iFb) / kHeight)) + "% of the height");
+  if (tipy(iHa) < 0.3 * kHeight) {
+    std::ostringstream m;
+    m << "the extremities taken for the hands lie at " << int(100 * tipy(iHa) / kHeight) << "% and "
+      << int(100 * tipy(iHb) / kHeight) << "% of the height, as low as feet: more than two legs, not a standing humanoid";
+    throw AutoAnnotationRefused(kLWrist, m.str());
+  }
+  const Eigen::VectorXd &dFa = dist[size_t(iFa)], &dFb = dist[size_t(iFb)], &dHa = dist[size_t(iHa)], &dHb = dist[size_t(iHb)];
+  const Eigen::VectorXd& dHead = dist[size_t(iHead)];
+
+  // --- 2. crotch and facing.
+  int crotch = -1;
+  for (int v = 0; v < nv; ++v)
+    if (used[size_t(v)] && std::isfinite(dFa[v]) && (crotch < 0 || std::max(dFa[v], dFb[v]) < std::max(dFa[crotch], dFb[crotch]))) crotch = v;
+  const double crotch_y = U(crotch, 1);
+  const double c_crotch = clamp01(std::min((crotch_y - 0.25 * kHeight), (0.62 * kHeight - crotch_y)) / (0.05 * kHeight));
+  if (c_crotch < opt.min_confidence)
+    throw AutoAnnotationRefused(kPelvis, "the legs meet at " + std::to_string(int(100 * crotch_y / kHeight)) +
+                                             "% of the height (a humanoid's crotch is at 30-57%)");
+  const Eigen::VectorXd Y = U.col(1);
+  const std::vector<char> leg_a = face_mask(F, [&](int v) { return dFa[v] < dFb[v]; });
+  const std::vector<char> leg_b = face_mask(F, [&](int v) { return dFb[v] < dFa[v]; });
+  auto slice = [&](const std::vector<char>& mask, double y) { return contour_centroid(U, F, Y, y, mask); };
+  const double shin_y = 0.2 * crotch_y;
+  const Contour shin_a = slice(leg_a, shin_y), shin_b = slice(leg_b, shin_y);
+  if (shin_a.length == 0 || shin_b.length == 0) throw AutoAnnotationRefused(kLAnkle, "no cross-section of a shin");
+  Eigen::Vector3d lateral = (U.row(tip[size_t(iHa)]) - U.row(tip[size_t(iHb)])).transpose();
+  lateral.y() = 0;
+  if (lateral.norm() < 0.15) lateral = (shin_a.centroid - shin_b.centroid).transpose(), lateral.y() = 0;
+  if (lateral.norm() < 1e-6) throw AutoAnnotationRefused(kLHip, "no left-right direction: hands and legs coincide");
+  lateral.normalize();
+  Eigen::Vector3d fwd(-lateral.z(), 0, lateral.x());
+  double toes = 0;
+  for (const auto& [i, sh] : {std::pair<int, const Contour*>{iFa, &shin_a}, {iFb, &shin_b}})
+    toes += 0.5 * (U.row(tip[size_t(i)]) - sh->centroid).dot(fwd.transpose());
+  if (toes < 0) fwd = -fwd, toes = -toes;
+  const double c_facing = clamp01(toes / 0.04);
+  if (c_facing < opt.min_confidence)
+    throw AutoAnnotationRefused(kLFoot, "no facing: the toes stick out from the shins by " + std::to_string(int(100 * toes)) +
+                                            " cm to the front or back (want 2 cm or more)");
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitY(), left = up.cross(fwd).normalized();
+  // Canonical coordinates: x = left, y = up, z = front.
+  Eigen::Matrix3d R;
+  R.col(0) = left, R.col(1) = up, R.col(2) = fwd;
+  const Eigen::MatrixXd C = U * R;
+  const bool a_is_left_foot = (shin_a.centroid * R)(0) > (shin_b.centroid * R)(0);
+  const bool a_is_left_hand = C(tip[size_t(iHa)], 0) > C(tip[size_t(iHb)], 0);
+  const Eigen::VectorXd& dLF = a_is_left_foot ? dFa : dFb;
+  const Eigen::VectorXd& dRF = a_is_left_foot ? dFb : dFa;
+  const Eigen::VectorXd& dLH = a_is_left_hand ? dHa : dHb;
+  const Eigen::VectorXd& dRH = a_is_left_hand ? dHb : dHa;
+  const int tipLF = tip[size_t(a_is_left_foot ? iFa : iFb)], tipRF = tip[size_t(a_is_left_foot ? iFb : iFa)];
+  const std::vector<char>& legL = a_is_left_foot ? leg_a : leg_b;
+  const std::vector<char>& legR = a_is_left_foot ? leg_b : leg_a;
+
+  AutoAnnotationTrace dummy;
+  AutoAnnotationTrace& tr = opt.trace ? *opt.trace : dummy;
+  tr = AutoAnnotationTrace{};
+  tr.origin = origin, tr.scale = s, tr.rotation = R;
+  auto note = [&](const std::string& name, double v) { tr.values.emplace_back(name, v); };
+  note("extremity_ratio", gap[5] / gap[4]);
+  note("crotch_y", crotch_y);
+  note("toes_forward", toes);
+  AutoAnnotation out;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(kNumKeypoints, 3);  // canonical frame
+  std::array<double, kNumKeypoints> conf;
+  conf.fill(c_ext);
+
+  // --- 3. legs.
+  double hip_y = 0;
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<char>& leg = side == 0 ? legL : legR;
+    const int toe = side == 0 ? tipLF : tipRF;
+    auto cslice = [&](double y) {
+      Contour c = slice(leg, y);
+      c.centroid = c.centroid * R;
+      return c;
+    };
+    const Contour thigh = cslice(crotch_y - 0.08);
+    const Contour shin = cslice(shin_y);
+    if (thigh.length == 0) throw AutoAnnotationRefused(kLHip + side, "no cross-section of the thigh below the crotch");
+    const double thigh_r = thigh.length / (2 * M_PI);
+    note(side == 0 ? "left_thigh_r" : "right_thigh_r", thigh_r);
+    // the hip 10.5 cm above the crotch, within the heights humans have (legs fused by a coarse
+    // tessellation put the crotch too low)
+    const double hy = std::clamp(crotch_y + 0.105, 0.49 * kHeight, 0.57 * kHeight);
+    hip_y += 0.5 * hy;
+    J.row(kLHip + side) << thigh.centroid.x(), hy, thigh.centroid.z();
+    const double ankle_y = 0.064, knee_y = ankle_y + 0.47 * (hy - ankle_y);
+    const Contour knee = cslice(knee_y);
+    if (knee.length == 0) throw AutoAnnotationRefused(kLKnee + side, "no cross-section of the leg at knee height");
+    J.row(kLKnee + side) << knee.centroid.x(), knee_y, knee.centroid.z();
+    // ankle on the line knee -> shin, at the ankle's height
+    const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.centroid.x(), shin_y, shin.centroid.z());
+    const double t = (ankle_y - knee_y) / (shin_y - knee_y);
+    J.row(kLAnkle + side) = k3 + t * (s3 - k3);
+    // foot: 75% of the way from the ankle to the toes' front, low in the foot
+    double front = C(toe, 2);
+    for (int v = 0; v < nv; ++v)
+      if ((side == 0 ? dLF[v] < dRF[v] : dRF[v] < dLF[v]) && C(v, 1) < 0.1) front = std::max(front, C(v, 2));
+    Eigen::RowVector3d foot = J.row(kLAnkle + side);
+    foot.z() += 0.75 * (front - foot.z());
+    foot.y() = 0.014;
+    J.row(kLFoot + side) = foot;
+    for (int k : {kLHip, kLKnee, kLAnkle, kLFoot}) conf[size_t(k + side)] = std::min({c_ext, c_crotch, c_facing});
+  }
+  J.row(kPelvis) = 0.5 * (J.row(kLHip) + J.row(kRHip));
+  J(kPelvis, 1) = hip_y + 0.051;
+  conf[kPelvis] = std::min(c_ext, c_crotch);
+
+  // --- 4. arms: rings at distance t from the finger tip.
+  double sh_y = 0;
+  std::array<double, 2> c_arm{};
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::VectorXd& d = side == 0 ? dLH : dRH;
+    const double step = 0.01;
+    std::vector<Contour> ring;
+    for (double t = step; t < 1.2; t += step) {
+      Contour c = contour_centroid(U, F, d, t);
+      c.centroid = c.centroid * R;
+      ring.push_back(c);
+    }
+    auto at = [&](double t) {
+      const double u = std::clamp(t / step - 1, 0.0, double(ring.size() - 1));
+      const size_t i = std::min(size_t(u), ring.size() - 2);
+      const double w = u - double(i);
+      return Eigen::RowVector3d((1 - w) * ring[i].centroid + w * ring[i + 1].centroid);
+    };
+    // the forearm's ring length, then the first t where the ring is much longer: the armpit
+    // the wrist: a hand's length back from the hand's far end, on the forearm's line (the
+    // forearm rings at 0.2-0.35 m from the tip); then the ring nearest to it
+    const Eigen::RowVector3d f0 = at(0.2), f1 = at(0.35);
+    if (!((f0 - f1).norm() > 0.02)) throw AutoAnnotationRefused(kLWrist + side, "no forearm: the rings from the finger tip do not advance");
+    const Eigen::RowVector3d fdir = (f0 - f1).normalized();
+    double reach = -std::numeric_limits<double>::infinity();
+    for (int v = 0; v < nv; ++v)
+      if (d[v] < 0.3) reach = std::max(reach, (C.row(v) - f0).dot(fdir));
+    const Eigen::RowVector3d wrist = f0 + (reach - kHandLength) * fdir;
+    double t_w = step;
+    for (size_t i = 0; i < ring.size() && step * double(i + 1) < 0.5; ++i)
+      if ((ring[i].centroid - wrist).norm() < (at(t_w) - wrist).norm()) t_w = step * double(i + 1);
+    note(side == 0 ? "left_wrist_t" : "right_wrist_t", t_w);
+    std::vector<double> fore;
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const double t = step * double(i + 1);
+      if (t >= t_w && t <= t_w + 0.2) fore.push_back(ring[i].length);
+    }
+    std::sort(fore.begin(), fore.end());
+    const double l_fore = fore.empty() ? 0 : fore[fore.size() / 2];
+    double t_pit = -1;
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const double t = step * double(i + 1);
+      if (t > t_w + 0.15 && ring[i].length > 2.2 * l_fore) { t_pit = t; break; }
+    }
+    c_arm[size_t(side)] = t_pit > 0 ? 1.0 : 0.0;
+    note(side == 0 ? "left_armpit_t" : "right_armpit_t", t_pit);
+    note(side == 0 ? "left_forearm_ring" : "right_forearm_ring", l_fore);
+    for (const Contour& c : ring) tr.arm_axis[size_t(side)].push_back(c.centroid);
+    if (t_pit < 0) throw AutoAnnotationRefused(kLShoulder + side, "the arm never meets the trunk (no armpit along it)");
+    const double t_sh = t_pit - 0.025;
+    J.row(kLWrist + side) = wrist;
+    J.row(kLShoulder + side) = at(t_sh);
+    J.row(kLElbow + side) = at(t_w + 0.47 * (t_sh - t_w));
+    sh_y += 0.5 * J(kLShoulder + side, 1);
+    for (int k : {kLShoulder, kLElbow, kLWrist}) conf[size_t(k + side)] = std::min({c_ext, c_facing, c_arm[size_t(side)]});
+  }
+
+  // --- 5. trunk: slices with arms and legs masked out.
+  const double pelvis_y = J(kPelvis, 1);
+  if (!(sh_y > pelvis_y + 0.15)) throw AutoAnnotationRefused(kSpine3, "the shoulders are not above the pelvis");
+  const double neck_y = pelvis_y + (sh_y - pelvis_y) / 0.9;
+  const Eigen::VectorXd Yc = C.col(1);
+  const std::vector<char> trunk = face_mask(F, [&](int v) {
+    return Yc[v] > crotch_y && dLH[v] > 0.5 * dLH[crotch] && dRH[v] > 0.5 * dRH[crotch];
+  });
+  auto trunk_at = [&](double y, int k) {
+    Contour c = contour_centroid(C, F, Yc, y, trunk);
+    if (c.length == 0) throw AutoAnnotationRefused(k, "no cross-section of the trunk at its height");
+    return Eigen::RowVector3d(c.centroid.x(), y, c.centroid.z() - kSpineBehind);
+  };
+  const double frac[3] = {0.26, 0.5, 0.74};
+  const int spine[3] = {kSpine1, kSpine2, kSpine3};
+  for (int i = 0; i < 3; ++i) J.row(spine[i]) = trunk_at(pelvis_y + frac[i] * (neck_y - pelvis_y), spine[i]);
+  J.row(kNeck) = trunk_at(neck_y, kNeck);
+  J.row(kHead) = trunk_at(neck_y + 0.101, kHead);
+  for (int side = 0; side < 2; ++side) {
+    const double sx = side == 0 ? 1 : -1;
+    J.row(kLCollar + side) << J(kNeck, 0) + sx * 0.0595, sh_y + 0.017, J(kLShoulder + side, 2);
+  }
+  const double c_trunk = std::min({c_ext, c_crotch, c_arm[0], c_arm[1]});
+  for (int k : {kSpine1, kSpine2, kSpine3, kNeck, kHead, kLCollar, kRCollar}) conf[size_t(k)] = c_trunk;
+
+  // --- back to mesh coordinates; the keypoint faces.
+  tr.joints = J;
+  out.joints = (J * R.transpose() / s).rowwise() + origin;
+  out.confidence = conf;
+  out.facing = fwd, out.left = left;
+  for (int k = 0; k < kNumKeypoints; ++k)
+    if (conf[size_t(k)] < opt.min_confidence) throw AutoAnnotationRefused(k, "confidence " + std::to_string(conf[size_t(k)]) + " below the threshold");
+  std::array<double, kNumKeypoints> radii;
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    double depth2 = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < nv; ++v)
+      if (used[size_t(v)]) depth2 = std::min(depth2, (V.row(v) - out.joints.row(k)).squaredNorm());
+    radii[size_t(k)] = opt.radius_scale * std::sqrt(depth2) + 1e-6 * height;
+  }
+  out.annotation = annotation_from_joints(V, F, out.joints, radii);
+  return out;
+}
+
+}  // namespace smf

@@ -1,0 +1,142 @@
+#include "smf/data/auto_annotation.hpp"
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "smf/data/character.hpp"
+#include "smf/data/sequence.hpp"
+#include "smf/data/vertex_graph.hpp"
+#include "smf/geom/primitives.hpp"
+
+using namespace smf;
+
+namespace {
+
+Character human(uint64_t seed, int faces, BodyKind kind = BodyKind::Human) {
+  CharacterOptions opt;
+  opt.target_faces = faces;
+  opt.seed = seed;
+  return make_character(sample_body_shape(kind, seed), opt);
+}
+
+// Keypoint errors (cm, the mesh scaled to 1.7 m) of the automatic annotation against the
+// generator's own (character_annotation: what the model is trained with).
+Eigen::ArrayXd keypoint_errors_cm(const Mesh& m, const KeypointAnnotation& exact, const KeypointAnnotation& found) {
+  const double height = m.V.col(1).maxCoeff() - m.V.col(1).minCoeff();
+  return (keypoint_positions(m, found) - keypoint_positions(m, exact)).rowwise().norm().array() * 100 * 1.7 / height;
+}
+
+void check_found(const Mesh& m, const KeypointAnnotation& exact, double mean_cm, double worst_cm) {
+  const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
+  validate_keypoint_annotation(a.annotation, m.num_faces(), "auto");
+  const Eigen::ArrayXd e = keypoint_errors_cm(m, exact, a.annotation);
+  Eigen::Index worst = 0;
+  e.maxCoeff(&worst);
+  INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff() << " cm at " << keypoint_names()[size_t(worst)]);
+  CHECK(e.mean() <= mean_cm);
+  CHECK(e.maxCoeff() <= worst_cm);
+  for (int k = 0; k < kNumKeypoints; ++k) CHECK(a.confidence[size_t(k)] >= 0.5);
+}
+
+std::string refusal(const Mesh& m) {
+  try {
+    auto_annotate_humanoid(m.V, m.F);
+  } catch (const AutoAnnotationRefused& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("vertex_graph distances: a straight path on a grid, components joined") {
+  Mesh a = icosphere(2), b = icosphere(2);
+  b.V.col(0).array() += 3.0;  // a second sphere 1 apart from the first
+  Mesh both;
+  both.V.resize(a.V.rows() + b.V.rows(), 3);
+  both.V << a.V, b.V;
+  both.F.resize(a.F.rows() + b.F.rows(), 3);
+  both.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  const VertexGraph G = vertex_graph(both.V, both.F);
+  Eigen::Index top = 0;
+  both.V.col(1).head(a.V.rows()).maxCoeff(&top);
+  const Eigen::VectorXd d = graph_distances(G, {int(top)});
+  CHECK(d.allFinite());  // the second sphere is reached through the join
+  Eigen::Index bottom = 0;
+  both.V.col(1).head(a.V.rows()).minCoeff(&bottom);
+  CHECK(d[bottom] == doctest::Approx(M_PI).epsilon(0.06));  // half a great circle of the unit sphere
+  CHECK(std::isinf(graph_distances(vertex_graph(both.V, both.F, false), {int(top)}).tail(b.V.rows()).minCoeff()));
+}
+
+TEST_CASE("auto annotation: a generated human not used for tuning is within the target") {
+  const Character ch = human(13, 2000);
+  check_found(ch.rest, character_annotation(ch), 3.0, 8.0);
+}
+
+TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached part") {
+  const Character ch = human(14, 3000);
+  const KeypointAnnotation exact = character_annotation(ch);
+  SUBCASE("rotated 130 degrees about Y and moved") {
+    Mesh m = ch.rest;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(130 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    m.V = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(5, -2, 1);
+    const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
+    CHECK((a.facing - R * Eigen::Vector3d::UnitZ()).norm() < 0.2);
+    check_found(m, exact, 3.0, 8.0);
+  }
+  SUBCASE("another tessellation of the same body") {
+    CharacterOptions opt;
+    opt.target_faces = 1200;
+    opt.seed = 99;
+    const Character coarse = make_character(ch.skeleton.shape, opt);
+    check_found(coarse.rest, character_annotation(coarse), 3.5, 10.0);
+  }
+  SUBCASE("a detached part (a hat floating above the head)") {
+    Mesh hat = icosphere(1);
+    hat.V = (hat.V * 0.06).rowwise() + Eigen::RowVector3d(0, ch.rest.V.col(1).maxCoeff() + 0.02, 0);
+    Mesh m;
+    m.V.resize(ch.rest.V.rows() + hat.V.rows(), 3);
+    m.V << ch.rest.V, hat.V;
+    m.F.resize(ch.rest.F.rows() + hat.F.rows(), 3);
+    m.F << ch.rest.F, (hat.F.array() + int(ch.rest.V.rows())).matrix();
+    const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
+    // the hat's 8 cm move the scale a little: keypoints stay close
+    const Eigen::ArrayXd e = keypoint_errors_cm(m, exact, a.annotation);
+    CHECK(e.mean() <= 4.0);
+  }
+}
+
+TEST_CASE("auto annotation: a genus-1 human") {
+  const Character ch = human(14, 2000, BodyKind::HumanWithHole);
+  check_found(ch.rest, character_annotation(ch), 3.0, 10.0);
+}
+
+TEST_CASE("auto annotation refuses what is not a standing humanoid, naming the keypoint") {
+  const std::string quad = refusal(human(3, 1500, BodyKind::Quadruped).rest);
+  INFO(quad);
+  CHECK(quad.find("keypoint '") != std::string::npos);
+  Mesh ball = icosphere(3);
+  ball.V *= 0.85;
+  const std::string sphere = refusal(ball);
+  INFO(sphere);
+  CHECK(sphere.find("keypoint '") != std::string::npos);
+  const Mesh ring = torus(0.6, 0.2, 40, 16);
+  CHECK(refusal(ring).find("keypoint '") != std::string::npos);
+}
+
+TEST_CASE("auto annotation: bad input is an error, not a crash") {
+  Mesh m = icosphere(1);
+  CHECK_THROWS_AS(auto_annotate_humanoid(m.V, Eigen::MatrixXi(0, 3)), std::invalid_argument);
+  Eigen::MatrixXi bad = m.F;
+  bad(0, 0) = int(m.V.rows());
+  CHECK_THROWS_AS(auto_annotate_humanoid(m.V, bad), std::invalid_argument);
+  Eigen::MatrixXd nan = m.V;
+  nan(0, 0) = std::nan("");
+  CHECK_THROWS_AS(auto_annotate_humanoid(nan, m.F), std::invalid_argument);
+  Eigen::MatrixXd flat = m.V;
+  flat.col(1).setZero();
+  CHECK_THROWS_AS(auto_annotate_humanoid(flat, m.F), std::invalid_argument);
+}
