@@ -9,7 +9,8 @@
 // (T x V x 3 float32), and DIR/motion.pc2 with DIR/rest.obj: a point cache in the rest OBJ's
 // vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2), and
 // DIR/motion.glb: the animation as glTF 2.0 binary (model/glb_frame_sink.hpp; Blender's File >
-// Import > glTF, three.js, any glTF viewer), at the motion's fps (30 when it does not say). Every input
+// Import > glTF, three.js, any glTF viewer; a 3D motion's keypoints in its extras for viewer/index.html),
+// at the motion's fps (30 when it does not say). Every input
 // is checked (checkpoint config, motion's keypoint count and dimension against the model's, mesh,
 // annotation) before any network work.
 #include <chrono>
@@ -103,6 +104,8 @@ int main(int argc, char** argv) {
     smf::Pc2FrameSink pc2((std::filesystem::path(out) / "motion.pc2").string(), motion.num_frames(), target.num_vertices());
     smf::GlbFrameSink glb((std::filesystem::path(out) / "motion.glb").string(), target.rest.F, motion.num_frames(), target.num_vertices(),
                           motion.fps > 0 ? motion.fps : 30.0);
+    const auto& parents = smf::keypoint_parents();  // the keypoints ride along for viewer/index.html (3D only)
+    if (motion.dim == 3) glb.keypoints(motion.keypoints / target.scale, std::vector<int>(parents.begin(), parents.end()));
     smf::write_obj((std::filesystem::path(out) / "rest.obj").string(), target.rest);  // the point cache's vertex order
     smf::ObjFrameSink obj(out, target.rest.F);
     const int64_t n = motion.num_frames();

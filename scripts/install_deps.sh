@@ -2,7 +2,8 @@
 # Installs the Debian packages smf needs, only those missing. Idempotent; needs root or sudo.
 #   scripts/install_deps.sh [--output-checks]
 # --output-checks also installs the real clients the output tests use where present (Blender with
-# NumPy for its glTF importer, node with the Khronos glTF validator from npm into .tools/).
+# NumPy for its glTF importer, node with the Khronos glTF validator from npm into .tools/, Chromium
+# with three.js from npm for viewer/index.html).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev doctest-dev libtinyobjloader-dev nlohmann-json3-dev
@@ -10,10 +11,10 @@ packages=(build-essential cmake libeigen3-dev doctest-dev libtinyobjloader-dev n
 checks=false
 if [ "${1:-}" = "--output-checks" ]; then
   checks=true
-  packages+=(blender python3-numpy)
+  packages+=(blender python3-numpy chromium)
   command -v npm > /dev/null || packages+=(nodejs npm)  # a node from elsewhere (nodesource) brings its own npm
 fi
-validator() { if $checks; then bash scripts/install_gltf_validator.sh; fi; }
+validator() { if $checks; then bash scripts/install_gltf_validator.sh; bash scripts/install_viewer.sh; fi; }
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

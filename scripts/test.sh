@@ -4,5 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_gltf_validator.sh  # for the output checks, where npm is there (a skipped check otherwise)
+bash scripts/install_viewer.sh          # three.js for viewer/index.html and its check, likewise
 SMF_CMAKE_ARGS="-DSMF_BUILD_BENCHMARKS=OFF" bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j1

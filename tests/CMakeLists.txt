@@ -44,4 +44,7 @@ if(SMF_BUILD_EXAMPLES)
   add_test(NAME blender_glb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_glb.sh blender $<TARGET_FILE:make_character>
                                     $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/blender_glb)
   set_tests_properties(gltf_validator blender_glb PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME viewer_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.sh $<TARGET_FILE:make_character>
+                                        $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer_chromium)
+  set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()

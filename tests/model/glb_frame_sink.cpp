@@ -149,3 +149,32 @@ TEST_CASE("glb frame sink: bad input is refused naming the file; an unfinished s
   }
   CHECK(fs::is_empty(dir.path));
 }
+
+TEST_CASE("glb frame sink: keypoints and fps in the root's extras, in an accessor no node uses") {
+  smf_test::TempDir dir("glb_keypoints", true);
+  const Mesh m = icosphere(1);
+  const int64_t T = 5;
+  const std::string path = (dir.path / "motion.glb").string();
+  Eigen::MatrixXd K(T, 6);  // two keypoints
+  for (int t = 0; t < T; ++t) K.row(t) << t, 1, 2, 3, -t, 0.5 * t;
+  {
+    GlbFrameSink glb(path, m.F, T, m.V.rows(), 24.0, 2);
+    CHECK_THROWS_WITH_AS(glb.keypoints(K.topRows(3)), doctest::Contains("5 by 3k"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(glb.keypoints(K, {-1}), doctest::Contains("one parent per keypoint"), std::invalid_argument);
+    glb.keypoints(K, {-1, 0});
+    for (int t = 0; t < T; ++t) glb(t, moving(m, t));
+    glb.finish();
+  }
+  const Glb g = read_glb(path);
+  const auto& smf = g.json["extras"]["smf"];
+  CHECK(smf["fps"].get<double>() == 24.0);
+  CHECK(smf["frames"].get<int>() == T);
+  CHECK(smf["keypoints"]["count"].get<int>() == 2);
+  CHECK(smf["keypoints"]["parents"] == nlohmann::json::array({-1, 0}));
+  const int a = smf["keypoints"]["accessor"].get<int>();
+  CHECK(g.json["accessors"][size_t(a)]["count"].get<int>() == T * 2);
+  const std::vector<float> k = floats(g, a);
+  for (int t = 0; t < T; ++t)
+    for (int c = 0; c < 6; ++c) CHECK(k[size_t(t * 6 + c)] == float(K(t, c)));
+  for (int t = 0; t < T; ++t) CHECK((frame_from_glb(g, t, 2) - moving(m, t)).cwiseAbs().maxCoeff() < 1e-5);  // frames unchanged
+}

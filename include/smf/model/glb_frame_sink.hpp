@@ -14,6 +14,11 @@
 // per-frame min/max stays in memory); finish() checks all T frames came, writes the header, the
 // JSON and the binary chunk atomically (io/atomic_file.hpp). An unfinished sink removes its
 // temporary. Times are t / fps seconds; Y up, the target's own units (as frames.npy).
+//
+// The root's extras.smf holds {fps, frames} and, when keypoints() gave them, {keypoints: {accessor,
+// count, parents}}: the driving keypoints of every frame (T x count VEC3 floats, frame-major) in the
+// mesh's units, for viewer/index.html. No node or mesh uses that accessor, so Blender, three.js and
+// other glTF clients show the mesh alone (the validator notes it as an unused object, an info).
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -74,6 +79,16 @@ class GlbFrameSink {
     // The group's first frame as it is, the others as deltas from it (their morph target).
     write_block(t % group_ == 0 ? P : Eigen::MatrixXf(P - base_P_), t % group_ == 0 ? N : Eigen::MatrixXf(N - base_N_));
     ++written_;
+  }
+
+  // K  T by 3k keypoints (row t: frame t's x y z per keypoint, the mesh's units); parents: each
+  // keypoint's parent index (-1 for none), or empty. Any time before finish().
+  void keypoints(const Eigen::MatrixXd& K, std::vector<int> parents = {}) {
+    if (K.rows() != frames_ || K.cols() < 3 || K.cols() % 3 != 0 || !K.allFinite())
+      throw std::invalid_argument(path_ + ": keypoints must be " + std::to_string(frames_) + " by 3k finite values");
+    if (!parents.empty() && int64_t(parents.size()) * 3 != K.cols()) throw std::invalid_argument(path_ + ": one parent per keypoint");
+    keypoints_ = K.cast<float>();
+    parents_ = std::move(parents);
   }
 
   // Writes the .glb and renames it into place; throws when frames are missing.
@@ -221,6 +236,14 @@ class GlbFrameSink {
         channels.push_back({{"sampler", int(samplers.size()) - 1}, {"target", {{"node", g}, {"path", "scale"}}}});
       }
     }
+    json smf = {{"fps", fps_}, {"frames", frames_}};
+    if (keypoints_.size() > 0) {
+      const uint64_t at = frame_bytes + tail.size();
+      const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> K = keypoints_;
+      append(tail, K.data(), size_t(K.size()) * 4);
+      const int kv = view(at, uint64_t(K.size()) * 4);
+      smf["keypoints"] = {{"accessor", accessor(kv, 0, K.size() / 3, kFloat, "VEC3")}, {"count", K.cols() / 3}, {"parents", parents_}};
+    }
     json gltf = {{"asset", {{"version", "2.0"}, {"generator", "smf GlbFrameSink"}}},
                  {"scene", 0},
                  {"scenes", {{{"nodes", scene_nodes}}}},
@@ -228,7 +251,8 @@ class GlbFrameSink {
                  {"meshes", meshes},
                  {"accessors", accessors},
                  {"bufferViews", views},
-                 {"buffers", {{{"byteLength", frame_bytes + tail.size()}}}}};
+                 {"buffers", {{{"byteLength", frame_bytes + tail.size()}}}},
+                 {"extras", {{"smf", smf}}}};
     if (!channels.empty()) gltf["animations"] = {{{"name", "motion"}, {"samplers", samplers}, {"channels", channels}}};
     return gltf;
   }
@@ -240,6 +264,8 @@ class GlbFrameSink {
   int64_t group_, written_ = 0;
   std::ofstream data_;
   Eigen::MatrixXf base_P_, base_N_;
+  Eigen::MatrixXf keypoints_;  // T by 3k, or empty
+  std::vector<int> parents_;
   std::vector<std::array<float, 6>> bounds_;  // per block (frame t: 2t positions, 2t + 1 normals): min xyz, max xyz
   bool finished_ = false;
 };
