@@ -7,14 +7,14 @@ add_library(smf_test_main OBJECT main.cpp)
 target_link_libraries(smf_test_main PUBLIC smf::smf doctest::doctest smf_project_options)
 target_include_directories(smf_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(layer io tensor nn geom ode data model)
+foreach(layer io tensor nn geom ode data model eval)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(layer_sources)
     add_executable(smf_test_${layer} ${layer_sources})
     # One translation unit per batch of test files: the Eigen and tape templates are compiled
     # once per batch instead of once per file, which is most of the suite's build time.
     # (geom, data and model tests keep file-local helpers of the same names: file by file.)
-    if(layer STREQUAL "io" OR layer STREQUAL "tensor" OR layer STREQUAL "nn" OR layer STREQUAL "ode")
+    if(layer STREQUAL "io" OR layer STREQUAL "tensor" OR layer STREQUAL "nn" OR layer STREQUAL "ode" OR layer STREQUAL "eval")
       set_target_properties(smf_test_${layer} PROPERTIES UNITY_BUILD ${SMF_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
     endif()
     target_link_libraries(smf_test_${layer} PRIVATE smf_test_main)

@@ -7,3 +7,4 @@
 #include "smf/data.hpp"
 #include "smf/geom.hpp"
 #include "smf/model.hpp"
+#include "smf/eval.hpp"

@@ -65,25 +65,6 @@ struct InferenceTarget {
   int64_t num_vertices() const { return rest.V.rows(); }
 };
 
-// The annotation of `faces` (indices into the input mesh) after validate_mesh dropped `dropped`.
-inline KeypointAnnotation renumber_annotation(const KeypointAnnotation& a, const std::vector<int>& dropped, int input_faces,
-                                              const std::string& source) {
-  if (dropped.empty()) return a;
-  std::vector<int> map(size_t(input_faces), 0);
-  for (int f : dropped) map[size_t(f)] = -1;
-  for (int f = 0, n = 0; f < input_faces; ++f)
-    if (map[size_t(f)] >= 0) map[size_t(f)] = n++;
-  KeypointAnnotation out;
-  for (int k = 0; k < kNumKeypoints; ++k) {
-    for (int f : a.faces[size_t(k)])
-      if (map[size_t(f)] >= 0) out.faces[size_t(k)].push_back(map[size_t(f)]);
-    if (out.faces[size_t(k)].empty())
-      throw std::invalid_argument(source + ": every face annotated for keypoint '" + keypoint_names()[size_t(k)] +
-                                  "' is degenerate and was dropped");
-  }
-  return out;
-}
-
 // wks: optional #F by E per-face WKS of the validated mesh (computed, and cached, when null).
 template <class T>
 InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh& mesh, const KeypointAnnotation& annotation,

@@ -1,0 +1,10 @@
+#pragma once
+// Evaluation over the library (examples/evaluate): targets and predictors (models and baselines)
+// made ready once, the data set's evaluation sets, the error heat-map sheet, the drift plot.
+// The metrics themselves are model/evaluation.hpp.
+#include "smf/eval/metric_text.hpp"
+#include "smf/eval/evaluation_target.hpp"
+#include "smf/eval/predictor.hpp"
+#include "smf/eval/evaluation_sets.hpp"
+#include "smf/eval/error_sheet.hpp"
+#include "smf/eval/drift_plot.hpp"
