@@ -8,10 +8,10 @@
 //
 // How (all in a frame scaled to 1.7 m, soles at y = 0; distances are shortest paths on
 // vertex_graph, components joined at their nearest vertices):
-//  1. Extremities: farthest-point sampling from the vertex nearest the surface's centroid; a
-//     humanoid has five clear ones (the sixth is much nearer): the highest is the head top, the
-//     two lowest the toes, the other two the finger tips (refused when these lie as low as the
-//     feet: four legs).
+//  1. Extremities: the head top is the highest point; six candidates by farthest-point sampling
+//     from it and the vertex nearest the surface's centroid: the two lowest are the feet, the two
+//     farthest apart of those above the knees the finger tips (refused: a third extremity as low
+//     as the feet and far from both, i.e. four legs; no feet at the bottom; no hands).
 //  2. Crotch: the vertex minimising the larger of its distances to the two toes (where the legs
 //     meet). Facing: the toes point forward from the shins (horizontal slices); left is +X.
 //  3. Legs: horizontal slices of each leg (the faces nearer to its toe than to the other toe): the
@@ -24,6 +24,8 @@
 //     neck (the neck as far above the pelvis as the shoulders are over 0.9), on the centres of
 //     horizontal slices of the trunk (arms and legs masked out); head above the neck; collars
 //     between neck and shoulders.
+// A keypoint's confidence is the weakest of the cues it rests on (0..1): the crotch's height in
+// the human range, how clearly the feet point one way (facing, left and right), the armpit found.
 // The fractions follow the project's skeleton (data/skeleton.hpp) and were tuned on generated
 // characters of seeds 1-8 (eval/annotation/README.md measures others, genus-1 ones, sydney.md2).
 #include <Eigen/Core>
@@ -58,6 +60,7 @@ struct AutoAnnotationTrace {
   std::vector<std::pair<std::string, double>> values;
   std::array<std::vector<Eigen::RowVector3d>, 2> arm_axis;  // left, right
   Eigen::MatrixXd joints;  // 22 by 3, the working frame
+  std::vector<Eigen::RowVector3d> extremities;  // the five tips as found (working frame before the facing)
   Eigen::RowVector3d origin = Eigen::RowVector3d::Zero();  // working = ((mesh - origin) * scale) * rotation
   double scale = 1;
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
@@ -72,7 +75,6 @@ struct AutoAnnotationOptions {
 struct AutoAnnotation {
   Eigen::MatrixXd joints;                      // 22 by 3 interior joint positions, mesh coordinates
   std::array<double, kNumKeypoints> confidence{};  // 0..1 per keypoint
-  std::array<std::string, kNumKeypoints> basis;    // what each keypoint rests on, for the report
   KeypointAnnotation annotation;               // the keypoint faces
   Eigen::Vector3d facing = Eigen::Vector3d::UnitZ();  // the character's front, mesh coordinates
   Eigen::Vector3d left = Eigen::Vector3d::UnitX();
@@ -81,7 +83,7 @@ struct AutoAnnotation {
 namespace auto_annotation_detail {
 
 constexpr double kHeight = 1.7;       // the working frame's height
-constexpr double kSpineBehind = 0.012;  // the spine lies this far behind the trunk section's centre
+constexpr double kSpineBehind = 0.006;  // the spine lies this far behind the trunk section's centre
 constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
@@ -134,48 +136,60 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
   for (int v = 0; v < nv; ++v)
     if (used[size_t(v)] && (seed < 0 || (U.row(v) - centroid).squaredNorm() < (U.row(seed) - centroid).squaredNorm())) seed = v;
 
-  // --- 1. five extremities by farthest-point sampling.
-  Eigen::VectorXd dmin = graph_distances(G, {seed});
-  std::vector<int> tip;
-  std::vector<Eigen::VectorXd> dist;
-  std::vector<double> gap;
+  // --- 1. extremities: the head top is the highest point; then six candidates by farthest-point
+  // sampling from it and the centre. The feet are the two lowest, the hands the two farthest apart
+  // of those above the knees (a ponytail or an elbow is nearer the middle).
+  int top = -1;
+  for (int v = 0; v < nv; ++v)
+    if (used[size_t(v)] && (top < 0 || U(v, 1) > U(top, 1))) top = v;
+  std::vector<int> tip = {top};
+  std::vector<Eigen::VectorXd> dist = {graph_distances(G, {top})};
+  Eigen::VectorXd dmin = graph_distances(G, {seed}).cwiseMin(dist[0]);
   for (int i = 0; i < 6; ++i) {
     int best = -1;
     for (int v = 0; v < nv; ++v)
       if (used[size_t(v)] && std::isfinite(dmin[v]) && (best < 0 || dmin[v] > dmin[best])) best = v;
-    gap.push_back(dmin[best]);
-    if (i == 5) break;
+    if (best < 0 || !(dmin[best] > 0)) break;
     tip.push_back(best);
     dist.push_back(graph_distances(G, {best}));
     dmin = dmin.cwiseMin(dist.back());
   }
-  std::vector<int> order = {0, 1, 2, 3, 4};  // by height of the tip
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return U(tip[size_t(a)], 1) < U(tip[size_t(b)], 1); });
-  const int iFa = order[0], iFb = order[1], iHa = order[2], iHb = order[3], iHead = order[4];
-  // Which keypoint names the 5th extremity's role (the weakest) in a refusal.
-  auto role_keypoint = [&](int i) { return i == iHead ? int(kHead) : (i == iFa || i == iFb) ? int(kLFoot) : int(kLWrist); };
-  const double c_ext = clamp01((1.0 - gap[5] / gap[4]) / 0.2);
-  if (c_ext < opt.min_confidence) {
-    std::ostringstream m;
-    m.precision(2);
-    m << "no fifth distinct extremity: after the head, hands and feet, the next farthest point is " << gap[5] / gap[4]
-      << " times as far as the fifth (a humanoid's is at most 0.85); the mesh has no clear limbs";
-    throw AutoAnnotationRefused(role_keypoint(4), m.str());
-  }
+  if (opt.trace)
+    for (int t : tip) opt.trace->extremities.push_back(U.row(t));
   auto tipy = [&](int i) { return U(tip[size_t(i)], 1); };
-  if (tipy(iHead) < 0.85 * kHeight)
-    throw AutoAnnotationRefused(kHead, "the highest extremity is not at the top of the mesh");
+  std::vector<int> order;  // candidates by height
+  for (int i = 1; i < int(tip.size()); ++i) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return tipy(a) < tipy(b); });
+  const int iHead = 0;
+  if (order.size() < 4) throw AutoAnnotationRefused(kLWrist, "fewer than five extremities (a head, two hands, two feet)");
+  const int iFa = order[0], iFb = order[1];
   if (tipy(iFb) > 0.15 * kHeight)
-    throw AutoAnnotationRefused(kLFoot, "two of the extremities should be feet at the bottom of the mesh; the second lowest is at " +
+    throw AutoAnnotationRefused(kLFoot, "two extremities should be feet at the bottom of the mesh; the second lowest is at " +
                                             std::to_string(int(100 * tipy(iFb) / kHeight)) + "% of the height");
-  if (tipy(iHa) < 0.3 * kHeight) {
-    std::ostringstream m;
-    m << "the extremities taken for the hands lie at " << int(100 * tipy(iHa) / kHeight) << "% and "
-      << int(100 * tipy(iHb) / kHeight) << "% of the height, as low as feet: more than two legs, not a standing humanoid";
-    throw AutoAnnotationRefused(kLWrist, m.str());
+  if (dist[size_t(iFa)][tip[size_t(iFb)]] < 0.3)
+    throw AutoAnnotationRefused(kRFoot, "the two lowest extremities are on one foot: the mesh has one leg");
+  // a third low extremity far from both feet is a third leg
+  for (size_t j = 2; j < order.size(); ++j) {
+    const int i = order[j];
+    if (tipy(i) < 0.15 * kHeight && dist[size_t(iFa)][tip[size_t(i)]] > 0.5 && dist[size_t(iFb)][tip[size_t(i)]] > 0.5)
+      throw AutoAnnotationRefused(kLWrist, "a third extremity lies as low as the feet (at " + std::to_string(int(100 * tipy(i) / kHeight)) +
+                                               "% of the height), far from both: more than two legs, not a standing humanoid");
   }
+  int iHa = -1, iHb = -1;
+  double spread = -1;
+  for (size_t j = 2; j < order.size(); ++j)
+    for (size_t k = j + 1; k < order.size(); ++k) {
+      const int a = order[j], b = order[k];
+      if (tipy(a) < 0.3 * kHeight || tipy(b) < 0.3 * kHeight) continue;
+      Eigen::RowVector3d d = U.row(tip[size_t(a)]) - U.row(tip[size_t(b)]);
+      d.y() = 0;
+      if (d.norm() > spread) spread = d.norm(), iHa = a, iHb = b;
+    }
+  if (iHa < 0) throw AutoAnnotationRefused(kLWrist, "no two extremities above the knees to be hands");
+  if (tipy(iHead) - std::max(tipy(iHa), tipy(iHb)) < 0.02 * kHeight)
+    throw AutoAnnotationRefused(kHead, "a hand reaches the top of the mesh: arms raised above the head are not a T- or A-pose");
+  const double c_ext = 1.0;
   const Eigen::VectorXd &dFa = dist[size_t(iFa)], &dFb = dist[size_t(iFb)], &dHa = dist[size_t(iHa)], &dHb = dist[size_t(iHb)];
-  const Eigen::VectorXd& dHead = dist[size_t(iHead)];
 
   // --- 2. crotch and facing.
   int crotch = -1;
@@ -199,14 +213,24 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
   if (lateral.norm() < 1e-6) throw AutoAnnotationRefused(kLHip, "no left-right direction: hands and legs coincide");
   lateral.normalize();
   Eigen::Vector3d fwd(-lateral.z(), 0, lateral.x());
+  // the feet reach further forward of the shins than back (toes against heels)
   double toes = 0;
-  for (const auto& [i, sh] : {std::pair<int, const Contour*>{iFa, &shin_a}, {iFb, &shin_b}})
-    toes += 0.5 * (U.row(tip[size_t(i)]) - sh->centroid).dot(fwd.transpose());
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::VectorXd &mine = side == 0 ? dFa : dFb, &other = side == 0 ? dFb : dFa;
+    const Eigen::RowVector3d shin = (side == 0 ? shin_a : shin_b).centroid;
+    double ahead = 0, behind = 0;
+    for (int v = 0; v < nv; ++v)
+      if (used[size_t(v)] && mine[v] < other[v] && U(v, 1) < 0.12) {
+        const double p = (U.row(v) - shin).dot(fwd.transpose());
+        ahead = std::max(ahead, p), behind = std::max(behind, -p);
+      }
+    toes += 0.5 * (ahead - behind);
+  }
   if (toes < 0) fwd = -fwd, toes = -toes;
   const double c_facing = clamp01(toes / 0.04);
   if (c_facing < opt.min_confidence)
-    throw AutoAnnotationRefused(kLFoot, "no facing: the toes stick out from the shins by " + std::to_string(int(100 * toes)) +
-                                            " cm to the front or back (want 2 cm or more)");
+    throw AutoAnnotationRefused(kLFoot, "no facing: the feet reach out from the shins " + std::to_string(int(100 * toes)) +
+                                            " cm further to one side than to the other (want 2 cm or more)");
   const Eigen::Vector3d up = Eigen::Vector3d::UnitY(), left = up.cross(fwd).normalized();
   // Canonical coordinates: x = left, y = up, z = front.
   Eigen::Matrix3d R;
@@ -224,10 +248,9 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
 
   AutoAnnotationTrace dummy;
   AutoAnnotationTrace& tr = opt.trace ? *opt.trace : dummy;
-  tr = AutoAnnotationTrace{};
+  { auto ex = tr.extremities; tr = AutoAnnotationTrace{}; tr.extremities = ex; }
   tr.origin = origin, tr.scale = s, tr.rotation = R;
   auto note = [&](const std::string& name, double v) { tr.values.emplace_back(name, v); };
-  note("extremity_ratio", gap[5] / gap[4]);
   note("crotch_y", crotch_y);
   note("toes_forward", toes);
   AutoAnnotation out;
