@@ -9,3 +9,6 @@ if(BLAS_FOUND AND TARGET bench_tensor)
   target_link_libraries(bench_tensor_blas PRIVATE smf::smf smf_project_options ${BLAS_LIBRARIES})
   target_compile_definitions(bench_tensor_blas PRIVATE EIGEN_USE_BLAS)
 endif()
+
+# The PyTorch peer's C++ side (benchmarks/peers/README.md).
+add_subdirectory(peers)
