@@ -41,6 +41,24 @@ TEST_CASE("Linear init: Kaiming and Xavier bounds, zero init, same seed same wei
   CHECK(nb.named_parameters().size() == 1);
 }
 
+TEST_CASE("SkipInitGuard: zeros without drawing, on this thread, while alive, nested") {
+  Rng r1(42), r2(42);
+  {
+    SkipInitGuard outer;
+    {
+      SkipInitGuard inner;
+      Linear<float> skipped(LinearOptions(8, 4), r1);
+      CHECK((skipped.weight.value().array() == 0).all());
+    }
+    CHECK(SkipInitGuard::skipping());  // the inner one restores the outer's state
+  }
+  CHECK_FALSE(SkipInitGuard::skipping());
+  // nothing was drawn: r1 gives what a fresh Rng of the same seed gives
+  Linear<float> a(LinearOptions(8, 4), r1), b(LinearOptions(8, 4), r2);
+  CHECK((a.weight.value().array() == b.weight.value().array()).all());
+  CHECK(a.weight.value().array().abs().maxCoeff() > 0);
+}
+
 TEST_CASE("Linear passes gradcheck w.r.t. input, weight and bias") {
   Rng rng(4);
   Linear<double> lin(LinearOptions(5, 3), rng);

@@ -69,7 +69,11 @@ inline nlohmann::json load_model_checkpoint_into(const std::string& path, SmfMod
 // A model built from the file's config, with the file's parameters.
 inline std::unique_ptr<SmfModel<float>> load_model_checkpoint(const std::string& path,
                                                               nlohmann::json* training_state = nullptr) {
-  auto model = std::make_unique<SmfModel<float>>(read_model_checkpoint_config(path));
+  std::unique_ptr<SmfModel<float>> model;
+  {
+    nn::SkipInitGuard every_parameter_comes_from_the_file;
+    model = std::make_unique<SmfModel<float>>(read_model_checkpoint_config(path));
+  }
   nlohmann::json state = load_model_checkpoint_into(path, *model);
   if (training_state) *training_state = std::move(state);
   return model;
