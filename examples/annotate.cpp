@@ -23,7 +23,9 @@
 #include <iomanip>
 #include <iostream>
 #include <string>
+#include <vector>
 
+#include "command_line.hpp"
 #include "smf/data/auto_annotation.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/md2.hpp"
@@ -56,25 +58,13 @@ void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen
   smf::write_file_atomic(path, [&](std::ostream& out) { write_png(out, c, smf::preview_palette()); });
 }
 
-int run_auto(int argc, char** argv) {
-  if (argc < 4) {
-    std::cerr << "usage: annotate --auto <mesh.md2|mesh.obj> <annotation.json> [--png check.png] [--against exact.json]\n";
-    return 2;
-  }
-  std::string png, against;
-  for (int i = 4; i < argc; i += 2) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) throw std::invalid_argument("missing value after " + a);
-    if (a == "--png") png = argv[i + 1];
-    else if (a == "--against") against = argv[i + 1];
-    else throw std::invalid_argument("unknown option " + a);
-  }
-  const smf::Mesh mesh = smf::read_mesh(argv[2]);
+int run_auto(const std::string& mesh_path, const std::string& out, const std::string& png, const std::string& against) {
+  const smf::Mesh mesh = smf::read_mesh(mesh_path);
   smf::AutoAnnotation a;
   try {
     a = smf::auto_annotate_humanoid(mesh.V, mesh.F);
   } catch (const smf::AutoAnnotationRefused& e) {
-    std::cerr << "annotate: " << argv[2] << ": " << e.what() << "; nothing written\n";
+    std::cerr << "annotate: " << mesh_path << ": " << e.what() << "; nothing written\n";
     return 1;
   }
   const Eigen::MatrixXd P = smf::keypoint_positions(mesh, a.annotation);
@@ -98,10 +88,10 @@ int run_auto(int argc, char** argv) {
   if (Q.size())
     std::cout << std::setprecision(2) << "error against " << against << " (cm at 1.7 m): mean " << sum / smf::kNumKeypoints
               << " worst " << worst << "\n";
-  smf::write_keypoint_annotation(argv[3], a.annotation);
-  std::cout << "wrote " << argv[3] << "\n";
+  smf::write_keypoint_annotation(out, a.annotation);
+  std::cout << "wrote " << out << "\n";
   if (!png.empty()) {
-    write_check_png(png, mesh, P, "annotate --auto " + std::filesystem::path(argv[2]).filename().string());
+    write_check_png(png, mesh, P, "annotate --auto " + std::filesystem::path(mesh_path).filename().string());
     std::cout << "wrote " << png << "\n";
   }
   return 0;
@@ -110,25 +100,42 @@ int run_auto(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::string(argv[1]) == "--auto") {
+  std::vector<std::string> files;
+  bool automatic = false;
+  double default_radius = 0.06;
+  std::string png, against;
+  CLI::App app{"Builds a keypoint annotation (22 face sets) for a mesh, from hand-placed joints or automatically for a standing humanoid.",
+               "annotate"};
+  app.add_option("FILES", files, "MESH JOINTS.json ANNOTATION.json, or with --auto MESH ANNOTATION.json (MESH: .obj or .md2)")->required();
+  app.add_flag("--auto", automatic, "find the joints from the geometry (a standing humanoid); refuses what it cannot read as one");
+  auto* radius = app.add_option("--radius", default_radius, "default radius of a joint's faces")->check(smf_examples::positive());
+  app.add_option("--png", png, "with --auto: front and side views with the keypoints named");
+  app.add_option("--against", against, "with --auto: each keypoint's distance to this annotation's (cm at 1.7 m)");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  if (files.size() != (automatic ? 2u : 3u)) {
+    std::cerr << "annotate: " << (automatic ? "--auto takes MESH ANNOTATION.json" : "give MESH JOINTS.json ANNOTATION.json") << ", got "
+              << files.size() << " files\n(annotate --help lists the options)\n";
+    return 2;
+  }
+  if (!automatic && (!png.empty() || !against.empty())) {
+    std::cerr << "annotate: --png and --against go with --auto\n";
+    return 2;
+  }
+  if (automatic && radius->count() > 0) {
+    std::cerr << "annotate: --radius goes with hand-placed joints, not --auto\n";
+    return 2;
+  }
+  if (automatic) {
     try {
-      return run_auto(argc, argv);
+      return run_auto(files[0], files[1], png, against);
     } catch (const std::exception& e) {
       std::cerr << "annotate: " << e.what() << "\n";
       return 1;
     }
   }
-  if (argc < 4) {
-    std::cerr << "usage: annotate <mesh.md2|mesh.obj> <joints.json> <annotation.json> [--radius R]\n"
-                 "       annotate --auto <mesh.md2|mesh.obj> <annotation.json> [--png check.png] [--against exact.json]\n";
-    return 2;
-  }
-  double default_radius = 0.06;
-  for (int i = 4; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--radius") default_radius = std::atof(argv[i + 1]);
   try {
-    const smf::Mesh mesh = smf::read_mesh(argv[1]);
-    const smf::KeypointJoints kj = smf::read_keypoint_joints(argv[2], default_radius);
+    const smf::Mesh mesh = smf::read_mesh(files[0]);
+    const smf::KeypointJoints kj = smf::read_keypoint_joints(files[1], default_radius);
     const Eigen::MatrixXd& joints = kj.positions;
     const smf::KeypointAnnotation a = smf::annotation_from_joints(mesh.V, mesh.F, joints, kj.radii);
     const Eigen::MatrixXd P = smf::keypoint_positions(mesh, a);
@@ -137,8 +144,8 @@ int main(int argc, char** argv) {
       std::cout << std::setw(16) << smf::keypoint_names()[size_t(k)] << "  faces " << std::setw(3) << a.faces[size_t(k)].size()
                 << "  keypoint (" << P(k, 0) << ", " << P(k, 1) << ", " << P(k, 2) << ")  off by "
                 << (P.row(k) - joints.row(k)).norm() << "\n";
-    smf::write_keypoint_annotation(argv[3], a);
-    std::cout << "wrote " << argv[3] << "\n";
+    smf::write_keypoint_annotation(files[2], a);
+    std::cout << "wrote " << files[2] << "\n";
   } catch (const std::exception& e) {
     std::cerr << "annotate: " << e.what() << "\n";
     return 1;

@@ -44,6 +44,7 @@
 #include <set>
 #include <sstream>
 
+#include "command_line.hpp"
 #include "smf/io/atomic_file.hpp"
 #include "smf/data/bvh.hpp"
 #include "smf/data/bvh_keypoints.hpp"
@@ -60,13 +61,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "evaluate: " << why << "\n"
-            << "usage: evaluate --dataset DIR --model NAME=checkpoint [--model ...] [--rest-pose] [--keypoint-skinning]\n"
-            << "                [--md2 sydney.md2 --md2-annotation sydney.json]\n"
-            << "                [--drift-bvh clip.bvh [--drift-fps F] [--drift-start N] [--drift-frames N] [--drift-models A,B]\n"
-            << "                 [--drift-faces N] [--drift-seed S]]\n"
-            << "                [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--no-cross-fade] [--placement absolute|relative] [--genus1-seed S] [--render] --out DIR\n"
-            << "       evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]\n";
+  std::cerr << "evaluate: " << why << "\n(evaluate --help lists the options)\n";
   std::exit(2);
 }
 
@@ -117,26 +112,49 @@ int plot_drift_only(std::map<std::string, std::string>& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> a;
+  CLI::App app{"Evaluates models and baselines on a data set's evaluation sets (metrics.md/.csv), the Kinetic Codes' reconstruction "
+               "(kinetic_codes.md/.csv) and the drift over a long clip (drift.md/.csv/.png); or, with --plot-drift, redraws drift.csv "
+               "files together.", "evaluate"};
+  smf_examples::TextOptions text;
+  for (const auto& [name, help] : std::vector<std::pair<const char*, const char*>>{
+           {"dataset", "data set folder (make_dataset)"},
+           {"out", "output folder"},
+           {"md2", "an MD2 character evaluated on its own animations (sydney.md2)"},
+           {"md2-annotation", "its keypoint annotation"},
+           {"drift-bvh", "a long BVH clip for the drift over time"},
+           {"drift-fps", "resample it to this rate"},
+           {"drift-start", "its first frame (default 1: CMU clips open with a T-pose frame)"},
+           {"drift-frames", "at most this many frames"},
+           {"drift-models", "only these methods, NAME,NAME"},
+           {"drift-faces", "the drift character's faces (default: a held-out human's)"},
+           {"drift-seed", "the drift character's seed (default 20251)"},
+           {"max-sequences", "at most this many sequences per set, evenly spread"},
+           {"face-chunk", "faces per chunk of inference"},
+           {"wks-cache", "folder of cached WKS descriptors (default OUT/wks_cache)"},
+           {"placement", "absolute or relative"},
+           {"genus1-seed", "the generated genus-1 character's seed, when the data set holds none out (default 20252)"},
+           {"plot-drift", "drift.csv[,other/drift.csv]: draw them in one plot (with --png; --y-max, --title)"},
+           {"png", "the --plot-drift picture"},
+           {"y-max", "the --plot-drift y axis' top, cm"},
+           {"title", "the --plot-drift title"}})
+    text.add(app, name, help);
   std::vector<std::string> model_args;
-  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false, cross_fade = true, render = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k == "--rest-pose") { rest_pose = true; continue; }
-    if (k == "--keypoint-skinning") { skinning = true; continue; }
-    if (k == "--no-sets") { no_sets = true; continue; }
-    if (k == "--no-codes") { no_codes = true; continue; }
-    if (k == "--centred") { centred = true; continue; }
-    if (k == "--no-cross-fade") { cross_fade = false; continue; }
-    if (k == "--render") { render = true; continue; }
-    if (k == "--help" || k == "-h") usage("help");
-    if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
-    if (k == "--model") { model_args.push_back(argv[++i]); continue; }
-    a[k.substr(2)] = argv[++i];
-  }
+  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false;
+  app.add_option("--model", model_args, "NAME=checkpoint (repeatable)")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_flag("--rest-pose", rest_pose, "the rest-pose baseline");
+  app.add_flag("--keypoint-skinning", skinning, "the keypoint-skinning baseline");
+  app.add_flag("--no-sets", no_sets, "no evaluation sets (drift only)");
+  app.add_flag("--no-codes", no_codes, "no Kinetic Codes table");
+  app.add_flag("--centred", centred, "frames centred before comparing (placement left out)");
+  app.add_flag("--no-cross-fade", no_cross_fade, "temporal windows in one chain");
+  app.add_flag("--render", render, "error heat maps of the first sequence of each set (OUT/render/)");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  std::map<std::string, std::string> a = text.given(app);
+  const bool cross_fade = !no_cross_fade;
   if (a.count("plot-drift")) {
-    for (const auto& kv : a)
-      if (kv.first != "plot-drift" && kv.first != "png" && kv.first != "y-max" && kv.first != "title") usage("--plot-drift takes only --png, --y-max and --title, not --" + kv.first);
+    for (const CLI::Option* opt : app.get_options())
+      if (opt->count() > 0 && opt->get_name() != "--plot-drift" && opt->get_name() != "--png" && opt->get_name() != "--y-max" && opt->get_name() != "--title")
+        usage("--plot-drift takes only --png, --y-max and --title, not " + opt->get_name());
     try {
       return plot_drift_only(a);
     } catch (const std::exception& e) {
@@ -144,10 +162,6 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  static const std::set<std::string> known = {"dataset", "out", "md2", "md2-annotation", "drift-bvh", "drift-fps", "drift-start", "drift-frames",
-                                              "drift-models", "drift-faces", "drift-seed", "max-sequences", "face-chunk", "wks-cache", "placement", "genus1-seed"};
-  for (const auto& kv : a)
-    if (!known.count(kv.first)) usage("unknown option --" + kv.first);
   for (const char* req : {"dataset", "out"})
     if (!a.count(req)) usage(std::string("--") + req + " is required");
   if (model_args.empty() && !rest_pose && !skinning) usage("give at least one --model NAME=checkpoint (or --rest-pose, --keypoint-skinning)");

@@ -6,37 +6,34 @@
 #include <cstdio>
 #include <string>
 
+#include "command_line.hpp"
 #include "smf/model/model_checkpoint.hpp"
 
 int main(int argc, char** argv) {
-  auto usage = [] {
-    std::fprintf(stderr, "usage: export_model IN.smfc OUT.smfc [--window-state carry|reset] [--corrective-smoothing A in [0, 1)]\n");
-    return 2;
-  };
-  if (argc < 3 || argc % 2 == 0) return usage();
+  std::string in, out, window_state;
+  double smoothing = -1;
+  CLI::App app{"Copies a training checkpoint without its optimizer state, optionally with other inference settings.", "export_model"};
+  app.add_option("IN", in, "training checkpoint (.smfc)")->required();
+  app.add_option("OUT", out, "exported checkpoint (.smfc)")->required();
+  app.add_option("--window-state", window_state, "how the temporal state crosses windows")->check(CLI::IsMember({"carry", "reset"}));
+  app.add_option("--corrective-smoothing", smoothing, "the correction's filter over frames, in [0, 1)");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   try {
     nlohmann::json state;
-    auto model = smf::load_model_checkpoint(argv[1], &state);
+    auto model = smf::load_model_checkpoint(in, &state);
     smf::SmfConfig c = model->config;
-    for (int i = 3; i + 1 < argc; i += 2) {
-      const std::string key = argv[i], value = argv[i + 1];
-      if (key == "--window-state") c.window_state = value;
-      else if (key == "--corrective-smoothing") {
-        size_t used = 0;
-        c.corrective_smoothing = std::stod(value, &used);
-        if (used != value.size()) throw std::invalid_argument("--corrective-smoothing: '" + value + "' is not a number");
-      } else return usage();
-    }
-    if (argc > 3) {
+    if (!window_state.empty()) c.window_state = window_state;
+    if (app.count("--corrective-smoothing")) c.corrective_smoothing = smoothing;
+    if (!window_state.empty() || app.count("--corrective-smoothing")) {
       auto changed = std::make_unique<smf::SmfModel<float>>(c);  // validates c
       changed->set_parameters(model->parameters());
       model = std::move(changed);
     }
-    nlohmann::json kept = {{"exported_from", argv[1]}};
+    nlohmann::json kept = {{"exported_from", in}};
     for (const char* key : {"step", "stage", "seed"})
       if (state.contains(key)) kept[key] = state[key];
-    smf::save_model_checkpoint(argv[2], *model, kept);
-    std::printf("%s: %ld parameters, window_state %s, corrective_smoothing %g\n", argv[2], long(model->num_parameters()),
+    smf::save_model_checkpoint(out, *model, kept);
+    std::printf("%s: %ld parameters, window_state %s, corrective_smoothing %g\n", out.c_str(), long(model->num_parameters()),
                 model->config.window_state.c_str(), model->config.corrective_smoothing);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "export_model: %s\n", e.what());

@@ -12,6 +12,8 @@
 #include <iostream>
 #include <map>
 
+#include "command_line.hpp"
+
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/md2.hpp"
 #include "smf/geom/read_obj.hpp"
@@ -21,13 +23,6 @@
 #include "smf/model/streaming_inference.hpp"
 
 namespace {
-
-[[noreturn]] void usage(const std::string& why) {
-  std::cerr << "interpolate: " << why << "\n"
-            << "usage: interpolate --checkpoint M --motion-a A --motion-b B --mesh target.obj|.md2 --annotation A.json\n"
-            << "                   [--alpha 0.5 | --ramp] [--frames N] [--fps F] [--wks-cache DIR] --out DIR\n";
-  std::exit(2);
-}
 
 // Rows of S (T by n) resampled linearly to N rows over the same duration.
 Eigen::MatrixXd resample_rows(const Eigen::MatrixXd& S, int64_t N) {
@@ -47,22 +42,24 @@ Eigen::MatrixXd as_matrix(const smf::Tensor<float>& t) { return t.matrix(t.size(
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> a;
+  CLI::App app{"Blends two motions in Kinetic Code space and transfers the blend to a target.", "interpolate"};
+  smf_examples::TextOptions text;
+  for (const char* name : {"checkpoint", "motion-a", "motion-b", "mesh", "annotation", "out"}) text.add(app, name, "")->required();
+  text.add(app, "wks-cache", "folder of cached WKS descriptors");
+  double alpha = 0.5, fps = 0;
+  int64_t frames = 0;
   bool ramp = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k == "--ramp") { ramp = true; continue; }
-    if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
-    a[k.substr(2)] = argv[++i];
-  }
-  for (const char* req : {"checkpoint", "motion-a", "motion-b", "mesh", "annotation", "out"})
-    if (!a.count(req)) usage(std::string("--") + req + " is required");
+  auto* alpha_option = app.add_option("--alpha", alpha, "blend weight of motion B");
+  app.add_flag("--ramp", ramp, "blend from A to B over the frames")->excludes(alpha_option);
+  app.add_option("--frames", frames, "frames of the blend (default: the longer motion's)")->check(smf_examples::positive());
+  app.add_option("--fps", fps, "resample BVH motions to this rate first");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  std::map<std::string, std::string> a = text.given(app);
   try {
     const smf::SmfConfig config = smf::read_model_checkpoint_config(a["checkpoint"]);
     if (!config.use_kinetic_codes) throw std::invalid_argument(a["checkpoint"] + ": this model has no Kinetic Codes to interpolate");
-    const double alpha = a.count("alpha") ? std::stod(a["alpha"]) : 0.5;
-    if (ramp && a.count("alpha")) usage("--alpha and --ramp exclude each other");
     smf::MotionOptions mo;
+    mo.fps = fps;
     mo.height = config.character_height;
     const smf::KeypointMotion ma = smf::read_keypoint_motion(a["motion-a"], mo), mb = smf::read_keypoint_motion(a["motion-b"], mo);
     for (const auto* m : {&ma, &mb})
@@ -70,8 +67,7 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("a motion of " + std::to_string(m->keypoints.cols() / m->dim) + " " + std::to_string(m->dim) +
                                     "D keypoints; the model takes " + std::to_string(config.num_keypoints) + " " +
                                     std::to_string(config.keypoint_dim) + "D keypoints");
-    const int64_t N = a.count("frames") ? std::stoll(a["frames"]) : std::max(ma.num_frames(), mb.num_frames());
-    if (N < 1) usage("--frames must be >= 1");
+    const int64_t N = frames > 0 ? frames : std::max(ma.num_frames(), mb.num_frames());
     const smf::Mesh mesh = smf::read_mesh(a["mesh"]);
     const smf::KeypointAnnotation annotation = smf::read_keypoint_annotation(a["annotation"], int(mesh.F.rows()));
     auto model = smf::load_model_checkpoint(a["checkpoint"]);

@@ -3,9 +3,10 @@
 //   make_character OUT_DIR [--kind human|holed|quadruped] [--seed N] [--faces N]
 //                  [--height M] [--girth X] [--belly X] [--legs X] [--arms X]
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <string>
+
+#include "command_line.hpp"
 
 #include "smf/data/character.hpp"
 #include "smf/data/keypoint_annotation.hpp"
@@ -14,33 +15,24 @@
 
 int main(int argc, char** argv) {
   using namespace smf;
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
-    std::fprintf(stderr, "usage: make_character OUT_DIR [--kind human|holed|quadruped] [--seed N] [--faces N]\n"
-                         "                      [--height M] [--girth X] [--belly X] [--legs X] [--arms X]\n");
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string out = argv[1];
-  BodyKind kind = BodyKind::Human;
+  std::string out, kind_name = "human";
   uint64_t seed = 1;
   int faces = 1500;
   double height = -1, girth = -1, belly = -1, legs = -1, arms = -1;
+  CLI::App app{"Writes a procedural character's rest mesh (OUT_DIR/rest.obj) and keypoint annotation (OUT_DIR/annotation.json).",
+               "make_character"};
+  app.add_option("OUT_DIR", out, "output folder")->required();
+  app.add_option("--kind", kind_name, "body kind")->check(CLI::IsMember({"human", "holed", "quadruped"}));
+  app.add_option("--seed", seed, "shape and tessellation seed");
+  app.add_option("--faces", faces, "face budget");
+  app.add_option("--height", height, "height in metres (default: sampled)");
+  app.add_option("--girth", girth, "limb and torso girth factor");
+  app.add_option("--belly", belly, "belly size");
+  app.add_option("--legs", legs, "leg length factor");
+  app.add_option("--arms", arms, "arm length factor");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  const BodyKind kind = kind_name == "human" ? BodyKind::Human : kind_name == "holed" ? BodyKind::HumanWithHole : BodyKind::Quadruped;
   try {
-    for (int i = 2; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (i + 1 >= argc) throw std::invalid_argument("missing value after " + a);
-      const std::string v = argv[++i];
-      if (a == "--kind") kind = v == "human" ? BodyKind::Human : v == "holed" ? BodyKind::HumanWithHole
-                               : v == "quadruped" ? BodyKind::Quadruped
-                               : throw std::invalid_argument("unknown --kind '" + v + "'");
-      else if (a == "--seed") seed = std::stoull(v);
-      else if (a == "--faces") faces = std::stoi(v);
-      else if (a == "--height") height = std::stod(v);
-      else if (a == "--girth") girth = std::stod(v);
-      else if (a == "--belly") belly = std::stod(v);
-      else if (a == "--legs") legs = std::stod(v);
-      else if (a == "--arms") arms = std::stod(v);
-      else throw std::invalid_argument("unknown option " + a);
-    }
     BodyShape shape = sample_body_shape(kind, seed);
     if (height > 0) shape.height = height;
     if (girth > 0) shape.limb_girth = shape.torso_girth = girth;

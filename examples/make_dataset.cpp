@@ -2,6 +2,7 @@
 //   make_dataset OUT_DIR [--seed N] [--characters N] [--holed N] [--quadrupeds N]
 //                [--faces MIN:MAX] [--frames N] [--fps F] [--motions walk,squat,...]
 //                [--bvh a.bvh,b.bvh] [--test-motions FRACTION] [--test-characters FRACTION]
+//                [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]]      (--help says more)
 // The same options give byte-identical files. Progress goes to stderr.
 #include <chrono>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "smf/data/dataset.hpp"
 
 namespace {
@@ -20,56 +22,59 @@ std::vector<std::string> split_list(const std::string& s, char sep = ',') {
     if (!item.empty()) out.push_back(item);
   return out;
 }
-void usage() {
-  std::cerr << "usage: make_dataset OUT_DIR [--seed N] [--characters N] [--holed N] [--quadrupeds N]\n"
-               "                    [--faces MIN:MAX] [--frames N] [--fps F] [--motions a,b,...]\n"
-               "                    [--bvh a.bvh,...] [--test-motions FRACTION] [--test-characters FRACTION]\n"
-               "                    [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]]  soft tissue lagging the skinning\n"
-               "                    (default off; 1 = up to ~3 cm on a jump at the fleshiest vertex, 3 Hz, damping 0.3)\n"
-               "motions: ";
-  for (const auto& m : smf::motion_categories(smf::BodyKind::Human)) std::cerr << m << ' ';
-  std::cerr << "\n";
+// "A:B:C" -> numbers; what names the option in the error.
+std::vector<double> numbers(const std::string& v, size_t min_count, size_t max_count, const std::string& what) {
+  std::vector<double> out;
+  try {
+    for (const std::string& p : split_list(v, ':')) {
+      size_t used = 0;
+      out.push_back(std::stod(p, &used));
+      if (used != p.size()) throw std::invalid_argument("");
+    }
+  } catch (const std::exception&) {
+    out.clear();
+  }
+  if (out.size() < min_count || out.size() > max_count) throw CLI::ValidationError(what + ": '" + v + "' is not " + (max_count == 2 ? "MIN:MAX" : "AMPLITUDE[:HZ[:DAMPING]]"));
+  return out;
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    usage();
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string out = argv[1];
+  std::string out, faces, secondary;
   smf::DatasetOptions o;
+  std::string categories;
+  for (const auto& m : smf::motion_categories(smf::BodyKind::Human)) categories += (categories.empty() ? "" : ",") + m;
+  CLI::App app{"Writes a procedural training set (dataset.hpp layout); the same options give byte-identical files.", "make_dataset"};
+  app.add_option("OUT_DIR", out, "output folder")->required();
+  app.add_option("--seed", o.seed, "seed of everything");
+  app.add_option("--characters", o.characters, "humans");
+  app.add_option("--holed", o.holed, "humans with a hole (genus 1)");
+  app.add_option("--quadrupeds", o.quadrupeds, "quadrupeds");
+  app.add_option("--faces", faces, "face budget range MIN:MAX");
+  app.add_option("--frames", o.frames, "frames per sequence");
+  app.add_option("--fps", o.fps, "frame rate");
+  app.add_option("--motions", o.motions, "procedural motion categories, of " + categories)->delimiter(',');
+  app.add_option("--bvh", o.bvh, "BVH clips retargeted onto every character")->delimiter(',');
+  app.add_option("--test-motions", o.test_motion_fraction, "fraction of motions held out");
+  app.add_option("--test-characters", o.test_character_fraction, "fraction of characters held out");
+  app.add_option("--secondary-motion", secondary,
+                 "soft tissue lagging the skinning, AMPLITUDE[:HZ[:DAMPING]] (default off; 1 = up to ~3 cm on a jump at the "
+                 "fleshiest vertex, 3 Hz, damping 0.3)");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   try {
-    for (int i = 2; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-      const std::string v = argv[++i];
-      if (a == "--seed") o.seed = std::stoull(v);
-      else if (a == "--characters") o.characters = std::stoi(v);
-      else if (a == "--holed") o.holed = std::stoi(v);
-      else if (a == "--quadrupeds") o.quadrupeds = std::stoi(v);
-      else if (a == "--frames") o.frames = std::stoi(v);
-      else if (a == "--fps") o.fps = std::stod(v);
-      else if (a == "--motions") o.motions = split_list(v);
-      else if (a == "--bvh") o.bvh = split_list(v);
-      else if (a == "--test-motions") o.test_motion_fraction = std::stod(v);
-      else if (a == "--test-characters") o.test_character_fraction = std::stod(v);
-      else if (a == "--secondary-motion") {
-        const std::vector<std::string> p = split_list(v, ':');
-        if (p.empty() || p.size() > 3) throw std::invalid_argument("--secondary-motion wants AMPLITUDE[:HZ[:DAMPING]], got '" + v + "'");
-        o.secondary_motion.amplitude = std::stod(p[0]);
-        if (p.size() > 1) o.secondary_motion.frequency = std::stod(p[1]);
-        if (p.size() > 2) o.secondary_motion.damping = std::stod(p[2]);
-      } else if (a == "--faces") {
-        const size_t c = v.find(':');
-        if (c == std::string::npos) throw std::invalid_argument("--faces wants MIN:MAX, got '" + v + "'");
-        o.min_faces = std::stoi(v.substr(0, c));
-        o.max_faces = std::stoi(v.substr(c + 1));
-      } else throw std::invalid_argument("unknown option " + a);
+    if (!faces.empty()) {
+      const auto f = numbers(faces, 2, 2, "--faces");
+      o.min_faces = int(f[0]), o.max_faces = int(f[1]);
     }
-  } catch (const std::exception& e) {
+    if (!secondary.empty()) {
+      const auto p = numbers(secondary, 1, 3, "--secondary-motion");
+      o.secondary_motion.amplitude = p[0];
+      if (p.size() > 1) o.secondary_motion.frequency = p[1];
+      if (p.size() > 2) o.secondary_motion.damping = p[2];
+    }
+  } catch (const CLI::ValidationError& e) {
     std::cerr << "make_dataset: " << e.what() << "\n";
-    usage();
     return 2;
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -19,18 +19,11 @@
 #include <sstream>
 #include <string>
 
+#include "command_line.hpp"
 #include "smf/data/png_plot.hpp"
 #include "smf/model/trainer.hpp"
 
 namespace {
-void usage() {
-  std::cerr << "usage: train --dataset DIR --out DIR [--preset default|fast|tiny] [--config JSON] [--kc-steps N]\n"
-               "             [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]\n"
-               "             [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]\n"
-               "             [--no-temporal] [--keypoint-dim 2] [--prior rest|skinning] [--rest-every N] [--seed S]\n"
-               "             [--sw-steps N] [--sw-lr LR] [--sw-edge-weight W]   (the skinning-weights stage, with --config '{\"skinning_weights\":\"learned\"}')\n"
-               "       train --plot-log OUT/train_log.csv --png OUT.png\n";
-}
 
 // A train_log.csv's motion-field rows as two PNGs: PNG the training loss (mean since the previous
 // row) and the validation losses on the held-out motions and characters; PNG with "_cm" before
@@ -83,51 +76,61 @@ nlohmann::json json_argument(const std::string& v) {
 
 int main(int argc, char** argv) {
   smf::TrainerOptions o;
-  std::string preset;
-  nlohmann::json overrides = nlohmann::json::object();
-  bool seed_given = false;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--help" || a == "-h") return usage(), 0;
-      if (a == "--resume") { o.resume = true; continue; }
-      if (a == "--no-kinetic-codes") { overrides["use_kinetic_codes"] = false; continue; }
-      if (a == "--no-temporal") { overrides["use_temporal"] = false; continue; }
-      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-      if (a == "--plot-log") {
-        if (i != 1 || argc != 5 || std::string(argv[3]) != "--png") throw std::invalid_argument("--plot-log takes only --png OUT.png");
-        try {
-          plot_log(argv[2], argv[4]);
-        } catch (const std::runtime_error& e) {  // a bad log file, not a bad command line: no usage
-          std::cerr << "train: " << e.what() << "\n";
-          return 1;
-        }
-        std::cerr << "train: wrote " << argv[4] << "\n";
-        return 0;
-      }
-      const std::string v = argv[++i];
-      if (a == "--dataset") o.dataset = v;
-      else if (a == "--out") o.out = v;
-      else if (a == "--preset") preset = v;
-      else if (a == "--config") overrides.update(json_argument(v));
-      else if (a == "--kc-steps") o.kc_steps = std::stoi(v);
-      else if (a == "--kc-batch") o.kc_batch = std::stoi(v);
-      else if (a == "--steps") o.steps = std::stoi(v);
-      else if (a == "--sw-steps") o.sw_steps = std::stoi(v);
-      else if (a == "--sw-lr") o.sw_lr = std::stod(v);
-      else if (a == "--sw-edge-weight") o.sw_edge_weight = std::stod(v);
-      else if (a == "--window-count") o.window_count = std::stoi(v);
-      else if (a == "--warmup-windows") o.warmup_windows = std::stoi(v);
-      else if (a == "--val-every") o.val_every = std::stoi(v);
-      else if (a == "--ckpt-every") o.ckpt_every = std::stoi(v);
-      else if (a == "--log-every") o.log_every = std::stoi(v);
-      else if (a == "--max-val") o.max_val_sequences = std::stoi(v);
-      else if (a == "--keypoint-dim") overrides["keypoint_dim"] = std::stoi(v);
-      else if (a == "--prior") overrides["deformation_prior"] = v;
-      else if (a == "--rest-every") o.rest_every = std::stoi(v);
-      else if (a == "--seed") o.seed = std::stoull(v), seed_given = true;
-      else throw std::invalid_argument("unknown option " + a);
+  std::string preset, prior, plot_csv, plot_png;
+  std::vector<std::string> configs;
+  int keypoint_dim = 3;
+  bool no_codes = false, no_temporal = false;
+  CLI::App app{"Trains SMF on a dataset folder (make_dataset writes one): the skinning weights (with --config "
+               "'{\"skinning_weights\":\"learned\"}'), the Kinetic Codes, then the motion field. Writes OUT/model.smfc, "
+               "OUT/train_log.csv and its plots; --resume continues OUT/model.smfc exactly.", "train"};
+  app.add_option("--dataset", o.dataset, "dataset folder");
+  app.add_option("--out", o.out, "output folder");
+  app.add_option("--preset", preset, "model sizes")->check(CLI::IsMember({"default", "fast", "tiny"}));
+  app.add_option("--config", configs, "SmfConfig fields over the preset: a JSON file or inline JSON (repeatable)")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--kc-steps", o.kc_steps, "Kinetic Codes steps");
+  app.add_option("--kc-batch", o.kc_batch, "Kinetic Codes batch");
+  app.add_option("--steps", o.steps, "motion-field steps");
+  app.add_option("--sw-steps", o.sw_steps, "skinning-weights full-batch steps");
+  app.add_option("--sw-lr", o.sw_lr, "skinning-weights learning rate");
+  app.add_option("--sw-edge-weight", o.sw_edge_weight, "weight of the mean squared edge-vector error in the skinning-weights loss");
+  app.add_option("--window-count", o.window_count, "windows per sequence and step");
+  app.add_option("--warmup-windows", o.warmup_windows, "windows run without gradient before the trained ones");
+  app.add_option("--val-every", o.val_every, "steps between validations");
+  app.add_option("--ckpt-every", o.ckpt_every, "steps between checkpoints");
+  app.add_option("--log-every", o.log_every, "steps between log rows");
+  app.add_option("--max-val", o.max_val_sequences, "validation sequences per set");
+  app.add_flag("--resume", o.resume, "continue OUT/model.smfc (its config unless --preset/--config say otherwise, which must match)");
+  app.add_flag("--no-kinetic-codes", no_codes, "the ablation without Kinetic Codes");
+  app.add_flag("--no-temporal", no_temporal, "the per-frame ablation");
+  app.add_option("--keypoint-dim", keypoint_dim, "3, or 2 for 2D keypoints")->check(CLI::IsMember({2, 3}));
+  app.add_option("--prior", prior, "deformation prior")->check(CLI::IsMember({"rest", "skinning"}));
+  app.add_option("--rest-every", o.rest_every, "one motion-field step in N on a character's rest pose held still (0: none)");
+  app.add_option("--seed", o.seed, "seed (default: the config's)");
+  app.add_option("--plot-log", plot_csv, "redraw a train_log.csv's loss curves (with --png, nothing else)");
+  app.add_option("--png", plot_png, "the plot of --plot-log");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  if (!plot_csv.empty()) {
+    for (const CLI::Option* opt : app.get_options())
+      if (opt->count() > 0 && opt->get_name() != "--plot-log" && opt->get_name() != "--png")
+        return std::cerr << "train: --plot-log takes only --png, not " << opt->get_name() << "\n", 2;
+    if (plot_png.empty()) return std::cerr << "train: --plot-log needs --png OUT.png\n", 2;
+    try {
+      plot_log(plot_csv, plot_png);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "train: " << e.what() << "\n";
+      return 1;
     }
+    std::cerr << "train: wrote " << plot_png << "\n";
+    return 0;
+  }
+  nlohmann::json overrides = nlohmann::json::object();
+  const bool seed_given = app.count("--seed") > 0;
+  try {
+    for (const std::string& c : configs) overrides.update(json_argument(c));
+    if (no_codes) overrides["use_kinetic_codes"] = false;
+    if (no_temporal) overrides["use_temporal"] = false;
+    if (app.count("--keypoint-dim")) overrides["keypoint_dim"] = keypoint_dim;
+    if (!prior.empty()) overrides["deformation_prior"] = prior;
     if (o.dataset.empty() || o.out.empty()) throw std::invalid_argument("--dataset and --out are required");
     if (o.kc_steps < 0 || o.steps < 0 || o.sw_steps < 0) throw std::invalid_argument("--sw-steps, --kc-steps and --steps must be >= 0");
     if (!(o.sw_lr > 0) || !std::isfinite(o.sw_lr)) throw std::invalid_argument("--sw-lr must be a positive number");
@@ -136,7 +139,6 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--val-every, --ckpt-every, --log-every, --kc-batch and --window-count must be >= 1");
   } catch (const std::exception& e) {
     std::cerr << "train: " << e.what() << "\n";
-    usage();
     return 2;
   }
   try {

@@ -18,6 +18,8 @@
 #include <iostream>
 #include <map>
 
+#include "command_line.hpp"
+
 #include "smf/data/fit_motion.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/preview.hpp"
@@ -31,14 +33,6 @@
 
 namespace {
 
-[[noreturn]] void usage(const std::string& why) {
-  std::cerr << "transfer: " << why << "\n"
-            << "usage: transfer --checkpoint M --mesh target.obj|.md2 --annotation A.json\n"
-            << "                --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]\n"
-            << "                [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit] [--no-obj] [--preview PNG] --out DIR\n";
-  std::exit(2);
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -46,31 +40,38 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> a;
-  bool write_objs = true, fit = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k == "--no-obj") { write_objs = false; continue; }
-    if (k == "--no-fit") { fit = false; continue; }
-    if (k.rfind("--", 0) != 0 || i + 1 >= argc) usage("bad argument '" + k + "'");
-    a[k.substr(2)] = argv[++i];
-  }
-  for (const char* req : {"checkpoint", "mesh", "annotation", "motion", "out"})
-    if (!a.count(req)) usage(std::string("--") + req + " is required");
-  for (const auto& kv : a)
-    if (kv.first != "checkpoint" && kv.first != "mesh" && kv.first != "annotation" && kv.first != "motion" && kv.first != "out" &&
-        kv.first != "joint-map" && kv.first != "fps" && kv.first != "frames" && kv.first != "wks-cache" && kv.first != "face-chunk" && kv.first != "placement" &&
-        kv.first != "preview")
-      usage("unknown option --" + kv.first);
+  CLI::App app{"Animates a target mesh with a keypoint motion through a trained SMF checkpoint: DIR/frame_*.obj, frames.npy, "
+               "motion.pc2 with rest.obj, motion.glb.", "transfer"};
+  smf_examples::TextOptions text;
+  text.add(app, "checkpoint", "trained model (.smfc)")->required();
+  text.add(app, "mesh", "target mesh, .obj or .md2")->required();
+  text.add(app, "annotation", "the target's keypoint annotation (.json)")->required();
+  text.add(app, "motion", "motion: .bvh, keypoints.npy or COCO/OpenPose .json")->required();
+  text.add(app, "out", "output folder")->required();
+  text.add(app, "joint-map", "BVH joint names to keypoints (.json)");
+  text.add(app, "wks-cache", "folder of cached WKS descriptors");
+  text.add(app, "placement", "absolute or relative");
+  text.add(app, "preview", "a contact sheet of 8 frames (.png)");
+  double fps = 0;
+  int64_t frames = 0, face_chunk = 0;
+  bool no_obj = false, no_fit = false;
+  app.add_option("--fps", fps, "resample a BVH motion to this rate")->check(smf_examples::positive());
+  app.add_option("--frames", frames, "at most this many frames")->check(smf_examples::positive());
+  app.add_option("--face-chunk", face_chunk, "faces per chunk of inference")->check(smf_examples::positive());
+  app.add_flag("--no-obj", no_obj, "no OBJ per frame");
+  app.add_flag("--no-fit", no_fit, "play a 3D motion's keypoints as they are (not fitted to the target's bones and facing)");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  std::map<std::string, std::string> a = text.given(app);
+  const bool write_objs = !no_obj, fit = !no_fit;
   try {
     const auto t0 = std::chrono::steady_clock::now();
     // 1. Cheap checks first: the checkpoint's config, the motion against it, the mesh and annotation.
     const smf::SmfConfig config = smf::read_model_checkpoint_config(a["checkpoint"]);
     smf::MotionOptions mo;
     mo.joint_map = a.count("joint-map") ? a["joint-map"] : "";
-    mo.fps = a.count("fps") ? std::stod(a["fps"]) : 0.0;
+    mo.fps = fps;
     const smf::Placement placement = smf::parse_placement(a.count("placement") ? a["placement"] : "absolute");
-    mo.frames = a.count("frames") ? std::stoll(a["frames"]) : 0;
+    mo.frames = frames;
     mo.height = config.character_height;
     smf::KeypointMotion motion = smf::read_keypoint_motion(a["motion"], mo);
     if (motion.dim != config.keypoint_dim)
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
     io.source = a["mesh"];
     io.placement = placement;
     io.wks_cache_dir = a.count("wks-cache") ? a["wks-cache"] : "";
-    if (a.count("face-chunk")) io.face_chunk = std::stoll(a["face-chunk"]);
+    if (face_chunk > 0) io.face_chunk = face_chunk;
     smf::StreamingInference<float> inference(*model, smf::prepare_inference_target(*model, mesh, annotation, io));
     const double t_prep = seconds_since(t0);
     std::cerr << "transfer: " << mesh.F.rows() << " faces, " << motion.num_frames() << " frames of " << motion.dim

@@ -11,4 +11,4 @@ cmake --build build-asan -j"$(nproc)" >> build-asan/build.log 2>&1 || { tail -60
 # OpenMP's runtime keeps thread pools alive at exit: leak detection would report those.
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir build-asan -R "${1:-^(io|tensor|nn|geom|ode|data|model)$}" --output-on-failure -j1
+ctest --test-dir build-asan -R "${1:-^(io|tensor|nn|geom|ode|data|model|eval)$}" --output-on-failure -j1

@@ -36,6 +36,8 @@ endif()
 
 # Output checked in a real client where one is installed (skipped with the reason otherwise).
 if(SMF_BUILD_EXAMPLES)
+  # The programs' command lines behave alike (examples/command_line.hpp).
+  add_test(NAME command_lines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_command_lines.sh $<TARGET_FILE_DIR:transfer>)
   add_test(NAME blender_pc2 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/check_pc2.sh $<TARGET_FILE:make_character>
                                     $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/blender_pc2)
   set_tests_properties(blender_pc2 PROPERTIES SKIP_RETURN_CODE 77)
