@@ -69,7 +69,7 @@ int run_auto(const std::string& mesh_path, const std::string& out, const std::st
   }
   const Eigen::MatrixXd P = smf::keypoint_positions(mesh, a.annotation);
   Eigen::MatrixXd Q;
-  const double height = mesh.V.col(1).maxCoeff() - mesh.V.col(1).minCoeff();
+  const double height = smf::mesh_height(mesh.V);
   if (!against.empty()) Q = smf::keypoint_positions(mesh, smf::read_keypoint_annotation(against, mesh.num_faces()));
   std::cout << std::fixed << std::setprecision(3) << mesh.num_faces() << " faces, facing (" << a.facing.x() << ", "
             << a.facing.y() << ", " << a.facing.z() << ")\n";

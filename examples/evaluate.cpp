@@ -475,7 +475,7 @@ int main(int argc, char** argv) {
           if (!i.trained && !i.unseen_motion) continue;
           auto it = scale_of.find(i.character);
           const smf::Mesh rest = loader.rest(s);
-          if (it == scale_of.end()) it = scale_of.emplace(i.character, 1.0 / (rest.V.col(1).maxCoeff() - rest.V.col(1).minCoeff())).first;
+          if (it == scale_of.end()) it = scale_of.emplace(i.character, 1.0 / smf::mesh_height(rest.V)).first;
           const Eigen::MatrixXd S = smf::read_keypoints_npy(loader.root() + "/" + s + "/keypoints.npy");
           const Eigen::MatrixXd g = smf::model_keypoints(S, it->second * c.character_height, c.keypoint_dim);
           const smf::KeypointMatrix rest_kp =

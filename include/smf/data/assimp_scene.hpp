@@ -124,7 +124,7 @@ class RiggedAsset {
     rest_.V = skin(globals(-1, 0.0));
     if (!rest_.V.allFinite()) throw std::runtime_error(path + ": non-finite vertex coordinates");
     if (height > 0) {
-      const double h = rest_.V.col(1).maxCoeff() - rest_.V.col(1).minCoeff();
+      const double h = mesh_height(rest_.V);
       if (!(h > 0)) throw std::runtime_error(path + ": the rest mesh is flat in Y; cannot scale it to a height");
       scale_ = height / h;
       rest_.V *= scale_;

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/geom/mesh.hpp"
 #include "smf/data/warning.hpp"
 
 namespace smf {
@@ -371,8 +372,7 @@ inline Eigen::MatrixXd bvh_rest_positions(const BvhClip& clip) {
 // to make the figure 1.7 m tall.
 inline double bvh_rest_height(const BvhClip& clip) {
   if (clip.joints.empty()) return 0.0;
-  const Eigen::MatrixXd P = bvh_rest_positions(clip);
-  return P.col(1).maxCoeff() - P.col(1).minCoeff();
+  return mesh_height(bvh_rest_positions(clip));
 }
 
 // Resample to `fps` frames per second over the same duration: rotations by quaternion slerp,

@@ -125,7 +125,7 @@ inline Md2Model read_md2(const std::string& path, double height = 1.7) {
     }
   }
   if (height > 0) {
-    const double h = m.frames[0].col(1).maxCoeff() - m.frames[0].col(1).minCoeff();
+    const double h = mesh_height(m.frames[0]);
     if (!(h > 0)) throw std::runtime_error(path + ": MD2 frame 0 is flat; cannot scale it to a height");
     m.scale = height / h;
     for (auto& V : m.frames) V *= m.scale;

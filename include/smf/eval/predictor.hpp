@@ -67,7 +67,7 @@ inline PreparedPredictor prepare_predictor(const Predictor& p, const EvaluationT
     r.scale = target.scale, r.dim = p.model->config.keypoint_dim;
     r.inference = std::make_unique<StreamingInference<float>>(*p.model, std::move(target));
   } else {
-    r.scale = 1.7 / (t.rest.V.col(1).maxCoeff() - t.rest.V.col(1).minCoeff());
+    r.scale = 1.7 / mesh_height(t.rest.V);
     r.baseline = std::make_unique<BaselineMotion>(t.rest, t.annotation, r.scale, 3, io.placement, p.baseline);
   }
   return r;

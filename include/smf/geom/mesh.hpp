@@ -12,4 +12,10 @@ struct Mesh {
   int num_faces() const { return int(F.rows()); }
 };
 
+// The extent of points P (#P by 3, Y up) along Y: a character's height; 0 for no points.
+template <class Derived>
+double mesh_height(const Eigen::MatrixBase<Derived>& P) {
+  return P.rows() == 0 ? 0.0 : P.col(1).maxCoeff() - P.col(1).minCoeff();
+}
+
 }  // namespace smf

@@ -56,7 +56,7 @@ inline Eigen::MatrixXd skinning_weight_features(const Mesh& rest, const Keypoint
   const Eigen::MatrixXd A = face_area_vectors(rest.V, rest.F);
   for (Eigen::Index f = 0; f < rest.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) N.row(rest.F(f, c)) += A.row(f);
-  const double height = std::max(rest.V.col(1).maxCoeff() - rest.V.col(1).minCoeff(), 1e-12);
+  const double height = std::max(mesh_height(rest.V), 1e-12);
   Eigen::MatrixXd out(V, kNumKeypoints * kBoneFeatures);
 #pragma omp parallel for schedule(static)
   for (int64_t v = 0; v < V; ++v) {

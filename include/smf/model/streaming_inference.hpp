@@ -79,7 +79,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   MeshReport report;
   t.rest = validate_mesh(mesh, opt.source, &report);
   const KeypointAnnotation a = renumber_annotation(annotation, report.dropped_faces, int(mesh.F.rows()), opt.source);
-  const double height = t.rest.V.col(1).maxCoeff() - t.rest.V.col(1).minCoeff();
+  const double height = mesh_height(t.rest.V);
   if (!(height > 0)) throw std::invalid_argument(opt.source + ": the mesh has no height (Y extent 0); Y is up");
   t.scale = c.character_height / height;
   const Mesh scaled{t.rest.V * t.scale, t.rest.F};

@@ -51,7 +51,7 @@ struct WindowTargets {
 
 // The height used for scaling: the rest mesh's extent along y.
 inline double rest_height(const Mesh& m) {
-  const double h = m.V.col(1).maxCoeff() - m.V.col(1).minCoeff();
+  const double h = mesh_height(m.V);
   if (!(h > 0)) throw std::invalid_argument("rest mesh has no extent along y");
   return h;
 }
