@@ -10,6 +10,7 @@
 #include "smf/data/vertex_graph.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/data/md2.hpp"
+#include "smf/data/gltf_ranges.hpp"
 #include "smf/data/read_mesh.hpp"
 #include "smf/data/npy.hpp"
 #include "smf/data/projection.hpp"

@@ -69,3 +69,12 @@ TEST_CASE("assimp: unreadable files give clear errors") {
   CHECK_THROWS_WITH_AS(smf::RiggedAsset("/nonexistent.fbx"), doctest::Contains("/nonexistent.fbx"), std::runtime_error);
 }
 #endif
+
+TEST_CASE("a glTF whose accessor runs past its bufferView is refused before assimp reads it") {
+  // the assimp_gltf fuzzer's finding: Debian's libassimp copies past the buffer (a heap overflow)
+  const std::string damaged = std::string(SMF_SOURCE_DIR) + "/tests/fuzz/reproducers/assimp_gltf_heap_overflow.gltf";
+  CHECK_THROWS_WITH_AS(smf::RiggedAsset{damaged},
+                       doctest::Contains("damaged glTF: accessor 2 (48 elements of 12 bytes, stride 12, offset 288) runs past bufferView 1 (576 bytes)"),
+                       std::invalid_argument);
+  CHECK_NOTHROW(smf::check_gltf_ranges(std::string(SMF_SOURCE_DIR) + "/tests/data/files/three_joints.bvh"));  // not glTF: left alone
+}

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/data/gltf_ranges.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {
@@ -86,6 +87,7 @@ class RiggedAsset {
     importer_->SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
                                                               aiComponent_COLORS | aiComponent_TEXCOORDS);
     importer_->SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    check_gltf_ranges(path);  // what Debian's libassimp would read out of bounds
     scene_ = importer_->ReadFile(path, aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices |
                                            aiProcess_SortByPType);
     if (!scene_ || !scene_->mRootNode)
