@@ -3,9 +3,12 @@
 // importer reads them: Debian's libassimp 5.2 copies an accessor that runs past its buffer view
 // (a heap overflow, tests/fuzz/reproducers/). Refuses such a file naming the element.
 //   check_gltf_ranges(path)   .gltf or .glb; other files are left alone
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
