@@ -84,7 +84,8 @@ inline void check(const nlohmann::json& j, int64_t bin_bytes, const std::filesys
     if (comps < 0 || bytes < 0) fail(where + " has an unknown type or componentType");
     const int64_t element = comps * bytes, stride = integer(bv, "byteStride", element, "bufferView " + std::to_string(v));
     const int64_t view_length = integer(bv, "byteLength", -1, "bufferView " + std::to_string(v));
-    if (n > 0 && (n - 1 > (INT64_MAX / 4) / std::max<int64_t>(stride, 1) || offset + (n - 1) * stride + element > view_length))
+    // in this order, so that no sum or product can overflow: offset, element and stride are each checked first
+    if (n > 0 && (offset > view_length || element > view_length - offset || n - 1 > (view_length - offset - element) / std::max<int64_t>(stride, 1)))
       fail(where + " (" + std::to_string(n) + " elements of " + std::to_string(element) + " bytes, stride " + std::to_string(stride) +
            ", offset " + std::to_string(offset) + ") runs past bufferView " + std::to_string(v) + " (" + std::to_string(view_length) + " bytes)");
   }
