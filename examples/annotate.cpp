@@ -3,6 +3,7 @@
 //
 //   annotate <mesh.md2|mesh.obj> <joints.json> <annotation.json> [--radius R]
 //   annotate --auto <mesh.md2|mesh.obj> <annotation.json> [--png check.png] [--against exact.json]
+//   annotate --from <source mesh> <source.json> <target mesh> <target.json> [--png check.png] [--against exact.json]
 //
 // joints.json gives all 22 keypoints, each as [x, y, z] or {"position": [x, y, z], "radius": r},
 // in the mesh's coordinates as smf loads it (MD2: frame 0, Y up, scaled to 1.7 m; OBJ: the file's).
@@ -17,6 +18,11 @@
 // written. --png writes front and side views with the keypoints named (left ones blue, right
 // ones orange) to check at a glance; --against prints each keypoint's distance to another
 // annotation's (cm, the mesh scaled to 1.7 m tall) and their mean and worst.
+//
+// --from propagates an annotated source's keypoints to a target of the same kind (human to human,
+// quadruped to quadruped; any build, tessellation, genus or detached parts; transfer_annotation):
+// it prints each keypoint's confidence, refuses (exit 1, nothing written) a target it cannot
+// match, naming the keypoint, and takes --png and --against as --auto does.
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -26,6 +32,7 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "smf/data/annotation_transfer.hpp"
 #include "smf/data/auto_annotation.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/md2.hpp"
@@ -58,25 +65,19 @@ void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen
   smf::write_file_atomic(path, [&](std::ostream& out) { write_png(out, c, smf::preview_palette()); });
 }
 
-int run_auto(const std::string& mesh_path, const std::string& out, const std::string& png, const std::string& against) {
-  const smf::Mesh mesh = smf::read_mesh(mesh_path);
-  smf::AutoAnnotation a;
-  try {
-    a = smf::auto_annotate_humanoid(mesh.V, mesh.F);
-  } catch (const smf::AutoAnnotationRefused& e) {
-    std::cerr << "annotate: " << mesh_path << ": " << e.what() << "; nothing written\n";
-    return 1;
-  }
-  const Eigen::MatrixXd P = smf::keypoint_positions(mesh, a.annotation);
+// Prints each keypoint's confidence, faces and position (and its error against `against` when
+// given), writes the annotation and the check sheet.
+int report(const smf::Mesh& mesh, const std::string& mesh_path, const smf::KeypointAnnotation& annotation,
+           const std::array<double, smf::kNumKeypoints>& confidence, const std::string& out, const std::string& png,
+           const std::string& against, const std::string& title) {
+  const Eigen::MatrixXd P = smf::keypoint_positions(mesh, annotation);
   Eigen::MatrixXd Q;
   const double height = smf::mesh_height(mesh.V);
   if (!against.empty()) Q = smf::keypoint_positions(mesh, smf::read_keypoint_annotation(against, mesh.num_faces()));
-  std::cout << std::fixed << std::setprecision(3) << mesh.num_faces() << " faces, facing (" << a.facing.x() << ", "
-            << a.facing.y() << ", " << a.facing.z() << ")\n";
   double sum = 0, worst = 0;
   for (int k = 0; k < smf::kNumKeypoints; ++k) {
     std::cout << std::setw(16) << smf::keypoint_names()[size_t(k)] << "  confidence " << std::setprecision(2)
-              << a.confidence[size_t(k)] << "  faces " << std::setw(3) << a.annotation.faces[size_t(k)].size() << std::setprecision(3)
+              << confidence[size_t(k)] << "  faces " << std::setw(3) << annotation.faces[size_t(k)].size() << std::setprecision(3)
               << "  keypoint (" << P(k, 0) << ", " << P(k, 1) << ", " << P(k, 2) << ")";
     if (Q.size()) {
       const double e = 100 * 1.7 / height * (P.row(k) - Q.row(k)).norm();
@@ -88,46 +89,93 @@ int run_auto(const std::string& mesh_path, const std::string& out, const std::st
   if (Q.size())
     std::cout << std::setprecision(2) << "error against " << against << " (cm at 1.7 m): mean " << sum / smf::kNumKeypoints
               << " worst " << worst << "\n";
-  smf::write_keypoint_annotation(out, a.annotation);
+  smf::write_keypoint_annotation(out, annotation);
   std::cout << "wrote " << out << "\n";
   if (!png.empty()) {
-    write_check_png(png, mesh, P, "annotate --auto " + std::filesystem::path(mesh_path).filename().string());
+    write_check_png(png, mesh, P, title + " " + std::filesystem::path(mesh_path).filename().string());
     std::cout << "wrote " << png << "\n";
   }
   return 0;
+}
+
+int run_auto(const std::string& mesh_path, const std::string& out, const std::string& png, const std::string& against) {
+  const smf::Mesh mesh = smf::read_mesh(mesh_path);
+  smf::AutoAnnotation a;
+  try {
+    a = smf::auto_annotate_humanoid(mesh.V, mesh.F);
+  } catch (const smf::AutoAnnotationRefused& e) {
+    std::cerr << "annotate: " << mesh_path << ": " << e.what() << "; nothing written\n";
+    return 1;
+  }
+  std::cout << std::fixed << std::setprecision(3) << mesh.num_faces() << " faces, facing (" << a.facing.x() << ", "
+            << a.facing.y() << ", " << a.facing.z() << ")\n";
+  return report(mesh, mesh_path, a.annotation, a.confidence, out, png, against, "annotate --auto");
+}
+
+int run_from(const std::vector<std::string>& files, const std::string& png, const std::string& against, double min_confidence) {
+  const smf::Mesh source = smf::read_mesh(files[0]), target = smf::read_mesh(files[2]);
+  const smf::KeypointAnnotation sa = smf::read_keypoint_annotation(files[1], source.num_faces());
+  smf::AnnotationTransferOptions opt;
+  opt.source_name = files[0], opt.target_name = files[2];
+  opt.min_confidence = min_confidence;
+  smf::AnnotationTransfer t;
+  try {
+    t = smf::transfer_annotation(source.V, source.F, sa, target.V, target.F, opt);
+  } catch (const smf::AnnotationTransferRefused& e) {
+    std::cerr << "annotate: " << files[2] << ": " << e.what() << "; nothing written\n";
+    return 1;
+  }
+  std::cout << std::fixed << std::setprecision(1) << target.num_faces() << " faces, source turned " << t.heading_degrees
+            << " degrees about Y, surfaces fitted within " << t.fit_cm << " cm (mean, at 1.7 m)\n";
+  return report(target, files[2], t.annotation, t.confidence, files[3], png, against, "annotate --from");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> files;
-  bool automatic = false;
-  double default_radius = 0.06;
+  bool automatic = false, from = false;
+  double default_radius = 0.06, min_confidence = 0.5;
   std::string png, against;
-  CLI::App app{"Builds a keypoint annotation (22 face sets) for a mesh, from hand-placed joints or automatically for a standing humanoid.",
+  CLI::App app{"Builds a keypoint annotation (22 face sets) for a mesh, from hand-placed joints, automatically for a standing humanoid, "
+               "or propagated from an annotated mesh of the same kind.",
                "annotate"};
-  app.add_option("FILES", files, "MESH JOINTS.json ANNOTATION.json, or with --auto MESH ANNOTATION.json (MESH: .obj or .md2)")->required();
+  app.add_option("FILES", files,
+                 "MESH JOINTS.json ANNOTATION.json; with --auto MESH ANNOTATION.json; with --from SOURCE_MESH SOURCE.json TARGET_MESH "
+                 "TARGET.json (MESH: .obj or .md2)")
+      ->required();
   app.add_flag("--auto", automatic, "find the joints from the geometry (a standing humanoid); refuses what it cannot read as one");
+  app.add_flag("--from", from, "propagate an annotated source's keypoints to a target of the same kind; refuses what it cannot match");
+  app.add_option("--min-confidence", min_confidence, "with --from: refuse when a keypoint's confidence is below this (0: never)")
+      ->check(CLI::Range(0.0, 1.0));
   auto* radius = app.add_option("--radius", default_radius, "default radius of a joint's faces")->check(smf_examples::positive());
-  app.add_option("--png", png, "with --auto: front and side views with the keypoints named");
-  app.add_option("--against", against, "with --auto: each keypoint's distance to this annotation's (cm at 1.7 m)");
+  app.add_option("--png", png, "with --auto or --from: front and side views with the keypoints named");
+  app.add_option("--against", against, "with --auto or --from: each keypoint's distance to this annotation's (cm at 1.7 m)");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
-  if (files.size() != (automatic ? 2u : 3u)) {
-    std::cerr << "annotate: " << (automatic ? "--auto takes MESH ANNOTATION.json" : "give MESH JOINTS.json ANNOTATION.json") << ", got "
-              << files.size() << " files\n(annotate --help lists the options)\n";
+  if (automatic && from) {
+    std::cerr << "annotate: --auto and --from exclude each other\n";
     return 2;
   }
-  if (!automatic && (!png.empty() || !against.empty())) {
-    std::cerr << "annotate: --png and --against go with --auto\n";
+  const size_t want = automatic ? 2u : from ? 4u : 3u;
+  if (files.size() != want) {
+    std::cerr << "annotate: "
+              << (automatic ? "--auto takes MESH ANNOTATION.json"
+                  : from    ? "--from takes SOURCE_MESH SOURCE.json TARGET_MESH TARGET.json"
+                            : "give MESH JOINTS.json ANNOTATION.json")
+              << ", got " << files.size() << " files\n(annotate --help lists the options)\n";
     return 2;
   }
-  if (automatic && radius->count() > 0) {
-    std::cerr << "annotate: --radius goes with hand-placed joints, not --auto\n";
+  if (!automatic && !from && (!png.empty() || !against.empty())) {
+    std::cerr << "annotate: --png and --against go with --auto or --from\n";
     return 2;
   }
-  if (automatic) {
+  if ((automatic || from) && radius->count() > 0) {
+    std::cerr << "annotate: --radius goes with hand-placed joints, not --auto or --from\n";
+    return 2;
+  }
+  if (automatic || from) {
     try {
-      return run_auto(files[0], files[1], png, against);
+      return automatic ? run_auto(files[0], files[1], png, against) : run_from(files, png, against, min_confidence);
     } catch (const std::exception& e) {
       std::cerr << "annotate: " << e.what() << "\n";
       return 1;

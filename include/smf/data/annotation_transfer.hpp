@@ -1,0 +1,378 @@
+#pragma once
+// transfer_annotation(source V, F, annotation, target V, F) -> the keypoint annotation of a target
+// mesh of the same kind as an annotated source (human to human, quadruped to quadruped), across
+// builds, tessellations, genus and detached parts, with a confidence per keypoint. A target the
+// source cannot be fitted to is refused with AnnotationTransferRefused, naming the keypoint.
+//
+// How (both meshes Y up, each scaled to 1.7 m tall with its soles at y = 0, centred in x and z;
+// distances below are at that scale):
+//  1. Heading. The source is turned about Y onto the target: the principal axes of the two
+//     horizontal footprints (area-weighted face centroids) give four candidate turns (the major
+//     axes matched either way, or crossed); each is tried with a stiff fit (step 2 at 40 and
+//     20 cm only) and the one that fits best is kept. This decides left/right and front/back
+//     once, globally, so a left keypoint cannot land on the right limb.
+//  2. Surface. The source's vertices are moved onto the target by non-rigid ICP: each pass pairs
+//     source vertices with their nearest target points and target points (vertices and face
+//     centroids) with their nearest source vertex, only where the normals agree and within
+//     max(2 s, 5 cm), and solves (W + s^2 L) d = W (r - x0) for the displacement d from the turned
+//     source x0 (W: the pairs' areas, r: their mean target point, L: the source's cotangent
+//     Laplacian), with a smoothing length s from 40 cm down to 1.5 cm, two passes each:
+//     coarse-to-fine, independent of either tessellation, and blind to connectivity (genus,
+//     detached parts).
+//  3. Faces. Each target face takes the deformed source face nearest to it (normals agreeing):
+//     keypoint k gets the target faces that land in the source's faces of k, i.e. the source's
+//     ring (or patch) of faces carried over with the target's own tessellation; when none lands
+//     there, the target face nearest to where the source's keypoint lands.
+// Confidence per keypoint (0..1), the weakest of: the fit of the source's surface around it (its
+// faces and those within 10 cm: mean point-to-plane distance to the target, 0 at 8 cm), its
+// stretch (area ratio, 0 at 8x either way), the agreement of the target faces' keypoint with
+// where the source's lands (0 at 25 cm), and the skeleton's order (0 when a left keypoint lands
+// right of its right twin, or a bone turns back by more than 120 degrees).
+// Not handled: a pose far from the source's (a raised, bent arm against a T-pose): the stiff
+// stages cannot turn a limb, and that limb's keypoints are refused (low fit).
+// Cost: O(#Vs (#Vt + #Ft)) per pass (brute-force nearest points), 34 passes: about 2 s for two
+// 2000-face meshes on one core.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints.hpp"
+#include "smf/geom/cotangent_laplacian.hpp"
+#include "smf/geom/face_normals.hpp"
+
+namespace smf {
+
+// Thrown when the target cannot be matched to the source; `keypoint` is the one that failed.
+struct AnnotationTransferRefused : std::runtime_error {
+  int keypoint;
+  AnnotationTransferRefused(int k, const std::string& why)
+      : std::runtime_error("cannot propagate the annotation: keypoint '" + keypoint_names()[size_t(k)] + "': " + why), keypoint(k) {}
+};
+
+struct AnnotationTransferOptions {
+  double min_confidence = 0.5;      // refuse when a keypoint's confidence is below this
+  std::string source_name = "source", target_name = "target";  // named in error messages
+};
+
+struct AnnotationTransfer {
+  KeypointAnnotation annotation;                   // the target's keypoint faces
+  std::array<double, kNumKeypoints> confidence{};  // 0..1 per keypoint
+  Eigen::MatrixXd keypoints;                       // 22 by 3: where the source's keypoints land, target coordinates
+  Eigen::MatrixXd deformed_source;                 // #Vs by 3: the source fitted onto the target, target coordinates
+  double heading_degrees = 0;                      // the turn about Y taking the source onto the target
+  double fit_cm = 0;                               // mean distance between the fitted surfaces (cm at 1.7 m)
+};
+
+namespace annotation_transfer_detail {
+
+constexpr double kHeight = 1.7;  // the working frame's height (m)
+constexpr double kFar = 1e6;     // added to a squared distance where normals disagree
+
+inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
+
+// A mesh in the working frame: 1.7 m tall, soles at y = 0, centred in x and z.
+struct Working {
+  Eigen::MatrixXd U;                 // #V by 3
+  Eigen::RowVector3d origin;         // U = (V - origin) * scale
+  double scale = 1;
+  Eigen::MatrixXi F;                 // the faces of non-zero area (indices into U)
+  Eigen::VectorXd area;              // their areas
+};
+
+inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::string& name) {
+  const Eigen::Index nv = V.rows();
+  if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument(name + ": vertices and faces must have 3 columns");
+  if (F.rows() < 20) throw std::invalid_argument(name + ": " + std::to_string(F.rows()) + " faces; too few for a body");
+  if (F.minCoeff() < 0 || F.maxCoeff() >= nv) throw std::invalid_argument(name + ": a face index is outside [0, " + std::to_string(nv) + ")");
+  if (!V.allFinite()) throw std::invalid_argument(name + ": a vertex coordinate is not finite");
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) lo = lo.cwiseMin(V.row(F(f, c))), hi = hi.cwiseMax(V.row(F(f, c)));
+  if (!(hi.y() - lo.y() > 0)) throw std::invalid_argument(name + ": the mesh is flat along Y (Y must be up)");
+  Working w;
+  w.scale = kHeight / (hi.y() - lo.y());
+  w.origin << 0.5 * (lo.x() + hi.x()), lo.y(), 0.5 * (lo.z() + hi.z());
+  w.U = (V.rowwise() - w.origin) * w.scale;
+  const Eigen::MatrixXd AV = face_area_vectors(w.U, F);
+  std::vector<int> keep;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (0.5 * AV.row(f).norm() > 1e-12) keep.push_back(int(f));
+  if (keep.size() < 20) throw std::invalid_argument(name + ": fewer than 20 faces of non-zero area");
+  w.F.resize(Eigen::Index(keep.size()), 3);
+  w.area.resize(Eigen::Index(keep.size()));
+  for (size_t i = 0; i < keep.size(); ++i) w.F.row(Eigen::Index(i)) = F.row(keep[i]), w.area[Eigen::Index(i)] = 0.5 * AV.row(keep[i]).norm();
+  return w;
+}
+
+// Unit normals of faces (zero for a zero-area face) and of vertices (area-weighted; zero where no area).
+inline Eigen::MatrixXd unit_rows(Eigen::MatrixXd N) {
+  for (Eigen::Index i = 0; i < N.rows(); ++i) {
+    const double n = N.row(i).norm();
+    N.row(i) = n > 0 ? Eigen::RowVector3d(N.row(i) / n) : Eigen::RowVector3d::Zero();
+  }
+  return N;
+}
+inline Eigen::MatrixXd vertex_normals_of(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F) {
+  const Eigen::MatrixXd AV = face_area_vectors(X, F);
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(X.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) N.row(F(f, c)) += AV.row(f);
+  return unit_rows(N);
+}
+inline Eigen::MatrixXd centroids_of(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F) {
+  Eigen::MatrixXd C(F.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) C.row(f) = (X.row(F(f, 0)) + X.row(F(f, 1)) + X.row(F(f, 2))) / 3.0;
+  return C;
+}
+
+// For each row of A, the nearest row of B whose normal agrees (NA . NB >= min_dot; zero normals
+// agree with all); brute force (O(#A #B)).
+struct Nearest {
+  Eigen::VectorXi index;  // #A
+  Eigen::VectorXd dist2;  // #A squared distances (kFar added where no normal agrees)
+};
+inline Nearest nearest(const Eigen::MatrixXd& A, const Eigen::MatrixXd& NA, const Eigen::MatrixXd& B, const Eigen::MatrixXd& NB,
+                       double min_dot = 0.2) {
+  Nearest out;
+  out.index.resize(A.rows());
+  out.dist2.resize(A.rows());
+  // B's points and normals interleaved, 6 doubles each
+  std::vector<double> b(size_t(B.rows()) * 6);
+  for (Eigen::Index j = 0; j < B.rows(); ++j)
+    for (int c = 0; c < 3; ++c) b[size_t(6 * j + c)] = B(j, c), b[size_t(6 * j + 3 + c)] = NB(j, c);
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    const double x = A(i, 0), y = A(i, 1), z = A(i, 2), nx = NA(i, 0), ny = NA(i, 1), nz = NA(i, 2);
+    double best = std::numeric_limits<double>::infinity();
+    int arg = 0;
+    for (size_t j = 0, n = size_t(B.rows()); j < n; ++j) {
+      const double* p = &b[6 * j];
+      const double dx = p[0] - x, dy = p[1] - y, dz = p[2] - z, c = p[3] * nx + p[4] * ny + p[5] * nz;
+      const double e = dx * dx + dy * dy + dz * dz + (c < min_dot && c != 0.0 ? kFar : 0.0);
+      if (e < best) best = e, arg = int(j);
+    }
+    out.dist2[i] = best;
+    out.index[i] = arg;
+  }
+  return out;
+}
+
+// The target as points for fitting: its face centroids and vertices, with normals and areas.
+struct Samples {
+  Eigen::MatrixXd P, N;  // #S by 3
+  Eigen::VectorXd a;     // #S
+};
+inline Samples samples_of(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, const Eigen::VectorXd& area) {
+  std::vector<char> used(size_t(X.rows()), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) used[size_t(F(f, c))] = 1;
+  std::vector<int> verts;
+  for (Eigen::Index v = 0; v < X.rows(); ++v)
+    if (used[size_t(v)]) verts.push_back(int(v));
+  const Eigen::Index nf = F.rows(), n = nf + Eigen::Index(verts.size());
+  Samples s;
+  s.P.resize(n, 3), s.N.resize(n, 3), s.a.resize(n);
+  s.P.topRows(nf) = centroids_of(X, F);
+  s.N.topRows(nf) = unit_rows(face_area_vectors(X, F));
+  s.a.head(nf) = 0.5 * area;
+  const Eigen::MatrixXd VN = vertex_normals_of(X, F);
+  Eigen::VectorXd M = Eigen::VectorXd::Zero(X.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) M[F(f, c)] += area[f] / 3.0;
+  for (size_t i = 0; i < verts.size(); ++i) {
+    const Eigen::Index r = nf + Eigen::Index(i);
+    s.P.row(r) = X.row(verts[i]), s.N.row(r) = VN.row(verts[i]), s.a[r] = 0.5 * M[verts[i]];
+  }
+  return s;
+}
+
+// Two-sided mean distance (area-weighted) between the source vertices X (masses M) and the samples.
+inline double fit_distance(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, const Eigen::VectorXd& M, const Samples& T) {
+  const Eigen::MatrixXd NX = vertex_normals_of(X, F);
+  const Nearest fw = nearest(X, NX, T.P, T.N), bw = nearest(T.P, T.N, X, NX);
+  const double a = (fw.dist2.cwiseMin(0.04).cwiseSqrt().cwiseProduct(M)).sum() / M.sum();
+  const double b = (bw.dist2.cwiseMin(0.04).cwiseSqrt().cwiseProduct(T.a)).sum() / T.a.sum();
+  return 0.5 * (a + b);
+}
+
+// Non-rigid ICP of the source (vertices X0, faces F, cotangent Laplacian L, masses M) onto the samples T,
+// through the smoothing lengths `lengths` (m), `passes` pairings each. Returns the fitted vertices.
+inline Eigen::MatrixXd fit_surface(const Eigen::MatrixXd& X0, const Eigen::MatrixXi& F, const Eigen::SparseMatrix<double>& L,
+                                   const Eigen::VectorXd& M, const Samples& T, const std::vector<double>& lengths, int passes) {
+  const Eigen::Index n = X0.rows();
+  Eigen::MatrixXd X = X0;
+  for (double s : lengths)
+    for (int pass = 0; pass < passes; ++pass) {
+      const Eigen::MatrixXd NX = vertex_normals_of(X, F);
+      const Nearest fw = nearest(X, NX, T.P, T.N), bw = nearest(T.P, T.N, X, NX);
+      // pairs farther than a few smoothing lengths (or with no agreeing normal) are left out
+      const double cut2 = std::pow(std::max(2.0 * s, 0.05), 2);
+      Eigen::VectorXd W = Eigen::VectorXd::Zero(n);
+      Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, 3);
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (fw.dist2[i] < cut2 && M[i] > 0) W[i] += M[i], R.row(i) += M[i] * T.P.row(fw.index[i]);
+      for (Eigen::Index j = 0; j < T.P.rows(); ++j)
+        if (bw.dist2[j] < cut2) W[bw.index[j]] += T.a[j], R.row(bw.index[j]) += T.a[j] * T.P.row(j);
+      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (W[i] > 0) rhs.row(i) = R.row(i) - W[i] * X0.row(i);  // W (r - x0), r the weighted mean target
+      Eigen::SparseMatrix<double> A = s * s * L;
+      Eigen::VectorXd diag = W + 1e-4 * M + Eigen::VectorXd::Constant(n, 1e-12);
+      A += Eigen::SparseMatrix<double>(diag.asDiagonal());
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+      if (ldlt.info() != Eigen::Success) throw std::runtime_error("transfer_annotation: the fitting system could not be factorized");
+      X = X0 + ldlt.solve(rhs);
+    }
+  return X;
+}
+
+// The rotation about Y by `rad`.
+inline Eigen::Matrix3d turn(double rad) { return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+
+// The angle (about Y, from +X towards -Z... i.e. atan2(-z, x)) of the footprint's major axis.
+inline double major_axis_angle(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, const Eigen::VectorXd& area) {
+  const Eigen::MatrixXd C = centroids_of(X, F);
+  const double w = area.sum();
+  const double mx = C.col(0).dot(area) / w, mz = C.col(2).dot(area) / w;
+  double sxx = 0, szz = 0, sxz = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const double x = C(f, 0) - mx, z = C(f, 2) - mz;
+    sxx += area[f] * x * x, szz += area[f] * z * z, sxz += area[f] * x * z;
+  }
+  // direction (cos t, sin t) in (x, z) maximising the spread
+  const double t = 0.5 * std::atan2(2 * sxz, sxx - szz);
+  return -t;  // AngleAxis about +Y by a turns +X towards -Z: this angle takes +X onto the axis
+}
+
+}  // namespace annotation_transfer_detail
+
+// Vs, Fs   source vertices (#Vs by 3, Y up) and faces (#Fs by 3)
+// source   its annotation (face indices into Fs)
+// Vt, Ft   target vertices (#Vt by 3, Y up) and faces (#Ft by 3)
+inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const Eigen::MatrixXi& Fs, const KeypointAnnotation& source,
+                                              const Eigen::MatrixXd& Vt, const Eigen::MatrixXi& Ft,
+                                              const AnnotationTransferOptions& opt = {}) {
+  using namespace annotation_transfer_detail;
+  const Working S = working_frame(Vs, Fs, opt.source_name), T = working_frame(Vt, Ft, opt.target_name);
+  validate_keypoint_annotation(source, int(Fs.rows()), opt.source_name + "'s annotation");
+  const Samples TS = samples_of(T.U, T.F, T.area);
+  // the source's keypoints, working frame
+  const Eigen::MatrixXd Ks = keypoint_positions(S.U, Fs, source);
+  const Eigen::SparseMatrix<double> L = cotangent_laplacian(S.U, S.F);
+  Eigen::VectorXd M = Eigen::VectorXd::Zero(S.U.rows());
+  for (Eigen::Index f = 0; f < S.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) M[S.F(f, c)] += S.area[f] / 3.0;
+
+  // --- 1. heading: four turns of the source, each fitted stiffly; the best kept.
+  const double a_s = major_axis_angle(S.U, S.F, S.area), a_t = major_axis_angle(T.U, T.F, T.area);
+  const Eigen::RowVector3d cs = (centroids_of(S.U, S.F).transpose() * S.area / S.area.sum()).transpose();
+  const Eigen::RowVector3d ct = (centroids_of(T.U, T.F).transpose() * T.area / T.area.sum()).transpose();
+  // source points P turned by `rad` about Y onto the target (centroid on centroid, soles on the floor)
+  auto place = [&](const Eigen::MatrixXd& P, double rad) {
+    Eigen::MatrixXd X = ((P.rowwise() - cs) * turn(rad).transpose()).rowwise() + ct;
+    X.col(1) = P.col(1);
+    return X;
+  };
+  double best_cost = std::numeric_limits<double>::infinity(), best_turn = 0;
+  for (int q = 0; q < 4; ++q) {
+    const double rad = a_t - a_s + q * 0.5 * M_PI;
+    const double cost = fit_distance(fit_surface(place(S.U, rad), S.F, L, M, TS, {0.4, 0.2}, 2), S.F, M, TS);
+    if (cost < best_cost) best_cost = cost, best_turn = rad;
+  }
+  const Eigen::MatrixXd X0 = place(S.U, best_turn), K0 = place(Ks, best_turn);
+
+  // --- 2. surface.
+  const Eigen::MatrixXd X = fit_surface(X0, S.F, L, M, TS, {0.4, 0.25, 0.15, 0.1, 0.07, 0.05, 0.035, 0.025, 0.015}, 2);
+
+  // --- 3. faces: each target face takes the deformed source face nearest to it.
+  const Eigen::MatrixXd CsX = centroids_of(X, Fs);  // every source face (zero-area ones too)
+  const Eigen::MatrixXd NsX = unit_rows(face_area_vectors(X, Fs));
+  const Eigen::MatrixXd CsX0 = centroids_of(X0, Fs);
+  const Eigen::MatrixXd Ct = centroids_of(T.U, Ft), Nt = unit_rows(face_area_vectors(T.U, Ft));
+  const Nearest land = nearest(Ct, Nt, CsX, NsX);
+  std::vector<int> key_of_source_face(size_t(Fs.rows()), -1);
+  std::vector<std::vector<int>> keys_of(size_t(Fs.rows()));
+  for (int k = 0; k < kNumKeypoints; ++k)
+    for (int f : source.faces[size_t(k)]) keys_of[size_t(f)].push_back(k);
+  AnnotationTransfer out;
+  for (Eigen::Index g = 0; g < Ft.rows(); ++g)
+    for (int k : keys_of[size_t(land.index[g])]) out.annotation.faces[size_t(k)].push_back(int(g));
+  // where each source keypoint lands (the deformed source's keypoint), and the fit of its faces
+  Eigen::MatrixXd Kx(kNumKeypoints, 3);
+  const Nearest fit = nearest(CsX, NsX, TS.P, TS.N);
+  std::array<double, kNumKeypoints> c_fit{}, c_stretch{}, c_agree{}, plane_cm{};
+  const Eigen::VectorXd A0 = 0.5 * face_area_vectors(X0, Fs).rowwise().norm(), A1 = 0.5 * face_area_vectors(X, Fs).rowwise().norm();
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const auto& fs = source.faces[size_t(k)];
+    Eigen::RowVector3d m = Eigen::RowVector3d::Zero();
+    for (int f : fs) m += CsX.row(f);
+    Kx.row(k) = m / double(fs.size());
+    // fit and stretch over the keypoint's faces and every source face within 10 cm of it
+    std::vector<char> region(size_t(Fs.rows()), 0);
+    for (int f : fs) region[size_t(f)] = 1;
+    for (Eigen::Index f = 0; f < Fs.rows(); ++f)
+      if ((CsX0.row(f) - K0.row(k)).squaredNorm() < 0.01) region[size_t(f)] = 1;
+    double plane = 0, a0 = 0, a1 = 0;
+    for (Eigen::Index f = 0; f < Fs.rows(); ++f) {
+      if (!region[size_t(f)]) continue;
+      const int j = fit.index[f];
+      plane += A0[f] * (fit.dist2[f] >= kFar ? 0.1 : std::abs((CsX.row(f) - TS.P.row(j)).dot(TS.N.row(j))));
+      a0 += A0[f], a1 += A1[f];
+    }
+    plane_cm[size_t(k)] = a0 > 0 ? 100 * plane / a0 : 0;
+    c_fit[size_t(k)] = clamp01(1 - plane_cm[size_t(k)] / 8.0);
+    c_stretch[size_t(k)] = a0 > 0 ? clamp01(1 - std::abs(std::log(std::max(a1, 1e-300) / a0)) / std::log(8.0)) : 1.0;
+    auto& tf = out.annotation.faces[size_t(k)];
+    if (tf.empty()) {
+      Eigen::Index g = 0;
+      (Ct.rowwise() - Kx.row(k)).rowwise().squaredNorm().minCoeff(&g);
+      tf.push_back(int(g));
+    }
+  }
+  const Eigen::MatrixXd Kt = keypoint_positions(T.U, Ft, out.annotation);
+  for (int k = 0; k < kNumKeypoints; ++k) c_agree[size_t(k)] = clamp01(1 - (Kt.row(k) - Kx.row(k)).norm() / 0.25);
+
+  // --- the skeleton's order: left stays left of right, no bone reversed.
+  std::array<double, kNumKeypoints> c_order;
+  c_order.fill(1.0);
+  const auto& names = keypoint_names();
+  const auto& parents = keypoint_parents();
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    if (names[size_t(k)].rfind("left_", 0) == 0) {
+      const int r = find_keypoint("right_" + names[size_t(k)].substr(5));
+      const Eigen::RowVector3d ds = K0.row(k) - K0.row(r), dt = Kt.row(k) - Kt.row(r);
+      if (ds.norm() > 0.03 && ds.dot(dt) < 0) c_order[size_t(k)] = c_order[size_t(r)] = 0;
+    }
+    const int p = parents[size_t(k)];
+    if (p >= 0) {
+      const Eigen::RowVector3d bs = K0.row(k) - K0.row(p), bt = Kt.row(k) - Kt.row(p);
+      if (bs.norm() > 0.03 && bs.dot(bt) < -0.5 * bs.norm() * bt.norm()) c_order[size_t(k)] = 0;
+    }
+  }
+  for (int k = 0; k < kNumKeypoints; ++k)
+    out.confidence[size_t(k)] = std::min({c_fit[size_t(k)], c_stretch[size_t(k)], c_agree[size_t(k)], c_order[size_t(k)]});
+  out.keypoints = (Kx / T.scale).rowwise() + T.origin;
+  out.deformed_source = (X / T.scale).rowwise() + T.origin;
+  out.heading_degrees = std::remainder(best_turn * 180 / M_PI, 360.0);
+  out.fit_cm = 100 * fit_distance(X, S.F, M, TS);
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const size_t i = size_t(k);
+    if (out.confidence[i] >= opt.min_confidence) continue;
+    const std::string why = c_order[i] < opt.min_confidence ? "it lands on the wrong side of its twin or its bone turns back"
+                            : c_fit[i] < opt.min_confidence ? "the source's surface around it does not fit the target's (" + std::to_string(int(std::lround(plane_cm[i]))) + " cm off on average)"
+                            : c_stretch[i] < opt.min_confidence ? "fitting the source stretches or shrinks its surface there more than 2.8-fold"
+                                                                : "the target faces found for it disagree with where it lands";
+    throw AnnotationTransferRefused(k, why + " (confidence " + std::to_string(out.confidence[i]) + ")");
+  }
+  return out;
+}
+
+}  // namespace smf
