@@ -9,8 +9,11 @@
 //  1. Heading. The source is turned about Y onto the target: the principal axes of the two
 //     horizontal footprints (area-weighted face centroids) give four candidate turns (the major
 //     axes matched either way, or crossed); each is tried with a stiff fit (step 2 at 40 and
-//     20 cm only) and the one that fits best is kept. This decides left/right and front/back
-//     once, globally, so a left keypoint cannot land on the right limb.
+//     20 cm only) and the one that fits best is kept. A human's front and back fit about equally
+//     well (4-8% apart), so among the turns within 15% of the best, one that points the source's
+//     front away from the target's is not taken: each mesh's front, along its footprint's minor
+//     axis, is where its feet reach further out from the shins (toes against heels). This decides left/right and front/back once,
+//     globally, so a left keypoint cannot land on the right limb.
 //  2. Surface. The source's vertices are moved onto the target by non-rigid ICP: each pass pairs
 //     source vertices with their nearest target points and target points (vertices and face
 //     centroids) with their nearest source vertex, only where the normals agree and within
@@ -25,9 +28,10 @@
 //     there, the target face nearest to where the source's keypoint lands.
 // Confidence per keypoint (0..1), the weakest of: the fit of the source's surface around it (its
 // faces and those within 10 cm: mean point-to-plane distance to the target, 0 at 8 cm), its
-// stretch (area ratio, 0 at 8x either way), the agreement of the target faces' keypoint with
-// where the source's lands (0 at 25 cm), and the skeleton's order (0 when a left keypoint lands
-// right of its right twin, or a bone turns back by more than 120 degrees).
+// stretch (area ratio, 0 at 32x either way), the agreement of the target faces' keypoint with
+// where the source's lands (0 at 25 cm), and the source's skeleton kept (0 when a left keypoint
+// lands right of its right twin, or its bone from its parent turns back by more than 120 degrees
+// or, a limb's (thigh, shin, upper arm, forearm), changes length more than twofold).
 // Not handled: a pose far from the source's (a raised, bent arm against a T-pose): the stiff
 // stages cannot turn a limb, and that limb's keypoints are refused (low fit).
 // Cost: O(#Vs (#Vt + #Ft)) per pass (brute-force nearest points), 34 passes: about 2 s for two
@@ -234,6 +238,20 @@ inline Eigen::MatrixXd fit_surface(const Eigen::MatrixXd& X0, const Eigen::Matri
   return X;
 }
 
+// How much further the feet reach out from the shins along +u than along -u (u horizontal, unit):
+// the faces below 12 cm against the centroid of those at 14-20 cm. Positive on a human when u
+// is its front (toes against heels).
+inline double toes_along(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, const Eigen::VectorXd& area, const Eigen::RowVector3d& u) {
+  const Eigen::MatrixXd C = centroids_of(X, F);
+  double hi = -std::numeric_limits<double>::infinity(), lo = -hi, shin = 0, w = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const double y = C(f, 1), p = C.row(f).dot(u);
+    if (y < 0.12) hi = std::max(hi, p), lo = std::min(lo, p);
+    if (y > 0.14 && y < 0.2) shin += area[f] * p, w += area[f];
+  }
+  return std::isfinite(hi) && w > 0 ? hi + lo - 2 * shin / w : 0.0;
+}
+
 // The rotation about Y by `rad`.
 inline Eigen::Matrix3d turn(double rad) { return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 
@@ -281,12 +299,28 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
     X.col(1) = P.col(1);
     return X;
   };
-  double best_cost = std::numeric_limits<double>::infinity(), best_turn = 0;
+  // among turns that fit within 15% of the best, one pointing the source's front away from the
+  // target's is not taken (a human's front and back fit about equally well, 4-8% apart, a
+  // quadruped's head and tail 25%; the toes tell a human's apart): the front of each mesh along
+  // its footprint's minor axis, where the toes tell (|reach| > 3 cm: generated humans 5-16 cm,
+  // 1.4 cm where decimation wore the feet to points)
+  auto front = [](const Working& W, double a) {
+    const Eigen::RowVector3d minor = (turn(a + 0.5 * M_PI) * Eigen::Vector3d::UnitX()).transpose();
+    const double t = toes_along(W.U, W.F, W.area, minor);
+    return std::abs(t) > 0.03 ? Eigen::RowVector3d(t > 0 ? minor : -minor) : Eigen::RowVector3d::Zero();
+  };
+  const Eigen::RowVector3d front_s = front(S, a_s), front_t = front(T, a_t);
+  std::array<double, 4> cost;
+  for (int q = 0; q < 4; ++q) cost[size_t(q)] = fit_distance(fit_surface(place(S.U, a_t - a_s + q * 0.5 * M_PI), S.F, L, M, TS, {0.4, 0.2}, 2), S.F, M, TS);
+  const double least = *std::min_element(cost.begin(), cost.end());
+  int best = -1;
   for (int q = 0; q < 4; ++q) {
-    const double rad = a_t - a_s + q * 0.5 * M_PI;
-    const double cost = fit_distance(fit_surface(place(S.U, rad), S.F, L, M, TS, {0.4, 0.2}, 2), S.F, M, TS);
-    if (cost < best_cost) best_cost = cost, best_turn = rad;
+    const bool close = cost[size_t(q)] <= 1.15 * least;  // a tie, for the toes to break
+    const bool facing = (front_s * turn(a_t - a_s + q * 0.5 * M_PI).transpose()).dot(front_t) >= -0.5;
+    if (close && facing && (best < 0 || cost[size_t(q)] < cost[size_t(best)])) best = q;
   }
+  if (best < 0) best = int(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  const double best_turn = a_t - a_s + best * 0.5 * M_PI;
   const Eigen::MatrixXd X0 = place(S.U, best_turn), K0 = place(Ks, best_turn);
 
   // --- 2. surface.
@@ -329,7 +363,7 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
     }
     plane_cm[size_t(k)] = a0 > 0 ? 100 * plane / a0 : 0;
     c_fit[size_t(k)] = clamp01(1 - plane_cm[size_t(k)] / 8.0);
-    c_stretch[size_t(k)] = a0 > 0 ? clamp01(1 - std::abs(std::log(std::max(a1, 1e-300) / a0)) / std::log(8.0)) : 1.0;
+    c_stretch[size_t(k)] = a0 > 0 ? clamp01(1 - std::abs(std::log(std::max(a1, 1e-300) / a0)) / std::log(32.0)) : 1.0;
     auto& tf = out.annotation.faces[size_t(k)];
     if (tf.empty()) {
       Eigen::Index g = 0;
@@ -340,8 +374,9 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   const Eigen::MatrixXd Kt = keypoint_positions(T.U, Ft, out.annotation);
   for (int k = 0; k < kNumKeypoints; ++k) c_agree[size_t(k)] = clamp01(1 - (Kt.row(k) - Kx.row(k)).norm() / 0.25);
 
-  // --- the skeleton's order: left stays left of right, no bone reversed.
+  // --- the source's skeleton kept: left stays left of right, no bone reversed or resized twofold.
   std::array<double, kNumKeypoints> c_order;
+  std::array<std::string, kNumKeypoints> disorder;  // why c_order is 0
   c_order.fill(1.0);
   const auto& names = keypoint_names();
   const auto& parents = keypoint_parents();
@@ -349,13 +384,22 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
     if (names[size_t(k)].rfind("left_", 0) == 0) {
       const int r = find_keypoint("right_" + names[size_t(k)].substr(5));
       const Eigen::RowVector3d ds = K0.row(k) - K0.row(r), dt = Kt.row(k) - Kt.row(r);
-      if (ds.norm() > 0.03 && ds.dot(dt) < 0) c_order[size_t(k)] = c_order[size_t(r)] = 0;
+      if (ds.norm() > 0.03 && ds.dot(dt) < 0) {
+        c_order[size_t(k)] = c_order[size_t(r)] = 0;
+        disorder[size_t(k)] = disorder[size_t(r)] = "it lands on the wrong side of '" + names[size_t(r)] + "' (left and right swapped)";
+      }
     }
     const int p = parents[size_t(k)];
-    if (p >= 0) {
-      const Eigen::RowVector3d bs = K0.row(k) - K0.row(p), bt = Kt.row(k) - Kt.row(p);
-      if (bs.norm() > 0.03 && bs.dot(bt) < -0.5 * bs.norm() * bt.norm()) c_order[size_t(k)] = 0;
-    }
+    if (p < 0) continue;
+    const Eigen::RowVector3d bs = K0.row(k) - K0.row(p), bt = Kt.row(k) - Kt.row(p);
+    if (bs.norm() > 0.03 && bs.dot(bt) < -0.5 * bs.norm() * bt.norm())
+      c_order[size_t(k)] = 0, disorder[size_t(k)] = "its bone from '" + names[size_t(p)] + "' turns back";
+    // a limb's bone (thigh, shin, upper arm, forearm: from a hip, knee, shoulder or elbow) keeps its
+    // length within a factor 2
+    const bool limb = p == 1 || p == 2 || p == 4 || p == 5 || p == 16 || p == 17 || p == 18 || p == 19;
+    if (limb && bs.norm() > 0.05 && (bt.norm() > 2 * bs.norm() || bt.norm() < 0.5 * bs.norm()))
+      c_order[size_t(k)] = 0, disorder[size_t(k)] = "its bone from '" + names[size_t(p)] + "' is " + std::to_string(int(std::lround(100 * bt.norm()))) +
+                                                    " cm long where the source's is " + std::to_string(int(std::lround(100 * bs.norm())));
   }
   for (int k = 0; k < kNumKeypoints; ++k)
     out.confidence[size_t(k)] = std::min({c_fit[size_t(k)], c_stretch[size_t(k)], c_agree[size_t(k)], c_order[size_t(k)]});
@@ -366,9 +410,9 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   for (int k = 0; k < kNumKeypoints; ++k) {
     const size_t i = size_t(k);
     if (out.confidence[i] >= opt.min_confidence) continue;
-    const std::string why = c_order[i] < opt.min_confidence ? "it lands on the wrong side of its twin or its bone turns back"
+    const std::string why = c_order[i] < opt.min_confidence ? disorder[i]
                             : c_fit[i] < opt.min_confidence ? "the source's surface around it does not fit the target's (" + std::to_string(int(std::lround(plane_cm[i]))) + " cm off on average)"
-                            : c_stretch[i] < opt.min_confidence ? "fitting the source stretches or shrinks its surface there more than 2.8-fold"
+                            : c_stretch[i] < opt.min_confidence ? "fitting the source stretches or shrinks its surface there more than 5.7-fold"
                                                                 : "the target faces found for it disagree with where it lands";
     throw AnnotationTransferRefused(k, why + " (confidence " + std::to_string(out.confidence[i]) + ")");
   }

@@ -1,0 +1,147 @@
+#include "smf/data/annotation_transfer.hpp"
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "smf/data/character.hpp"
+#include "smf/data/sequence.hpp"
+#include "smf/geom/mesh.hpp"
+
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_annotation_transfer_test {
+
+using namespace smf;
+
+namespace {
+
+// A generated character's rest mesh and its exact annotation (the generator's own).
+struct Annotated {
+  Mesh mesh;
+  KeypointAnnotation exact;
+};
+Annotated generated(BodyKind kind, uint64_t seed, int faces) {
+  CharacterOptions opt;
+  opt.target_faces = faces, opt.seed = seed;
+  const Character ch = make_character(sample_body_shape(kind, seed), opt);
+  return {ch.rest, character_annotation(ch)};
+}
+
+// Per keypoint, how far `found` puts it from the exact annotation (cm, the mesh scaled to 1.7 m).
+Eigen::ArrayXd errors_cm(const Annotated& a, const Mesh& m, const KeypointAnnotation& found) {
+  const Eigen::MatrixXd d = keypoint_positions(m, found) - keypoint_positions(m, a.exact);
+  return d.rowwise().norm().array() * (170 / mesh_height(m.V));
+}
+
+AnnotationTransfer propagate(const Annotated& src, const Mesh& target, double min_confidence = 0.5) {
+  AnnotationTransferOptions opt;
+  opt.min_confidence = min_confidence;
+  return transfer_annotation(src.mesh.V, src.mesh.F, src.exact, target.V, target.F, opt);
+}
+
+std::string refusal(const Annotated& src, const Mesh& target) {
+  try {
+    propagate(src, target);
+  } catch (const AnnotationTransferRefused& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("annotation transfer: between two humans of different build and tessellation, left stays left") {
+  // seeds 9 and 10 were not used to tune it (1-8 were); 1500 and 3000 faces
+  const Annotated src = generated(BodyKind::Human, 9, 1500), dst = generated(BodyKind::Human, 10, 3000);
+  SUBCASE("as generated") {
+    const AnnotationTransfer t = propagate(src, dst.mesh);
+    validate_keypoint_annotation(t.annotation, dst.mesh.num_faces(), "propagated");
+    const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);
+    Eigen::Index worst = 0;
+    e.maxCoeff(&worst);
+    INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff() << " cm at " << keypoint_names()[size_t(worst)]);
+    CHECK(e.mean() <= 3.5);      // measured 3.3
+    CHECK(e.maxCoeff() <= 9.0);  // measured 8.4 (the head)
+    for (int k = 0; k < kNumKeypoints; ++k) CHECK(t.confidence[size_t(k)] >= 0.5);
+    // left is +X on the generated characters: every left keypoint lies left of its right twin
+    const Eigen::MatrixXd P = keypoint_positions(dst.mesh, t.annotation);
+    for (int k = 0; k < kNumKeypoints; ++k)
+      if (keypoint_names()[size_t(k)].rfind("left_", 0) == 0) {
+        const int r = find_keypoint("right_" + keypoint_names()[size_t(k)].substr(5));
+        INFO(keypoint_names()[size_t(k)]);
+        CHECK(P(k, 0) > P(r, 0) + 0.02);
+      }
+    CHECK(std::abs(t.heading_degrees) < 10);
+  }
+  SUBCASE("the target turned 180 degrees about Y: its left is now -X, and the annotation follows") {
+    Mesh m = dst.mesh;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    m.V = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(3, 1, -2);
+    const AnnotationTransfer t = propagate(src, m);
+    const Eigen::ArrayXd e = errors_cm(dst, m, t.annotation);
+    INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
+    CHECK(e.mean() <= 3.5);      // measured 3.3
+    CHECK(e.maxCoeff() <= 9.0);  // measured 8.4
+    const Eigen::MatrixXd P = keypoint_positions(m, t.annotation);
+    CHECK(P(16, 0) < P(17, 0));  // left shoulder at -X now
+    CHECK(P(1, 0) < P(2, 0));    // left hip
+  }
+}
+
+TEST_CASE("annotation transfer: a genus-1 target, and a quadruped to a quadruped") {
+  SUBCASE("genus 1") {
+    // a heavy build worn down by decimation: its right hip is refused (11 cm off); forced here
+    const Annotated src = generated(BodyKind::Human, 9, 1500), dst = generated(BodyKind::HumanWithHole, 10, 2000);
+    const AnnotationTransfer t = propagate(src, dst.mesh, 0);
+    const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);
+    INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
+    CHECK(e.mean() <= 5.5);  // measured 4.7 (front and back swapped: 40)
+    CHECK(t.confidence[2] < 0.5);  // right_hip, 11 cm off
+    CHECK(std::abs(t.heading_degrees) < 10);
+  }
+  SUBCASE("quadruped") {
+    // quadrupeds are reported, not held to the humans' confidence
+    const Annotated src = generated(BodyKind::Quadruped, 9, 1500), dst = generated(BodyKind::Quadruped, 10, 2500);
+    const AnnotationTransfer t = propagate(src, dst.mesh, 0);
+    const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);
+    INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
+    CHECK(e.mean() <= 5.0);  // measured 4.6
+  }
+}
+
+TEST_CASE("annotation transfer refuses a target of another kind, naming the keypoint") {
+  const std::string why = refusal(generated(BodyKind::Human, 9, 1500), generated(BodyKind::Quadruped, 10, 1500).mesh);
+  INFO(why);
+  CHECK(why.find("cannot propagate the annotation: keypoint '") != std::string::npos);
+}
+
+TEST_CASE("annotation transfer: bad input is an error naming the mesh") {
+  const Annotated src = generated(BodyKind::Human, 9, 1500);
+  const Mesh& m = src.mesh;
+  AnnotationTransferOptions opt;
+  opt.source_name = "a.obj", opt.target_name = "b.obj";
+  auto message = [&](const Eigen::MatrixXd& Vs, const Eigen::MatrixXi& Fs, const KeypointAnnotation& a, const Eigen::MatrixXd& Vt) -> std::string {
+    try {
+      transfer_annotation(Vs, Fs, a, Vt, m.F, opt);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+  Eigen::MatrixXd nan = m.V;
+  nan(3, 1) = std::nan("");
+  CHECK(message(m.V, m.F, src.exact, nan).find("b.obj: a vertex coordinate is not finite") == 0);
+  Eigen::MatrixXi bad = m.F;
+  bad(0, 2) = int(m.V.rows());
+  CHECK(message(m.V, bad, src.exact, m.V).find("a.obj: a face index is outside") == 0);
+  KeypointAnnotation out_of_range = src.exact;
+  out_of_range.faces[3].push_back(m.num_faces());
+  CHECK(message(m.V, m.F, out_of_range, m.V).find("a.obj's annotation: keypoint 'spine1'") == 0);
+  Eigen::MatrixXd flat = m.V;
+  flat.col(1).setZero();
+  CHECK(message(m.V, m.F, src.exact, flat).find("b.obj: the mesh is flat along Y") == 0);
+}
+
+}  // namespace data_annotation_transfer_test
