@@ -32,6 +32,8 @@
 // where the source's lands (0 at 25 cm), and the source's skeleton kept (0 when a left keypoint
 // lands right of its right twin, or its bone from its parent turns back by more than 120 degrees
 // or, a limb's (thigh, shin, upper arm, forearm), changes length more than twofold).
+// Both meshes are measured by their components of 5% of the area or more, so that detached
+// small parts (a hat, glasses) do not change the scale.
 // Not handled: a pose far from the source's (a raised, bent arm against a T-pose): the stiff
 // stages cannot turn a limb, and that limb's keypoints are refused (low fit).
 // Cost: O(#Vs (#Vt + #Ft)) per pass (brute-force nearest points), 34 passes: about 2 s for two
@@ -50,6 +52,7 @@
 
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
+#include "smf/geom/connected_components.hpp"
 #include "smf/geom/cotangent_laplacian.hpp"
 #include "smf/geom/face_normals.hpp"
 
@@ -83,13 +86,15 @@ constexpr double kFar = 1e6;     // added to a squared distance where normals di
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
 
-// A mesh in the working frame: 1.7 m tall, soles at y = 0, centred in x and z.
+// A mesh in the working frame: 1.7 m tall, soles at y = 0, centred in x and z (the extent of its
+// components of 5% of the area or more: a hat or glasses floating apart do not count).
 struct Working {
   Eigen::MatrixXd U;                 // #V by 3
   Eigen::RowVector3d origin;         // U = (V - origin) * scale
   double scale = 1;
-  Eigen::MatrixXi F;                 // the faces of non-zero area (indices into U)
+  Eigen::MatrixXi F;                 // the faces of non-zero area in main components (indices into U)
   Eigen::VectorXd area;              // their areas
+  std::vector<char> main;            // per input face: in a component of 5% of the area or more
 };
 
 inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::string& name) {
@@ -98,18 +103,28 @@ inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   if (F.rows() < 20) throw std::invalid_argument(name + ": " + std::to_string(F.rows()) + " faces; too few for a body");
   if (F.minCoeff() < 0 || F.maxCoeff() >= nv) throw std::invalid_argument(name + ": a face index is outside [0, " + std::to_string(nv) + ")");
   if (!V.allFinite()) throw std::invalid_argument(name + ": a vertex coordinate is not finite");
+  // the extent of the components with 5% of the area or more: a hat or glasses do not set the height
+  const Components comps = connected_components(F, nv);
+  const Eigen::VectorXd area = 0.5 * face_area_vectors(V, F).rowwise().norm();
+  std::vector<double> comp_area(size_t(comps.count), 0.0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) comp_area[size_t(comps.face[f])] += area[f];
+  const double big = 0.05 * area.sum();
+  const double largest = *std::max_element(comp_area.begin(), comp_area.end());
   Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) lo = lo.cwiseMin(V.row(F(f, c))), hi = hi.cwiseMax(V.row(F(f, c)));
+    if (comp_area[size_t(comps.face[f])] >= std::min(big, largest))
+      for (int c = 0; c < 3; ++c) lo = lo.cwiseMin(V.row(F(f, c))), hi = hi.cwiseMax(V.row(F(f, c)));
   if (!(hi.y() - lo.y() > 0)) throw std::invalid_argument(name + ": the mesh is flat along Y (Y must be up)");
   Working w;
+  w.main.resize(size_t(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) w.main[size_t(f)] = comp_area[size_t(comps.face[f])] >= std::min(big, largest);
   w.scale = kHeight / (hi.y() - lo.y());
   w.origin << 0.5 * (lo.x() + hi.x()), lo.y(), 0.5 * (lo.z() + hi.z());
   w.U = (V.rowwise() - w.origin) * w.scale;
   const Eigen::MatrixXd AV = face_area_vectors(w.U, F);
   std::vector<int> keep;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if (0.5 * AV.row(f).norm() > 1e-12) keep.push_back(int(f));
+    if (0.5 * AV.row(f).norm() > 1e-12 && w.main[size_t(f)]) keep.push_back(int(f));
   if (keep.size() < 20) throw std::invalid_argument(name + ": fewer than 20 faces of non-zero area");
   w.F.resize(Eigen::Index(keep.size()), 3);
   w.area.resize(Eigen::Index(keep.size()));
@@ -338,7 +353,8 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
     for (int f : source.faces[size_t(k)]) keys_of[size_t(f)].push_back(k);
   AnnotationTransfer out;
   for (Eigen::Index g = 0; g < Ft.rows(); ++g)
-    for (int k : keys_of[size_t(land.index[g])]) out.annotation.faces[size_t(k)].push_back(int(g));
+    if (T.main[size_t(g)])  // a detached small part (a hat) is no keypoint's
+      for (int k : keys_of[size_t(land.index[g])]) out.annotation.faces[size_t(k)].push_back(int(g));
   // where each source keypoint lands (the deformed source's keypoint), and the fit of its faces
   Eigen::MatrixXd Kx(kNumKeypoints, 3);
   const Nearest fit = nearest(CsX, NsX, TS.P, TS.N);
