@@ -4,6 +4,7 @@
 //   annotate <mesh.md2|mesh.obj> <joints.json> <annotation.json> [--radius R]
 //   annotate --auto <mesh.md2|mesh.obj> <annotation.json> [--png check.png] [--against exact.json]
 //   annotate --from <source mesh> <source.json> <target mesh> <target.json> [--png check.png] [--against exact.json]
+//            [--min-confidence C]
 //
 // joints.json gives all 22 keypoints, each as [x, y, z] or {"position": [x, y, z], "radius": r},
 // in the mesh's coordinates as smf loads it (MD2: frame 0, Y up, scaled to 1.7 m; OBJ: the file's).
@@ -146,7 +147,7 @@ int main(int argc, char** argv) {
       ->required();
   app.add_flag("--auto", automatic, "find the joints from the geometry (a standing humanoid); refuses what it cannot read as one");
   app.add_flag("--from", from, "propagate an annotated source's keypoints to a target of the same kind; refuses what it cannot match");
-  app.add_option("--min-confidence", min_confidence, "with --from: refuse when a keypoint's confidence is below this (0: never)")
+  auto* min_conf = app.add_option("--min-confidence", min_confidence, "with --from: refuse when a keypoint's confidence is below this (0: never)")
       ->check(CLI::Range(0.0, 1.0));
   auto* radius = app.add_option("--radius", default_radius, "default radius of a joint's faces")->check(smf_examples::positive());
   app.add_option("--png", png, "with --auto or --from: front and side views with the keypoints named");
@@ -167,6 +168,10 @@ int main(int argc, char** argv) {
   }
   if (!automatic && !from && (!png.empty() || !against.empty())) {
     std::cerr << "annotate: --png and --against go with --auto or --from\n";
+    return 2;
+  }
+  if (!from && min_conf->count() > 0) {
+    std::cerr << "annotate: --min-confidence goes with --from\n";
     return 2;
   }
   if ((automatic || from) && radius->count() > 0) {
