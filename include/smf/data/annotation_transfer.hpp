@@ -54,6 +54,7 @@
 #include "smf/data/keypoints.hpp"
 #include "smf/geom/connected_components.hpp"
 #include "smf/geom/cotangent_laplacian.hpp"
+#include "smf/geom/face_centroids.hpp"
 #include "smf/geom/face_normals.hpp"
 
 namespace smf {
@@ -132,7 +133,8 @@ inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   return w;
 }
 
-// Unit normals of faces (zero for a zero-area face) and of vertices (area-weighted; zero where no area).
+// Unit normals of faces (zero for a zero-area face) and of vertices (area-weighted; zero, not
+// geom's +Y, where there is no area: a zero normal agrees with every other in `nearest`).
 inline Eigen::MatrixXd unit_rows(Eigen::MatrixXd N) {
   for (Eigen::Index i = 0; i < N.rows(); ++i) {
     const double n = N.row(i).norm();
@@ -146,11 +148,6 @@ inline Eigen::MatrixXd vertex_normals_of(const Eigen::MatrixXd& X, const Eigen::
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int c = 0; c < 3; ++c) N.row(F(f, c)) += AV.row(f);
   return unit_rows(N);
-}
-inline Eigen::MatrixXd centroids_of(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F) {
-  Eigen::MatrixXd C(F.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) C.row(f) = (X.row(F(f, 0)) + X.row(F(f, 1)) + X.row(F(f, 2))) / 3.0;
-  return C;
 }
 
 // For each row of A, the nearest row of B whose normal agrees (NA . NB >= min_dot; zero normals
@@ -199,7 +196,7 @@ inline Samples samples_of(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, co
   const Eigen::Index nf = F.rows(), n = nf + Eigen::Index(verts.size());
   Samples s;
   s.P.resize(n, 3), s.N.resize(n, 3), s.a.resize(n);
-  s.P.topRows(nf) = centroids_of(X, F);
+  s.P.topRows(nf) = face_centroids(X, F);
   s.N.topRows(nf) = unit_rows(face_area_vectors(X, F));
   s.a.head(nf) = 0.5 * area;
   const Eigen::MatrixXd VN = vertex_normals_of(X, F);
@@ -257,7 +254,7 @@ inline Eigen::MatrixXd fit_surface(const Eigen::MatrixXd& X0, const Eigen::Matri
 // the faces below 12 cm against the centroid of those at 14-20 cm. Positive on a human when u
 // is its front (toes against heels).
 inline double toes_along(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, const Eigen::VectorXd& area, const Eigen::RowVector3d& u) {
-  const Eigen::MatrixXd C = centroids_of(X, F);
+  const Eigen::MatrixXd C = face_centroids(X, F);
   double hi = -std::numeric_limits<double>::infinity(), lo = -hi, shin = 0, w = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const double y = C(f, 1), p = C.row(f).dot(u);
@@ -270,9 +267,10 @@ inline double toes_along(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, con
 // The rotation about Y by `rad`.
 inline Eigen::Matrix3d turn(double rad) { return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 
-// The angle (about Y, from +X towards -Z... i.e. atan2(-z, x)) of the footprint's major axis.
+// The turn about Y (turn(angle) takes +X onto it) of the footprint's major axis: the direction of
+// largest area-weighted spread of the face centroids in the (x, z) plane.
 inline double major_axis_angle(const Eigen::MatrixXd& X, const Eigen::MatrixXi& F, const Eigen::VectorXd& area) {
-  const Eigen::MatrixXd C = centroids_of(X, F);
+  const Eigen::MatrixXd C = face_centroids(X, F);
   const double w = area.sum();
   const double mx = C.col(0).dot(area) / w, mz = C.col(2).dot(area) / w;
   double sxx = 0, szz = 0, sxz = 0;
@@ -282,7 +280,7 @@ inline double major_axis_angle(const Eigen::MatrixXd& X, const Eigen::MatrixXi& 
   }
   // direction (cos t, sin t) in (x, z) maximising the spread
   const double t = 0.5 * std::atan2(2 * sxz, sxx - szz);
-  return -t;  // AngleAxis about +Y by a turns +X towards -Z: this angle takes +X onto the axis
+  return -t;  // turn(a) takes +X to (cos a, 0, -sin a)
 }
 
 }  // namespace annotation_transfer_detail
@@ -306,8 +304,8 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
 
   // --- 1. heading: four turns of the source, each fitted stiffly; the best kept.
   const double a_s = major_axis_angle(S.U, S.F, S.area), a_t = major_axis_angle(T.U, T.F, T.area);
-  const Eigen::RowVector3d cs = (centroids_of(S.U, S.F).transpose() * S.area / S.area.sum()).transpose();
-  const Eigen::RowVector3d ct = (centroids_of(T.U, T.F).transpose() * T.area / T.area.sum()).transpose();
+  const Eigen::RowVector3d cs = (face_centroids(S.U, S.F).transpose() * S.area / S.area.sum()).transpose();
+  const Eigen::RowVector3d ct = (face_centroids(T.U, T.F).transpose() * T.area / T.area.sum()).transpose();
   // source points P turned by `rad` about Y onto the target (centroid on centroid, soles on the floor)
   auto place = [&](const Eigen::MatrixXd& P, double rad) {
     Eigen::MatrixXd X = ((P.rowwise() - cs) * turn(rad).transpose()).rowwise() + ct;
@@ -342,10 +340,10 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   const Eigen::MatrixXd X = fit_surface(X0, S.F, L, M, TS, {0.4, 0.25, 0.15, 0.1, 0.07, 0.05, 0.035, 0.025, 0.015}, 2);
 
   // --- 3. faces: each target face takes the deformed source face nearest to it.
-  const Eigen::MatrixXd CsX = centroids_of(X, Fs);  // every source face (zero-area ones too)
+  const Eigen::MatrixXd CsX = face_centroids(X, Fs);  // every source face (zero-area ones too)
   const Eigen::MatrixXd NsX = unit_rows(face_area_vectors(X, Fs));
-  const Eigen::MatrixXd CsX0 = centroids_of(X0, Fs);
-  const Eigen::MatrixXd Ct = centroids_of(T.U, Ft), Nt = unit_rows(face_area_vectors(T.U, Ft));
+  const Eigen::MatrixXd CsX0 = face_centroids(X0, Fs);
+  const Eigen::MatrixXd Ct = face_centroids(T.U, Ft), Nt = unit_rows(face_area_vectors(T.U, Ft));
   const Nearest land = nearest(Ct, Nt, CsX, NsX);
   std::vector<int> key_of_source_face(size_t(Fs.rows()), -1);
   std::vector<std::vector<int>> keys_of(size_t(Fs.rows()));
