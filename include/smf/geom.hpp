@@ -19,6 +19,7 @@
 #include "smf/geom/poisson_solve.hpp"
 #include "smf/geom/poisson_solver.hpp"
 #include "smf/geom/primitives.hpp"
+#include "smf/geom/rotation_between.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/geom/sparse_ldlt.hpp"
 #include "smf/geom/validate_mesh.hpp"

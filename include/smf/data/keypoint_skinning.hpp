@@ -35,6 +35,7 @@
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/data/skinning.hpp"
+#include "smf/geom/rotation_between.hpp"
 
 namespace smf {
 
@@ -61,7 +62,7 @@ inline std::array<Eigen::Matrix3d, kNumKeypoints> keypoint_rotations(const Keypo
       R[size_t(j)] = svd.matrixU() * D * svd.matrixV().transpose();
     } else if (ch.size() == 1) {
       const Eigen::Vector3d a = up * (r.row(ch[0]) - r.row(j)).transpose(), b = (g.row(ch[0]) - g.row(j)).transpose();
-      R[size_t(j)] = a.norm() > 1e-12 && b.norm() > 1e-12 ? Eigen::Matrix3d(Eigen::Quaterniond::FromTwoVectors(a, b).toRotationMatrix() * up)
+      R[size_t(j)] = a.norm() > 1e-12 && b.norm() > 1e-12 ? Eigen::Matrix3d(rotation_between(a, b) * up)
                                                           : up;
     } else {
       R[size_t(j)] = up;

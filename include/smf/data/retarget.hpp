@@ -21,6 +21,7 @@
 #include "smf/data/keypoints.hpp"
 #include "smf/data/motion.hpp"
 #include "smf/data/skeleton.hpp"
+#include "smf/geom/rotation_between.hpp"
 
 namespace smf {
 
@@ -81,7 +82,7 @@ inline Motion retarget_bvh(const BvhClip& clip, const BvhJointMap& map, const Sk
       const Eigen::Vector3d w = (rest.row(c) - rest.row(k)).transpose(), u = (J.row(c) - J.row(k)).transpose();
       if (w.norm() < 1e-9 || u.norm() < 1e-9)
         throw std::invalid_argument("retarget_bvh: zero-length rest bone at keypoint '" + keypoint_names()[size_t(k)] + "'");
-      align[size_t(k)] = Eigen::Quaterniond::FromTwoVectors(w, u).toRotationMatrix();
+      align[size_t(k)] = rotation_between(w, u);
     } else {
       driver[size_t(k)] = joints[size_t(k)][0];
       align[size_t(k)] = align[size_t(parent[size_t(k)])];
