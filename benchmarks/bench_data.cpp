@@ -11,7 +11,7 @@
 #include "smf/data/bvh_keypoints.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/md2.hpp"
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/data/smoothing.hpp"
 
 namespace {

@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 bash scripts/install_gltf_validator.sh  # for the output checks, where npm is there (a skipped check otherwise)
 bash scripts/install_viewer.sh          # three.js for viewer/index.html and its check, likewise
 SMF_CMAKE_ARGS="-DSMF_BUILD_BENCHMARKS=OFF" bash scripts/build.sh
-ctest --test-dir build --output-on-failure -j1
+# Side by side where the tests allow it (a layer's suite takes both cores and runs alone: PROCESSORS 2).
+ctest --test-dir build --output-on-failure -j"$(nproc)"

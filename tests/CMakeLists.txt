@@ -12,16 +12,16 @@ foreach(layer io tensor nn geom ode data model eval)
   if(layer_sources)
     add_executable(smf_test_${layer} ${layer_sources})
     # One translation unit per batch of test files: the Eigen and tape templates are compiled
-    # once per batch instead of once per file, which is most of the suite's build time.
-    # (geom, data and model tests keep file-local helpers of the same names: file by file.)
-    if(layer STREQUAL "io" OR layer STREQUAL "tensor" OR layer STREQUAL "nn" OR layer STREQUAL "ode" OR layer STREQUAL "eval")
-      set_target_properties(smf_test_${layer} PROPERTIES UNITY_BUILD ${SMF_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
-    endif()
+    # once per batch instead of once per file, which is most of the suite's build time. (Each
+    # file keeps its helpers in a namespace of its own, so that their names cannot collide.)
+    set_target_properties(smf_test_${layer} PROPERTIES UNITY_BUILD ${SMF_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
     target_link_libraries(smf_test_${layer} PRIVATE smf_test_main)
     target_compile_definitions(smf_test_${layer} PRIVATE
       SMF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       SMF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_test(NAME ${layer} COMMAND smf_test_${layer})
+    # Its OpenMP loops take every core: ctest -j runs it alone, the one-thread checks side by side.
+    set_tests_properties(${layer} PROPERTIES PROCESSORS 2)
   endif()
 endforeach()
 
@@ -49,4 +49,5 @@ if(SMF_BUILD_EXAMPLES)
   add_test(NAME viewer_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.sh $<TARGET_FILE:make_character>
                                         $<TARGET_FILE:transfer> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/viewer_chromium)
   set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  set_tests_properties(command_lines blender_pc2 gltf_validator blender_glb viewer_chromium PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 endif()

@@ -29,7 +29,7 @@
 
 #include <filesystem>
 
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/geom/validate_mesh.hpp"
 

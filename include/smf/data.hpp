@@ -1,5 +1,5 @@
 #pragma once
-// The data layer: readers (NPY, BVH, MD2, rigged assets), keypoints and annotations, 2D keypoints,
+// The data layer: readers (BVH, MD2, rigged assets), keypoints and annotations, 2D keypoints,
 // procedural characters and the dataset format.
 #include "smf/data/bvh.hpp"
 #include "smf/data/bvh_keypoints.hpp"
@@ -12,10 +12,8 @@
 #include "smf/data/md2.hpp"
 #include "smf/data/gltf_ranges.hpp"
 #include "smf/data/read_mesh.hpp"
-#include "smf/data/npy.hpp"
 #include "smf/data/projection.hpp"
 #include "smf/data/smoothing.hpp"
-#include "smf/data/warning.hpp"
 // procedural characters, motions and datasets
 #include "smf/data/character.hpp"
 #include "smf/data/dataset.hpp"
@@ -27,7 +25,6 @@
 #include "smf/data/motion.hpp"
 #include "smf/data/pose.hpp"
 #include "smf/data/retarget.hpp"
-#include "smf/data/rng.hpp"
 #include "smf/data/sequence.hpp"
 #include "smf/data/skeleton.hpp"
 #include "smf/data/skinning.hpp"

@@ -9,6 +9,9 @@
 
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_assimp_scene_test {
+
 // glTF's SimpleSkin: a 1 x 2 strip of 10 vertices, 2 joints (node 1 at y = 1, node 2 its child),
 // both inverse bind matrices translate by (-0.5, -1, 0); the animation turns node 2 about Z
 // (90 degrees at t = 1 s); weights on node 2 go 0, 0.25, 0.5, 0.75, 1 from bottom to top.
@@ -78,3 +81,5 @@ TEST_CASE("a glTF whose accessor runs past its bufferView is refused before assi
                        std::invalid_argument);
   CHECK_NOTHROW(smf::check_gltf_ranges(std::string(SMF_SOURCE_DIR) + "/tests/data/files/three_joints.bvh"));  // not glTF: left alone
 }
+
+}  // namespace data_assimp_scene_test

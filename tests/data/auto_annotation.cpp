@@ -11,6 +11,9 @@
 #include "smf/data/vertex_graph.hpp"
 #include "smf/geom/primitives.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_auto_annotation_test {
+
 using namespace smf;
 
 namespace {
@@ -140,3 +143,5 @@ TEST_CASE("auto annotation: bad input is an error, not a crash") {
   flat.col(1).setZero();
   CHECK_THROWS_AS(auto_annotate_humanoid(flat, m.F), std::invalid_argument);
 }
+
+}  // namespace data_auto_annotation_test

@@ -9,6 +9,9 @@
 
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_bvh_test {
+
 namespace {
 
 const std::string kThree = std::string(SMF_TEST_DATA_DIR) + "/files/three_joints.bvh";
@@ -217,3 +220,5 @@ TEST_CASE("a real BVH with ZXY channel order and a wrong frame count (Boxing_Toe
     }
   }
 }
+
+}  // namespace data_bvh_test

@@ -4,6 +4,9 @@
 
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_bvh_keypoints_test {
+
 TEST_CASE("a JSON joint map, with a missing keypoint interpolated and reported") {
   const smf::BvhClip c = smf::read_bvh(std::string(SMF_TEST_DATA_DIR) + "/files/three_joints.bvh");
   nlohmann::json j;
@@ -64,3 +67,5 @@ TEST_CASE("CMU 01_01 maps to 22 keypoints in metres, bones rigid over time") {
   }
   CHECK(S.allFinite());
 }
+
+}  // namespace data_bvh_keypoints_test

@@ -4,6 +4,9 @@
 
 #include "mesh_checks.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_character_test {
+
 using namespace smf;
 
 namespace {
@@ -82,3 +85,5 @@ TEST_CASE("make_character rejects bad options") {
   s.limb_girth = 9;
   CHECK_THROWS_WITH_AS(make_skeleton(s), doctest::Contains("limb_girth"), std::invalid_argument);
 }
+
+}  // namespace data_character_test

@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_coco_test {
+
 namespace {
 const std::string kResults = std::string(SMF_TEST_DATA_DIR) + "/files/coco_results.json";
 
@@ -120,3 +123,5 @@ TEST_CASE("OpenPose BODY_25 frames remap to COCO-17; empty frames are filled in 
   CHECK_THROWS_WITH_AS(smf::read_openpose_keypoints(files), doctest::Contains("\"people\" list"), std::runtime_error);
   for (const auto& f : files) std::remove(f.c_str());
 }
+
+}  // namespace data_coco_test

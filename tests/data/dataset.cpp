@@ -13,6 +13,9 @@
 #include "support/temp_dir.hpp"
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_dataset_test {
+
 using namespace smf;
 namespace fs = std::filesystem;
 
@@ -147,3 +150,5 @@ TEST_CASE("make_dataset rejects bad options") {
   CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("not found"), std::invalid_argument);
   CHECK(!fs::exists("/tmp/never"));
 }
+
+}  // namespace data_dataset_test

@@ -4,6 +4,9 @@
 
 #include "smf/data/skeleton.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_fit_motion_test {
+
 using namespace smf;
 
 namespace {
@@ -66,3 +69,5 @@ TEST_CASE("fit_keypoints_to_target: bad input is named") {
   flat.col(0).setZero(), flat.col(2).setZero();  // every keypoint on one vertical line: no facing
   CHECK_THROWS_WITH_AS(fit_keypoints_to_target(as_rows({rest}), flat), doctest::Contains("left-right"), std::invalid_argument);
 }
+
+}  // namespace data_fit_motion_test

@@ -10,6 +10,9 @@
 
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_keypoint_annotation_test {
+
 namespace {
 
 // A strip of 2*n triangles along x: quad i spans x in [i, i+1], y in [0, 1].
@@ -163,3 +166,5 @@ TEST_CASE("the shipped sydney.md2 annotation: reproducible and following all 198
     }
   }
 }
+
+}  // namespace data_keypoint_annotation_test

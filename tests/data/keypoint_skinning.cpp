@@ -6,6 +6,9 @@
 #include "smf/data/motion.hpp"
 #include "smf/data/sequence.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_keypoint_skinning_test {
+
 using namespace smf;
 
 namespace {
@@ -114,3 +117,5 @@ TEST_CASE("keypoint skinning: a keypoint on its parent (zero-length bone) and no
   bad(3, 1) = NAN;
   CHECK_THROWS_WITH_AS(f.ks.deform(bad), doctest::Contains("NaN"), std::invalid_argument);
 }
+
+}  // namespace data_keypoint_skinning_test

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_keypoints_test {
+
 TEST_CASE("the 22 keypoints are in SMPL order with a consistent tree") {
   CHECK(smf::kNumKeypoints == 22);
   CHECK(smf::keypoint_names()[0] == "pelvis");
@@ -75,3 +78,5 @@ TEST_CASE("missing keypoints are interpolated along their chain, with a warning 
   CHECK_THROWS_WITH_AS(smf::fill_missing_keypoints(S, present, "src"), doctest::Contains("'left_wrist' is missing"),
                        std::runtime_error);
 }
+
+}  // namespace data_keypoints_test

@@ -12,6 +12,9 @@
 
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_md2_test {
+
 namespace {
 
 void put32(std::string& s, size_t at, int32_t v) {
@@ -140,3 +143,5 @@ TEST_CASE("MD2 faerie loads too (198 frames, same animation set)") {
   CHECK(m.animations.size() == 16);
   CHECK(m.animations.back().name == "death");
 }
+
+}  // namespace data_md2_test

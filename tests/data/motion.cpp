@@ -2,6 +2,9 @@
 
 #include <doctest/doctest.h>
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_motion_test {
+
 using namespace smf;
 
 TEST_CASE("procedural motions: every category, any length, proper rotations, deterministic per seed") {
@@ -70,3 +73,5 @@ TEST_CASE("procedural_motion rejects bad arguments") {
   CHECK_THROWS_WITH_AS(procedural_motion("walk", sk, 0, 30, 0), doctest::Contains("frames"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(procedural_motion("walk", sk, 10, -1, 0), doctest::Contains("fps"), std::invalid_argument);
 }
+
+}  // namespace data_motion_test

@@ -7,6 +7,9 @@
 #include "smf/data/png_plot.hpp"
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_png_plot_test {
+
 using namespace smf;
 
 namespace {
@@ -107,3 +110,5 @@ TEST_CASE("png_plot: y_max clips, and bad input is refused naming the file") {
   CHECK_THROWS_AS(write_line_plot_png(path, {s}, o), std::invalid_argument);
   CHECK_FALSE(std::filesystem::exists(path));
 }
+
+}  // namespace data_png_plot_test

@@ -7,6 +7,9 @@
 #include "smf/geom/primitives.hpp"
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_preview_test {
+
 using namespace smf;
 
 namespace {
@@ -90,3 +93,5 @@ TEST_CASE("preview: vertex errors colour a column on the heat ramp (green at 0, 
   opt.vertex_errors = {err.head(5), err};
   CHECK_THROWS_WITH_AS(preview_canvas(m.F, {m.V, m.V}, {0, 0}, {}, opt), doctest::Contains("column 0 has 5 vertex errors"), std::invalid_argument);
 }
+
+}  // namespace data_preview_test

@@ -2,6 +2,9 @@
 
 #include <doctest/doctest.h>
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_projection_test {
+
 TEST_CASE("orthographic projection drops depth, with rotation, scale and offset") {
   Eigen::MatrixXd S(2, 6);
   S << 1, 2, 3, -1, 0, 5,  //
@@ -54,3 +57,5 @@ TEST_CASE("pixels to the model's plane flip y and scale") {
   CHECK(smf::pixels_to_plane(S, 0.01) == Eigen::RowVector4d(0.1, -0.2, 0.3, -0.4));
   CHECK_THROWS_AS(smf::pixels_to_plane(S, 0), std::invalid_argument);
 }
+
+}  // namespace data_projection_test

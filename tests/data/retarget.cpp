@@ -6,6 +6,9 @@
 
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_retarget_test {
+
 using namespace smf;
 
 TEST_CASE("retarget_bvh: limb bones point where the mocap's do, root motion scales with the legs") {
@@ -55,3 +58,5 @@ TEST_CASE("retarget_bvh rejects bad input") {
   map.joints[12].clear();
   CHECK_THROWS_WITH_AS(retarget_bvh(clip, map, sk), doctest::Contains("'neck' unmapped"), std::invalid_argument);
 }
+
+}  // namespace data_retarget_test

@@ -6,6 +6,9 @@
 #include "smf/data/dataset_loader.hpp"
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_secondary_motion_test {
+
 using namespace smf;
 
 namespace {
@@ -107,3 +110,5 @@ TEST_CASE("secondary motion: flesh weights, animate and a data set made with it"
   d.secondary_motion.frequency = 1000;
   CHECK_THROWS_WITH_AS(make_dataset((dir.path / "bad").string(), d), doctest::Contains("secondary motion: frequency"), std::invalid_argument);
 }
+
+}  // namespace data_secondary_motion_test

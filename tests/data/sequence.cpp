@@ -8,6 +8,9 @@
 
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_sequence_test {
+
 using namespace smf;
 namespace fs = std::filesystem;
 
@@ -101,3 +104,5 @@ TEST_CASE("damaged sequence files give clear errors") {
   edit_meta([](nlohmann::json& j) { j["frames"] = 7; });
   CHECK_THROWS_WITH(read_sequence(seq), doctest::Contains("frames.npy"));
 }
+
+}  // namespace data_sequence_test

@@ -4,6 +4,9 @@
 
 #include <random>
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace data_smoothing_test {
+
 TEST_CASE("Savitzky-Golay weights match the classic 5-point quadratic") {
   const Eigen::MatrixXd W = smf::savitzky_golay_weights(5, 2);
   const double c[5] = {-3, 12, 17, 12, -3};
@@ -36,3 +39,5 @@ TEST_CASE("Savitzky-Golay keeps polynomials up to its order, ends included, and 
   CHECK((smf::savitzky_golay(Short, 11, 2) - Short).cwiseAbs().maxCoeff() < 1e-9);
   CHECK(smf::savitzky_golay(Short.topRows(1), 11, 2) == Short.topRows(1));
 }
+
+}  // namespace data_smoothing_test

@@ -23,7 +23,7 @@
 #include "smf/data/dataset_loader.hpp"
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/md2.hpp"
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #ifdef SMF_HAVE_ASSIMP

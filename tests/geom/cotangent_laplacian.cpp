@@ -6,6 +6,9 @@
 
 #include "smf/geom/primitives.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_cotangent_laplacian_test {
+
 namespace {
 // The classic formula, L_ij = -(cot a + cot b) / 2, assembled per face angle.
 Eigen::SparseMatrix<double> classic_cotmatrix(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
@@ -37,3 +40,5 @@ TEST_CASE("cotangent Laplacian G^T A G equals the classic cotangent formula") {
   CHECK(Eigen::MatrixXd(L - Eigen::SparseMatrix<double>(L.transpose())).cwiseAbs().maxCoeff() < 1e-12);
   CHECK((L * Eigen::VectorXd::Ones(m.V.rows())).cwiseAbs().maxCoeff() < 1e-10);
 }
+
+}  // namespace geom_cotangent_laplacian_test

@@ -8,6 +8,9 @@
 #include "smf/geom/mass_matrix.hpp"
 #include "smf/geom/primitives.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_face_normals_test {
+
 TEST_CASE("face frames of one triangle") {
   Eigen::MatrixXd V(3, 3);
   V << 0, 0, 0, 2, 0, 0, 0, 1, 0;
@@ -40,3 +43,5 @@ TEST_CASE("face frames on a sphere: outward normals, orthonormal bases, mass = a
     CHECK((b1.cross(b2) - n).norm() < 1e-12);
   }
 }
+
+}  // namespace geom_face_normals_test

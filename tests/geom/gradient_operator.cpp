@@ -8,6 +8,9 @@
 #include "smf/geom/primitives.hpp"
 #include "test_util.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_gradient_operator_test {
+
 TEST_CASE("G: zero on constants, projected gradient of linear functions") {
   smf::Mesh m = smf::torus(2.0, 0.7, 24, 12);
   Eigen::SparseMatrix<double> G = smf::gradient_operator(m.V, m.F);
@@ -51,3 +54,5 @@ TEST_CASE("restrict_jacobians: J B for the rest pose is B itself") {
       for (int k = 0; k < 2; ++k) CHECK(std::abs(JB(f, 2 * r + k) - B(f, 3 * k + r)) < 1e-12);
   CHECK_THROWS_AS(smf::restrict_jacobians(B, B), std::invalid_argument);
 }
+
+}  // namespace geom_gradient_operator_test

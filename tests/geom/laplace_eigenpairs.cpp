@@ -4,6 +4,9 @@
 
 #include "smf/geom/primitives.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_laplace_eigenpairs_test {
+
 TEST_CASE("laplace_eigenpairs: unit sphere eigenvalues near l(l+1) with multiplicity 2l+1") {
   smf::Mesh m = smf::icosphere(3);
   smf::Eigenpairs e = smf::laplace_eigenpairs(m.V, m.F, 15);
@@ -34,3 +37,5 @@ TEST_CASE("laplace_eigenpairs: a clear error when the mesh is too small for k") 
   CHECK_THROWS_WITH_AS(smf::laplace_eigenpairs(m.V, m.F, 50), doctest::Contains("too small for k = 50"), std::invalid_argument);
   CHECK_NOTHROW(smf::laplace_eigenpairs(m.V, m.F, 5));
 }
+
+}  // namespace geom_laplace_eigenpairs_test

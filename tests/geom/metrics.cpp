@@ -6,6 +6,9 @@
 
 #include "smf/geom/primitives.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_metrics_test {
+
 namespace {
 smf::Mesh square() {  // two triangles in the z = 0 plane
   smf::Mesh m;
@@ -59,3 +62,5 @@ TEST_CASE("metrics: centimetre scale and size errors") {
   CHECK_THROWS_WITH_AS(smf::sequence_metrics(m, {m.V}, {m.V, m.V}), doctest::Contains("1 predicted and 2 ground-truth"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(smf::sequence_metrics(m, {m.V}, {m.V.topRows(5)}), doctest::Contains("frame 0 is 5 by 3"), std::invalid_argument);
 }
+
+}  // namespace geom_metrics_test

@@ -9,6 +9,9 @@
 #include "smf/tensor/gradcheck.hpp"
 #include "test_util.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_poisson_solve_test {
+
 namespace {
 smf::Mesh two_tori() {
   smf::Mesh a = smf::torus(1.0, 0.4, 8, 6), b = smf::torus(0.5, 0.2, 6, 4);
@@ -60,3 +63,5 @@ TEST_CASE("poisson_solve: one factorization however many forward and backward pa
   CHECK(smf::PoissonSolver::total_factorizations() - before == 1);
   CHECK_THROWS_AS(smf::poisson_solve(solver, smf::Var<float>::constant(smf::Tensor<float>(smf::Shape{T, nf + 1, 3, 3}))), std::invalid_argument);
 }
+
+}  // namespace geom_poisson_solve_test

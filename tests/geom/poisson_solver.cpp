@@ -9,6 +9,9 @@
 #include "smf/geom/validate_mesh.hpp"
 #include "test_util.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_poisson_solver_test {
+
 namespace {
 using smf_test::centred;
 
@@ -128,3 +131,5 @@ TEST_CASE("PoissonSolver: every available backend gives the same solution") {
     CHECK((s.solve(smf::jacobians(s.gradient(), X)) - Y).cwiseAbs().maxCoeff() < 1e-10);
   }
 }
+
+}  // namespace geom_poisson_solver_test

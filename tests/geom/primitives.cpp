@@ -6,6 +6,9 @@
 #include "smf/geom/orient_outward.hpp"
 #include "test_util.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_primitives_test {
+
 namespace {
 void check_closed_outward(const smf::Mesh& m, int euler) {
   CHECK(smf_test::euler_characteristic(m) == euler);
@@ -42,3 +45,5 @@ TEST_CASE("genus2: closed, genus 2, outward") {
   smf::Mesh m = smf::genus2(2);
   check_closed_outward(m, -2);
 }
+
+}  // namespace geom_primitives_test

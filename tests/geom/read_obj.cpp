@@ -10,6 +10,9 @@
 #include "smf/geom/write_obj.hpp"
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_read_obj_test {
+
 namespace {
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("smf_geom_" + std::to_string(::getpid()) + "_" + name)).string();
@@ -85,3 +88,5 @@ TEST_CASE("read_obj: errors name the file and the line") {
   std::filesystem::remove(p);
   CHECK_THROWS_WITH_AS(smf::read_obj(temp_path("missing.obj")), doctest::Contains("cannot open"), std::runtime_error);
 }
+
+}  // namespace geom_read_obj_test

@@ -7,6 +7,9 @@
 #include "smf/geom/cotangent_laplacian.hpp"
 #include "smf/geom/primitives.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_sparse_ldlt_test {
+
 TEST_CASE("SparseLDLT: multi-column solve matches Eigen's SimplicialLDLT") {
   smf::Mesh m = smf::torus(2.0, 0.6, 30, 14);
   Eigen::SparseMatrix<double> K = smf::cotangent_laplacian(m.V, m.F);
@@ -30,3 +33,5 @@ TEST_CASE("SparseLDLT: multi-column solve matches Eigen's SimplicialLDLT") {
   Eigen::SparseMatrix<double> neg = -K;
   CHECK_THROWS_AS(smf::SparseLDLT{neg}, std::runtime_error);
 }
+
+}  // namespace geom_sparse_ldlt_test

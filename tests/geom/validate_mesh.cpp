@@ -5,6 +5,9 @@
 #include "smf/geom/orient_outward.hpp"
 #include "smf/geom/primitives.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_validate_mesh_test {
+
 namespace {
 smf::ValidateOptions quiet() {
   smf::ValidateOptions o;
@@ -138,3 +141,5 @@ TEST_CASE("orient_outward: a body with open seams (many boundary edges, small ho
   CHECK(smf::orient_outward(m.V, F, c) == std::vector<int>{0});
   CHECK(smf::orientation(m.V, F, c)[0].signed_volume > 0);
 }
+
+}  // namespace geom_validate_mesh_test

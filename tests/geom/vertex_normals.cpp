@@ -3,6 +3,9 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/geom/vertex_normals.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_vertex_normals_test {
+
 using namespace smf;
 
 TEST_CASE("vertex_normals: unit, outward on a sphere; area-weighted; an isolated vertex gets +Y") {
@@ -22,3 +25,5 @@ TEST_CASE("vertex_normals: unit, outward on a sphere; area-weighted; an isolated
   CHECK((M.row(2) - Eigen::RowVector3d(0, 0, 1)).norm() < 1e-12);
   CHECK((M.row(4) - Eigen::RowVector3d(0, 1, 0)).norm() < 1e-12);
 }
+
+}  // namespace geom_vertex_normals_test

@@ -10,6 +10,9 @@
 #include "smf/geom/primitives.hpp"
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace geom_wks_test {
+
 TEST_CASE("face_wks: invariant under rotation, translation and uniform scale") {
   smf::Mesh m = smf::genus2(2);
   smf::WksOptions opt;
@@ -57,3 +60,5 @@ TEST_CASE("wks: rejects degenerate options") {
   CHECK_THROWS_AS(smf::wks(e, 1), std::invalid_argument);
   CHECK_THROWS_AS(smf::wks(e, 4), std::invalid_argument);  // no energy range
 }
+
+}  // namespace geom_wks_test

@@ -3,6 +3,9 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/model/evaluation.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_evaluation_test {
+
 using namespace smf;
 
 namespace {
@@ -159,3 +162,5 @@ TEST_CASE("evaluation: the keypoint-skinning baseline returns the rest mesh at t
   const Eigen::MatrixXd rigid = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(1, 0, -2) / scale;
   CHECK((frames[1] - rigid).cwiseAbs().maxCoeff() < 1e-9);
 }
+
+}  // namespace model_evaluation_test

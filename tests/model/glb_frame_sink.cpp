@@ -11,6 +11,9 @@
 #include "smf/model/glb_frame_sink.hpp"
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_glb_frame_sink_test {
+
 using namespace smf;
 namespace fs = std::filesystem;
 
@@ -178,3 +181,5 @@ TEST_CASE("glb frame sink: keypoints and fps in the root's extras, in an accesso
     for (int c = 0; c < 6; ++c) CHECK(k[size_t(t * 6 + c)] == float(K(t, c)));
   for (int t = 0; t < T; ++t) CHECK((frame_from_glb(g, t, 2) - moving(m, t)).cwiseAbs().maxCoeff() < 1e-5);  // frames unchanged
 }
+
+}  // namespace model_glb_frame_sink_test

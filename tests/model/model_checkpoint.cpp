@@ -9,6 +9,9 @@
 
 #include "ablations.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_model_checkpoint_test {
+
 using namespace smf;
 
 namespace {
@@ -147,3 +150,5 @@ TEST_CASE("a checkpoint of another config or of no SMF model is refused with a c
   CHECK_THROWS_WITH_AS(load_model_checkpoint(temp_path("missing.smfc")), doctest::Contains("cannot open"), nn::CheckpointError);
   for (auto& p : {path, plain, cut}) std::filesystem::remove(p);
 }
+
+}  // namespace model_model_checkpoint_test

@@ -6,6 +6,9 @@
 #include "smf/model/motion_input.hpp"
 #include "support/test_models.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_motion_input_test {
+
 using namespace smf;
 namespace fs = std::filesystem;
 
@@ -78,3 +81,5 @@ TEST_CASE("motion input: COCO-17 pixels become Y-up 2D keypoints scaled to the f
   CHECK(m.keypoints(1, 0) - m.keypoints(0, 0) == doctest::Approx(10.0 * 0.89 * 1.7 / 400.0));
   fs::remove(path);
 }
+
+}  // namespace model_motion_input_test

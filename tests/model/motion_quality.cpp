@@ -22,6 +22,9 @@
 #include "smf/model/trainer.hpp"
 #include "support/temp_dir.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_motion_quality_test {
+
 using namespace smf;
 
 namespace {
@@ -175,3 +178,5 @@ TEST_CASE("motion quality: a small model overfits one sequence below 1 cm") {
   CHECK(after < 1.0);
   CHECK(after < 0.6 * before);
 }
+
+}  // namespace model_motion_quality_test

@@ -5,6 +5,9 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/model/placement.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_placement_test {
+
 using namespace smf;
 
 namespace {
@@ -107,3 +110,5 @@ TEST_CASE("placement: bad input is refused") {
   CHECK(parse_placement("relative") == Placement::relative);
   CHECK_THROWS_WITH(parse_placement("centre"), doctest::Contains("'absolute' or 'relative', got 'centre'"));
 }
+
+}  // namespace model_placement_test

@@ -12,6 +12,9 @@
 #include "smf/tensor/gradcheck.hpp"
 #include "support/annotations.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_skinning_weight_net_test {
+
 using namespace smf;
 
 namespace {
@@ -222,3 +225,5 @@ TEST_CASE("SkinningWeightNet untrained is keypoint skinning; trained on one char
   bad(3, 0) += 0.5;
   CHECK_THROWS_WITH_AS(learned.set_weights(bad), doctest::Contains("row 3"), std::invalid_argument);
 }
+
+}  // namespace model_skinning_weight_net_test

@@ -10,6 +10,9 @@
 
 #include "ablations.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_smf_model_test {
+
 using namespace smf;
 using V = std::vector<Var<double>>;
 
@@ -459,3 +462,5 @@ TEST_CASE("skinning prior with the rest gate: held at its rest keypoints a targe
   bad.rest_gate = 0.05;
   CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("rest_gate"), std::invalid_argument);
 }
+
+}  // namespace model_smf_model_test

@@ -7,13 +7,16 @@
 #include <fstream>
 #include <iterator>
 
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/data/read_mesh.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/streaming_inference.hpp"
 #include "support/random_tensor.hpp"
 #include "support/temp_dir.hpp"
+
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_streaming_inference_test {
 
 using namespace smf;
 namespace fs = std::filesystem;
@@ -482,3 +485,5 @@ TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when com
   CHECK_FALSE(smf_test::has_temporary(dir / "partial.npy"));
   fs::remove_all(dir);
 }
+
+}  // namespace model_streaming_inference_test

@@ -6,6 +6,9 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/model/trainer.hpp"
 
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace model_trainer_test {
+
 using namespace smf;
 
 namespace {
@@ -247,3 +250,5 @@ TEST_CASE("bad training input is reported naming the file") {
   CHECK_THROWS_WITH_AS(Trainer(SmfConfig::preset("tiny"), quick_options(temp_dir("empty"), temp_dir("empty_out"), 0, 1)),
                        doctest::Contains("split.json"), std::runtime_error);
 }
+
+}  // namespace model_trainer_test

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "smf/geom/mesh.hpp"
-#include "smf/data/warning.hpp"
+#include "smf/io/warning.hpp"
 
 namespace smf {
 

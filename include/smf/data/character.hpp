@@ -18,7 +18,7 @@
 #include "smf/data/implicit_surface.hpp"
 #include "smf/data/largest_component.hpp"
 #include "smf/data/marching_tetrahedra.hpp"
-#include "smf/data/rng.hpp"
+#include "smf/io/rng.hpp"
 #include "smf/data/skeleton.hpp"
 #include "smf/data/skinning.hpp"
 #include "smf/geom/mesh.hpp"

@@ -27,7 +27,7 @@
 
 #include "smf/io/read_json.hpp"
 #include "smf/data/keypoints.hpp"
-#include "smf/data/warning.hpp"
+#include "smf/io/warning.hpp"
 
 namespace smf {
 

@@ -22,7 +22,7 @@
 #include "smf/data/character.hpp"
 #include "smf/data/motion.hpp"
 #include "smf/data/retarget.hpp"
-#include "smf/data/rng.hpp"
+#include "smf/io/rng.hpp"
 #include "smf/data/sequence.hpp"
 
 namespace smf {

@@ -13,7 +13,7 @@
 
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/data/sequence.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/io/read_json.hpp"

@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "smf/data/rng.hpp"
+#include "smf/io/rng.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {

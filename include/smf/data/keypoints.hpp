@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/npy.hpp"
-#include "smf/data/warning.hpp"
+#include "smf/io/npy.hpp"
+#include "smf/io/warning.hpp"
 
 namespace smf {
 

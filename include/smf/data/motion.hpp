@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "smf/data/pose.hpp"
-#include "smf/data/rng.hpp"
+#include "smf/io/rng.hpp"
 #include "smf/data/skeleton.hpp"
 
 namespace smf {

@@ -16,7 +16,7 @@
 #include "smf/data/keypoint_annotation.hpp"
 #include "smf/data/keypoints.hpp"
 #include "smf/data/motion.hpp"
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/data/secondary_motion.hpp"
 #include "smf/io/read_json.hpp"
 #include "smf/geom/read_obj.hpp"

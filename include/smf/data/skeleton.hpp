@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "smf/data/rng.hpp"
+#include "smf/io/rng.hpp"
 
 namespace smf {
 

@@ -3,7 +3,7 @@
 //   Errors (std::invalid_argument naming `source` and the face or vertex, plus `lines` when given):
 //     not #V by 3 / #F by 3, empty mesh, vertex index out of range, NaN or Inf coordinates, no
 //     face left after dropping.
-//   Repairs (warnings in report.warnings, also written to std::cerr unless quiet):
+//   Repairs (warnings in report.warnings, also passed to smf::warn unless quiet):
 //     degenerate faces are dropped: an index repeated in the face (real files have polygons that
 //     revisit a corner), or zero area (<= 1e-14 diag^2, diag = bounding-box diagonal); the
 //     warning names the first one (face and line);
@@ -13,7 +13,6 @@
 //   Reported: number of components, edges with inconsistent winding (not repaired).
 #include <Eigen/Core>
 #include <cmath>
-#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +21,7 @@
 #include "smf/geom/face_normals.hpp"
 #include "smf/geom/mesh.hpp"
 #include "smf/geom/orient_outward.hpp"
+#include "smf/io/warning.hpp"
 
 namespace smf {
 
@@ -36,7 +36,7 @@ struct MeshReport {
 };
 
 struct ValidateOptions {
-  bool quiet = false;                     // no warnings on std::cerr
+  bool quiet = false;                     // no warnings through smf::warn (io/warning.hpp)
   const std::vector<int>* lines = nullptr;  // source line of each face, for messages (OBJ)
 };
 
@@ -49,7 +49,7 @@ inline Mesh validate_mesh(const Mesh& in, const std::string& source, MeshReport*
   MeshReport rep;
   auto warn = [&](const std::string& w) {
     rep.warnings.push_back(w);
-    if (!opt.quiet) std::cerr << "smf warning: " << w << "\n";
+    if (!opt.quiet) smf::warn(w);
   };
   if (in.V.rows() == 0 || in.F.rows() == 0)
     throw std::invalid_argument(source + ": empty mesh (" + std::to_string(in.V.rows()) + " vertices, " + std::to_string(in.F.rows()) + " faces)");

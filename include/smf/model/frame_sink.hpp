@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/geom/write_obj.hpp"
 #include "smf/io/atomic_file.hpp"
 

@@ -33,7 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/geom/vertex_normals.hpp"
 #include "smf/io/atomic_file.hpp"
 

@@ -36,7 +36,7 @@
 #include <sstream>
 
 #include "smf/io/atomic_file.hpp"
-#include "smf/data/rng.hpp"
+#include "smf/io/rng.hpp"
 #include "smf/model/losses.hpp"
 #include "smf/model/skinning_weight_net.hpp"
 #include "smf/model/model_checkpoint.hpp"

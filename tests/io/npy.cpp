@@ -1,4 +1,4 @@
-#include "smf/data/npy.hpp"
+#include "smf/io/npy.hpp"
 
 #include <doctest/doctest.h>
 
@@ -8,6 +8,9 @@
 #include <limits>
 
 #include "support/temp_dir.hpp"
+
+// Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
+namespace io_npy_test {
 
 namespace {
 
@@ -175,3 +178,5 @@ TEST_CASE("npy rows: a window of rows, and the whole reader's header checks") {
   CHECK(smf::read_npy_rows_f32(p, 1, 1, &shape) == std::vector<float>{2.0f});
   std::remove(p.c_str());
 }
+
+}  // namespace io_npy_test
