@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "bench_timer.hpp"
-#include "smf/data/bvh_keypoints.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/md2.hpp"
+#include "smf/data/keypoints/bvh_keypoints.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/formats/md2.hpp"
 #include "smf/io/npy.hpp"
-#include "smf/data/smoothing.hpp"
+#include "smf/data/keypoints/smoothing.hpp"
 
 namespace {
 

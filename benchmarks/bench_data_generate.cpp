@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "smf/data/sequence.hpp"
+#include "smf/data/dataset/sequence.hpp"
 
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {

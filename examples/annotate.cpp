@@ -33,12 +33,12 @@
 #include <vector>
 
 #include "command_line.hpp"
-#include "smf/data/annotation_transfer.hpp"
-#include "smf/data/auto_annotation.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/md2.hpp"
-#include "smf/data/preview.hpp"
-#include "smf/data/read_mesh.hpp"
+#include "smf/data/keypoints/annotation_transfer.hpp"
+#include "smf/data/keypoints/auto_annotation.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/formats/md2.hpp"
+#include "smf/data/formats/preview.hpp"
+#include "smf/data/formats/read_mesh.hpp"
 #include "smf/geom/read_obj.hpp"
 
 namespace {

@@ -10,7 +10,7 @@
 //   --placement how predictions (and the rest pose) are placed, placement.hpp (default absolute)
 //   --render    OUT/render/SET_SEQUENCE.png for the first sequence of each set: at a third and two
 //               thirds of it, the truth beside each method coloured by its vertex error (green 0 cm,
-//               red 2 cm and above; data/preview.hpp), front and side views
+//               red 2 cm and above; data/formats/preview.hpp), front and side views
 //   evaluate --plot-drift drift.csv[,other/drift.csv] --png OUT.png [--y-max CM] [--title T]
 //            redraws drift curves (several runs in one plot); scripts/plot_drift wraps it
 // Every sequence is driven exactly as in training: its keypoints (keypoints.npy, extracted from
@@ -46,13 +46,13 @@
 
 #include "command_line.hpp"
 #include "smf/io/atomic_file.hpp"
-#include "smf/data/bvh.hpp"
-#include "smf/data/bvh_keypoints.hpp"
-#include "smf/data/character.hpp"
-#include "smf/data/dataset_loader.hpp"
-#include "smf/data/md2.hpp"
-#include "smf/data/retarget.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/formats/bvh.hpp"
+#include "smf/data/keypoints/bvh_keypoints.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/dataset/dataset_loader.hpp"
+#include "smf/data/formats/md2.hpp"
+#include "smf/data/keypoints/retarget.hpp"
+#include "smf/data/dataset/sequence.hpp"
 #include "smf/eval.hpp"
 
 namespace {

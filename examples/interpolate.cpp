@@ -14,12 +14,12 @@
 
 #include "command_line.hpp"
 
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/md2.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/formats/md2.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/motion_input.hpp"
-#include "smf/data/read_mesh.hpp"
+#include "smf/data/formats/read_mesh.hpp"
 #include "smf/model/streaming_inference.hpp"
 
 namespace {

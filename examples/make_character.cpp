@@ -8,9 +8,9 @@
 
 #include "command_line.hpp"
 
-#include "smf/data/character.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/write_obj.hpp"
 
 int main(int argc, char** argv) {

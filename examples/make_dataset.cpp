@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "command_line.hpp"
-#include "smf/data/dataset.hpp"
+#include "smf/data/dataset/dataset.hpp"
 
 namespace {
 std::vector<std::string> split_list(const std::string& s, char sep = ',') {

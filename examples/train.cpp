@@ -20,7 +20,7 @@
 #include <string>
 
 #include "command_line.hpp"
-#include "smf/data/png_plot.hpp"
+#include "smf/data/formats/png_plot.hpp"
 #include "smf/model/trainer.hpp"
 
 namespace {

@@ -2,8 +2,8 @@
 //   transfer --checkpoint model.smf --mesh target.obj|.md2 --annotation keypoints.json
 //            --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]
 //            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit] [--no-obj] [--preview PNG] --out DIR
-// --preview writes a contact sheet of 8 evenly spaced frames (front and side views, data/preview.hpp).
-// A 3D motion is first fitted to the target (data/fit_motion.hpp: the target's bone lengths, the
+// --preview writes a contact sheet of 8 evenly spaced frames (front and side views, data/formats/preview.hpp).
+// A 3D motion is first fitted to the target (data/keypoints/fit_motion.hpp: the target's bone lengths, the
 // motion's heading turned to the target's facing); --no-fit plays its keypoints as they are.
 // writes DIR/frame_0000.obj ... (one per frame, the target's units), DIR/frames.npy
 // (T x V x 3 float32), and DIR/motion.pc2 with DIR/rest.obj: a point cache in the rest OBJ's
@@ -20,15 +20,15 @@
 
 #include "command_line.hpp"
 
-#include "smf/data/fit_motion.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/preview.hpp"
+#include "smf/data/keypoints/fit_motion.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/formats/preview.hpp"
 #include "smf/model/glb_frame_sink.hpp"
-#include "smf/data/md2.hpp"
+#include "smf/data/formats/md2.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/motion_input.hpp"
-#include "smf/data/read_mesh.hpp"
+#include "smf/data/formats/read_mesh.hpp"
 #include "smf/model/streaming_inference.hpp"
 
 namespace {

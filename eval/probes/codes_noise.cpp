@@ -4,7 +4,7 @@
 //   g++ -std=c++17 -O1 -DNDEBUG -fopenmp -Iinclude -I/usr/include/eigen3 eval/probes/codes_noise.cpp -o build/codes_noise -ltinyobjloader
 //   OMP_NUM_THREADS=1 ./build/codes_noise MODEL.smfc DATASET_DIR
 #include <cstdio>
-#include "smf/data/dataset_loader.hpp"
+#include "smf/data/dataset/dataset_loader.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/evaluation.hpp"
 int main(int argc, char** argv) {

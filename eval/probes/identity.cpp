@@ -7,10 +7,10 @@
 //   OMP_NUM_THREADS=1 ./build/identity_probe models/smf_3d.smfc models/smf_2d.smfc
 #include <cstdio>
 
-#include "smf/data/character.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/read_mesh.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/formats/read_mesh.hpp"
+#include "smf/data/dataset/sequence.hpp"
 #include "smf/model/evaluation.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/streaming_inference.hpp"

@@ -3,8 +3,8 @@
 //   /tmp/headroom /work/data/smf_v2 c00_human; /tmp/headroom /work/data/smf_v2 c06_human
 // Headroom: how far below keypoint skinning can per-vertex weights (fitted to training frames of
 // the same character, KS's rotations) go on held-out motions of that character?
-#include <smf/data/sequence.hpp>
-#include <smf/data/keypoint_skinning.hpp>
+#include <smf/data/dataset/sequence.hpp>
+#include <smf/data/keypoints/keypoint_skinning.hpp>
 #include <Eigen/Dense>
 #include <iostream>
 using namespace smf;

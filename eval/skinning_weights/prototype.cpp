@@ -3,8 +3,8 @@
 //   /tmp/prototype /work/data/smf_v2 1000 1e-3 128   # steps lr hidden
 // Prototype: learned per-vertex skinning weights from bone-relative geometry, trained across
 // characters by the exact normal-equation loss over all their training frames.
-#include <smf/data/sequence.hpp>
-#include <smf/data/keypoint_skinning.hpp>
+#include <smf/data/dataset/sequence.hpp>
+#include <smf/data/keypoints/keypoint_skinning.hpp>
 #include <smf/geom/face_normals.hpp>
 #include <smf/geom/face_areas.hpp>
 #include <smf/nn.hpp>

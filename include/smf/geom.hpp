@@ -3,6 +3,7 @@
 // cotangent Laplacian and mass, Poisson solve, WKS, metrics.
 #include "smf/geom/connected_components.hpp"
 #include "smf/geom/cotangent_laplacian.hpp"
+#include "smf/geom/decimate.hpp"
 #include "smf/geom/face_areas.hpp"
 #include "smf/geom/face_bases.hpp"
 #include "smf/geom/face_centroids.hpp"
@@ -10,6 +11,8 @@
 #include "smf/geom/gradient_operator.hpp"
 #include "smf/geom/jacobians.hpp"
 #include "smf/geom/laplace_eigenpairs.hpp"
+#include "smf/geom/largest_component.hpp"
+#include "smf/geom/marching_tetrahedra.hpp"
 #include "smf/geom/join_components.hpp"
 #include "smf/geom/mass_matrix.hpp"
 #include "smf/geom/mesh.hpp"

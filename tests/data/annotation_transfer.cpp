@@ -1,4 +1,4 @@
-#include "smf/data/annotation_transfer.hpp"
+#include "smf/data/keypoints/annotation_transfer.hpp"
 
 #include <doctest/doctest.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "smf/data/character.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/mesh.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).

@@ -1,5 +1,5 @@
 #ifdef SMF_HAVE_ASSIMP
-#include "smf/data/assimp_scene.hpp"
+#include "smf/data/formats/assimp_scene.hpp"
 
 #include <doctest/doctest.h>
 

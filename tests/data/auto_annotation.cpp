@@ -1,4 +1,4 @@
-#include "smf/data/auto_annotation.hpp"
+#include "smf/data/keypoints/auto_annotation.hpp"
 
 #include <doctest/doctest.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <string>
 
-#include "smf/data/character.hpp"
-#include "smf/data/sequence.hpp"
-#include "smf/data/vertex_graph.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/dataset/sequence.hpp"
+#include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/primitives.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).

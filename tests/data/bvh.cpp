@@ -1,4 +1,4 @@
-#include "smf/data/bvh.hpp"
+#include "smf/data/formats/bvh.hpp"
 
 #include <doctest/doctest.h>
 

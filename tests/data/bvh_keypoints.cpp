@@ -1,4 +1,4 @@
-#include "smf/data/bvh_keypoints.hpp"
+#include "smf/data/keypoints/bvh_keypoints.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "smf/data/character.hpp"
+#include "smf/data/synth/character.hpp"
 
 #include <doctest/doctest.h>
 

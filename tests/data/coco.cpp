@@ -1,4 +1,4 @@
-#include "smf/data/coco.hpp"
+#include "smf/data/keypoints/coco.hpp"
 
 #include <doctest/doctest.h>
 

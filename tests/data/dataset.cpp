@@ -1,4 +1,4 @@
-#include "smf/data/dataset.hpp"
+#include "smf/data/dataset/dataset.hpp"
 
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <iterator>
 #include <set>
 
-#include "smf/data/dataset_loader.hpp"
+#include "smf/data/dataset/dataset_loader.hpp"
 
 #include "support/temp_dir.hpp"
 #include "support/test_models.hpp"

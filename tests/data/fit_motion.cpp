@@ -1,8 +1,8 @@
-#include "smf/data/fit_motion.hpp"
+#include "smf/data/keypoints/fit_motion.hpp"
 
 #include <doctest/doctest.h>
 
-#include "smf/data/skeleton.hpp"
+#include "smf/data/synth/skeleton.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_fit_motion_test {

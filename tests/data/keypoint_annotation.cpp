@@ -1,6 +1,6 @@
-#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
 
-#include "smf/data/md2.hpp"
+#include "smf/data/formats/md2.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,10 +1,10 @@
-#include "smf/data/keypoint_skinning.hpp"
+#include "smf/data/keypoints/keypoint_skinning.hpp"
 
 #include <doctest/doctest.h>
 
-#include "smf/data/character.hpp"
-#include "smf/data/motion.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/synth/motion.hpp"
+#include "smf/data/dataset/sequence.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_keypoint_skinning_test {

@@ -1,4 +1,4 @@
-#include "smf/data/keypoints.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "smf/data/md2.hpp"
+#include "smf/data/formats/md2.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "smf/data/motion.hpp"
+#include "smf/data/synth/motion.hpp"
 
 #include <doctest/doctest.h>
 

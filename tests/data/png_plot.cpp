@@ -4,7 +4,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "smf/data/png_plot.hpp"
+#include "smf/data/formats/png_plot.hpp"
 #include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).

@@ -1,4 +1,4 @@
-#include "smf/data/preview.hpp"
+#include "smf/data/formats/preview.hpp"
 
 #include <doctest/doctest.h>
 

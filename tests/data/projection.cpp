@@ -1,4 +1,4 @@
-#include "smf/data/projection.hpp"
+#include "smf/data/keypoints/projection.hpp"
 
 #include <doctest/doctest.h>
 

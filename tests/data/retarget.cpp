@@ -1,4 +1,4 @@
-#include "smf/data/retarget.hpp"
+#include "smf/data/keypoints/retarget.hpp"
 
 #include <doctest/doctest.h>
 

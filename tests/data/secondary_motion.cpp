@@ -1,9 +1,9 @@
-#include "smf/data/secondary_motion.hpp"
+#include "smf/data/synth/secondary_motion.hpp"
 
 #include <doctest/doctest.h>
 
-#include "smf/data/dataset.hpp"
-#include "smf/data/dataset_loader.hpp"
+#include "smf/data/dataset/dataset.hpp"
+#include "smf/data/dataset/dataset_loader.hpp"
 #include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).

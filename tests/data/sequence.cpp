@@ -1,4 +1,4 @@
-#include "smf/data/sequence.hpp"
+#include "smf/data/dataset/sequence.hpp"
 
 #include <doctest/doctest.h>
 

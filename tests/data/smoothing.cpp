@@ -1,4 +1,4 @@
-#include "smf/data/smoothing.hpp"
+#include "smf/data/keypoints/smoothing.hpp"
 
 #include <doctest/doctest.h>
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "smf/data/dataset.hpp"
+#include "smf/data/dataset/dataset.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace smf;

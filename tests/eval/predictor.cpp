@@ -2,7 +2,7 @@
 
 #include <doctest/doctest.h>
 
-#include "smf/data/character.hpp"
+#include "smf/data/synth/character.hpp"
 
 using namespace smf;
 

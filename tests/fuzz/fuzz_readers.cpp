@@ -17,17 +17,17 @@
 #include <stdexcept>
 #include <string>
 
-#include "smf/data/bvh.hpp"
-#include "smf/data/bvh_keypoints.hpp"
-#include "smf/data/coco.hpp"
-#include "smf/data/dataset_loader.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/md2.hpp"
+#include "smf/data/formats/bvh.hpp"
+#include "smf/data/keypoints/bvh_keypoints.hpp"
+#include "smf/data/keypoints/coco.hpp"
+#include "smf/data/dataset/dataset_loader.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/formats/md2.hpp"
 #include "smf/io/npy.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #ifdef SMF_HAVE_ASSIMP
-#include "smf/data/assimp_scene.hpp"
+#include "smf/data/formats/assimp_scene.hpp"
 // an asset as transfer reads one: the rest mesh, then each animation at its start and end
 void read_asset(const std::string& p) {
   const smf::RiggedAsset a(p);

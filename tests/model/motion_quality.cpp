@@ -12,10 +12,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "smf/data/character.hpp"
-#include "smf/data/motion.hpp"
-#include "smf/data/read_mesh.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/synth/motion.hpp"
+#include "smf/data/formats/read_mesh.hpp"
+#include "smf/data/dataset/sequence.hpp"
 #include "smf/model/evaluation.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/streaming_inference.hpp"

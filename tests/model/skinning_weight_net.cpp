@@ -3,9 +3,9 @@
 #include <random>
 #include <set>
 
-#include "smf/data/character.hpp"
-#include "smf/data/motion.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/synth/motion.hpp"
+#include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/model/skinning_weight_net.hpp"
 #include "smf/nn/adam.hpp"

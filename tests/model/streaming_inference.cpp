@@ -8,7 +8,7 @@
 #include <iterator>
 
 #include "smf/io/npy.hpp"
-#include "smf/data/read_mesh.hpp"
+#include "smf/data/formats/read_mesh.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/model/streaming_inference.hpp"

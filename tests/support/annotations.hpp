@@ -1,6 +1,6 @@
 #pragma once
 // Test annotations on meshes without joints.
-#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
 
 namespace smf::test {
 

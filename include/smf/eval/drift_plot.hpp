@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/png_plot.hpp"
+#include "smf/data/formats/png_plot.hpp"
 
 namespace smf {
 

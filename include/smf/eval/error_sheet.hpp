@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/preview.hpp"
+#include "smf/data/formats/preview.hpp"
 
 namespace smf {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/dataset_loader.hpp"
+#include "smf/data/dataset/dataset_loader.hpp"
 
 namespace smf {
 

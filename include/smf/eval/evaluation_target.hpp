@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/geom/metrics.hpp"
 #include "smf/geom/validate_mesh.hpp"
 

@@ -39,7 +39,7 @@ struct Predictor {
     if (!model && baseline == Baseline::rest_pose) return "the rest mesh, placed by the keypoints, never deformed";
     if (!model) return "linear blend skinning driven by the 3D keypoints: bones along the keypoint tree, per-joint rotation from the "
                        "keypoints (Kabsch at pelvis and chest, minimal rotation along the limbs), weights by inverse distance to the "
-                       "rest bones (data/keypoint_skinning.hpp)";
+                       "rest bones (data/keypoints/keypoint_skinning.hpp)";
     const SmfConfig& c = model->config;
     return path + " (" + std::to_string(c.keypoint_dim) + "D keypoints, Kinetic Codes " + (c.use_kinetic_codes ? "on" : "off") +
            ", temporal module " + (c.use_temporal ? "on" : "off") + ", deformation prior " + c.deformation_prior +

@@ -5,7 +5,7 @@
 // Ablations are fields: use_kinetic_codes = false feeds gamma-delta to f_D directly;
 // use_temporal = false predicts each frame alone (NJF-style); keypoint_dim = 2 for 2D keypoints.
 // deformation_prior = "rest" is the paper's f_D (J = J0 + f_D); "skinning" predicts a correction to
-// the Jacobians of the keypoint skinning (data/keypoint_skinning.hpp): J = J^S + f_D(J^S, z, C), with
+// the Jacobians of the keypoint skinning (data/keypoints/keypoint_skinning.hpp): J = J^S + f_D(J^S, z, C), with
 // the faces' skinning weights among PointNet's inputs. Untrained, it is the keypoint skinning.
 // corrective_frame = "local" (skinning prior, 3D) turns f_D into a correction in each face's own
 // frame: J = J^S + R f_D(S, R^T bones, z, C) with J^S = R S, so that the same bend of an elbow

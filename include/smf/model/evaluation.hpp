@@ -20,8 +20,8 @@
 
 #include <memory>
 
-#include "smf/data/keypoint_skinning.hpp"
-#include "smf/data/projection.hpp"
+#include "smf/data/keypoints/keypoint_skinning.hpp"
+#include "smf/data/keypoints/projection.hpp"
 #include "smf/geom/metrics.hpp"
 #include "smf/model/frame_sink.hpp"
 #include "smf/model/kinetic_codes.hpp"
@@ -102,7 +102,7 @@ inline Eigen::MatrixXd model_keypoints(const Eigen::MatrixXd& S, double scale, i
 // exactly as StreamingInference places a prediction:
 //   rest_pose          the rest mesh held still: the floor of a method that moves the body but
 //                      never deforms it;
-//   keypoint_skinning  linear blend skinning driven by the keypoints (data/keypoint_skinning.hpp;
+//   keypoint_skinning  linear blend skinning driven by the keypoints (data/keypoints/keypoint_skinning.hpp;
 //                      2D keypoints lifted with the rest bone lengths).
 enum class Baseline { rest_pose, keypoint_skinning };
 

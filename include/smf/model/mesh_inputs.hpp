@@ -9,7 +9,7 @@
 // the network input [.., 22 weights], and skinning_jacobians(): the prior J^S of a window.
 #include <memory>
 
-#include "smf/data/keypoint_skinning.hpp"
+#include "smf/data/keypoints/keypoint_skinning.hpp"
 #include "smf/geom/face_areas.hpp"
 #include "smf/geom/face_bases.hpp"
 #include "smf/geom/face_centroids.hpp"

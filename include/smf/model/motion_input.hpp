@@ -17,10 +17,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "smf/data/bvh.hpp"
-#include "smf/data/bvh_keypoints.hpp"
-#include "smf/data/coco.hpp"
-#include "smf/data/keypoints.hpp"
+#include "smf/data/formats/bvh.hpp"
+#include "smf/data/keypoints/bvh_keypoints.hpp"
+#include "smf/data/keypoints/coco.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
 #include "smf/tensor/tensor.hpp"
 
 namespace smf {

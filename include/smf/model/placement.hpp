@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {

@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/keypoint_skinning.hpp"
+#include "smf/data/keypoints/keypoint_skinning.hpp"
 #include "smf/geom/face_normals.hpp"
 #include "smf/model/mesh_inputs.hpp"
 #include "smf/nn/mlp.hpp"
@@ -81,7 +81,7 @@ inline Eigen::MatrixXd skinning_weight_features(const Mesh& rest, const Keypoint
 }
 
 // The vertex graph of a mesh for smoothing: out[v] = (x[v] + mean over v's neighbours) / 2, with
-// each face edge counted once per face (as data/skinning.hpp smooths); a vertex in no face keeps x.
+// each face edge counted once per face (as data/synth/skinning.hpp smooths); a vertex in no face keeps x.
 template <class T>
 struct VertexSmoothing {
   std::vector<int> from, to;  // directed edges

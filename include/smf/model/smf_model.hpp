@@ -12,7 +12,7 @@
 // Stage 0 trains `skin_weights` alone, stage 1 `codes` alone; stage 2 trains the rest with both frozen.
 #include <memory>
 
-#include "smf/data/projection.hpp"
+#include "smf/data/keypoints/projection.hpp"
 #include "smf/geom/poisson_solve.hpp"
 #include "smf/model/config.hpp"
 #include "smf/model/deformation_module.hpp"

@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/geom/validate_mesh.hpp"
 #include "smf/geom/wks.hpp"
 #include "smf/model/frame_sink.hpp"

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/dataset_loader.hpp"
-#include "smf/data/projection.hpp"
+#include "smf/data/dataset/dataset_loader.hpp"
+#include "smf/data/keypoints/projection.hpp"
 #include "smf/geom/mesh_hash.hpp"
 #include "smf/geom/wks.hpp"
 #include "smf/model/mesh_inputs.hpp"

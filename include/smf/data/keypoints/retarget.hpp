@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/bvh.hpp"
-#include "smf/data/bvh_keypoints.hpp"
-#include "smf/data/keypoints.hpp"
-#include "smf/data/motion.hpp"
-#include "smf/data/skeleton.hpp"
+#include "smf/data/formats/bvh.hpp"
+#include "smf/data/keypoints/bvh_keypoints.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
+#include "smf/data/synth/motion.hpp"
+#include "smf/data/synth/skeleton.hpp"
 #include "smf/geom/rotation_between.hpp"
 
 namespace smf {

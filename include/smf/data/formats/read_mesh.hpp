@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "smf/data/md2.hpp"
+#include "smf/data/formats/md2.hpp"
 #include "smf/geom/read_obj.hpp"
 
 namespace smf {

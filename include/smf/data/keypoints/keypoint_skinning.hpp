@@ -5,7 +5,7 @@
 //
 // The skeleton is the keypoint tree (keypoint_parents) at the rest keypoints, which come from the
 // annotation on the rest mesh. Joint j drives the bones to its children (a leaf: a stub continuing
-// its parent bone), with data/skinning.hpp's weights (inverse distance^4 to the bones, smoothed
+// its parent bone), with data/synth/skinning.hpp's weights (inverse distance^4 to the bones, smoothed
 // over the mesh, 4 largest). Per frame, from the keypoints g alone:
 //   a joint with 2+ children (pelvis, spine3): the rotation that best aligns its rest child
 //     directions with the current ones (Kabsch): this carries the body's heading and lean;
@@ -32,9 +32,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/keypoints.hpp"
-#include "smf/data/skinning.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
+#include "smf/data/synth/skinning.hpp"
 #include "smf/geom/rotation_between.hpp"
 
 namespace smf {

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/pose.hpp"
+#include "smf/data/synth/pose.hpp"
 #include "smf/io/rng.hpp"
-#include "smf/data/skeleton.hpp"
+#include "smf/data/synth/skeleton.hpp"
 
 namespace smf {
 

@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "smf/io/atomic_file.hpp"
-#include "smf/data/character.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/keypoints.hpp"
-#include "smf/data/motion.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
+#include "smf/data/synth/motion.hpp"
 #include "smf/io/npy.hpp"
-#include "smf/data/secondary_motion.hpp"
+#include "smf/data/synth/secondary_motion.hpp"
 #include "smf/io/read_json.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/geom/write_obj.hpp"

@@ -20,7 +20,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "smf/data/keypoint_skinning.hpp"  // KeypointMatrix
+#include "smf/data/keypoints/keypoint_skinning.hpp"  // KeypointMatrix
 
 namespace smf {
 

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/skeleton.hpp"
-#include "smf/data/skinning.hpp"
+#include "smf/data/synth/skeleton.hpp"
+#include "smf/data/synth/skinning.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {

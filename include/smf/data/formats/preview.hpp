@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "smf/io/atomic_file.hpp"
-#include "smf/data/png_plot.hpp"
+#include "smf/data/formats/png_plot.hpp"
 
 namespace smf {
 

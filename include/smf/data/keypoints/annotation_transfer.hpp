@@ -50,8 +50,8 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/keypoints.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
 #include "smf/geom/connected_components.hpp"
 #include "smf/geom/cotangent_laplacian.hpp"
 #include "smf/geom/face_centroids.hpp"

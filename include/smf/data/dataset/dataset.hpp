@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "smf/io/atomic_file.hpp"
-#include "smf/data/character.hpp"
-#include "smf/data/motion.hpp"
-#include "smf/data/retarget.hpp"
+#include "smf/data/synth/character.hpp"
+#include "smf/data/synth/motion.hpp"
+#include "smf/data/keypoints/retarget.hpp"
 #include "smf/io/rng.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/dataset/sequence.hpp"
 
 namespace smf {
 

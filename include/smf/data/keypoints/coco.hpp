@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "smf/io/read_json.hpp"
-#include "smf/data/keypoints.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
 #include "smf/io/warning.hpp"
 
 namespace smf {

@@ -10,7 +10,7 @@
 // offset = inverse bind matrix), unskinned meshes follow their node. Axes are the file's (as
 // assimp reports them; glTF is Y up); one uniform scale makes the rest mesh `height` metres tall.
 #ifndef SMF_HAVE_ASSIMP
-#error "smf/data/assimp_scene.hpp needs assimp: install libassimp-dev and reconfigure (SMF_HAVE_ASSIMP)"
+#error "smf/data/formats/assimp_scene.hpp needs assimp: install libassimp-dev and reconfigure (SMF_HAVE_ASSIMP)"
 #endif
 
 #include <assimp/postprocess.h>
@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/gltf_ranges.hpp"
+#include "smf/data/formats/gltf_ranges.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {

@@ -13,8 +13,8 @@
 #include <functional>
 #include <vector>
 
-#include "smf/data/pose.hpp"
-#include "smf/data/skeleton.hpp"
+#include "smf/data/synth/pose.hpp"
+#include "smf/data/synth/skeleton.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {

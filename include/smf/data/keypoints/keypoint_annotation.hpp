@@ -13,7 +13,7 @@
 
 #include "smf/io/read_json.hpp"
 #include "smf/io/atomic_file.hpp"
-#include "smf/data/keypoints.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
 #include "smf/geom/face_centroids.hpp"
 #include "smf/geom/mesh.hpp"
 

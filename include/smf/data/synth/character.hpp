@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/decimate.hpp"
-#include "smf/data/implicit_surface.hpp"
-#include "smf/data/largest_component.hpp"
-#include "smf/data/marching_tetrahedra.hpp"
+#include "smf/geom/decimate.hpp"
+#include "smf/data/synth/implicit_surface.hpp"
+#include "smf/geom/largest_component.hpp"
+#include "smf/geom/marching_tetrahedra.hpp"
 #include "smf/io/rng.hpp"
-#include "smf/data/skeleton.hpp"
-#include "smf/data/skinning.hpp"
+#include "smf/data/synth/skeleton.hpp"
+#include "smf/data/synth/skinning.hpp"
 #include "smf/geom/mesh.hpp"
 
 namespace smf {

@@ -26,7 +26,7 @@
 //     between neck and shoulders.
 // A keypoint's confidence is the weakest of the cues it rests on (0..1): the crotch's height in
 // the human range, how clearly the feet point one way (facing, left and right), the armpit found.
-// The fractions follow the project's skeleton (data/skeleton.hpp) and were tuned on generated
+// The fractions follow the project's skeleton (data/synth/skeleton.hpp) and were tuned on generated
 // characters of seeds 1-8 (eval/annotation/README.md measures others, genus-1 ones, sydney.md2).
 #include <Eigen/Core>
 #include <algorithm>
@@ -38,10 +38,10 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/contour_centroid.hpp"
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/keypoints.hpp"
-#include "smf/data/vertex_graph.hpp"
+#include "smf/data/keypoints/contour_centroid.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
+#include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/face_areas.hpp"
 
 namespace smf {

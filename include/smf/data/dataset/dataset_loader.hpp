@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "smf/data/keypoint_annotation.hpp"
-#include "smf/data/keypoints.hpp"
+#include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
 #include "smf/io/npy.hpp"
-#include "smf/data/sequence.hpp"
+#include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/read_obj.hpp"
 #include "smf/io/read_json.hpp"
 

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "smf/data/skeleton.hpp"
+#include "smf/data/synth/skeleton.hpp"
 
 namespace smf {
 

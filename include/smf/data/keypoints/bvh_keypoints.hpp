@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "smf/io/read_json.hpp"
-#include "smf/data/bvh.hpp"
-#include "smf/data/keypoints.hpp"
+#include "smf/data/formats/bvh.hpp"
+#include "smf/data/keypoints/keypoints.hpp"
 
 namespace smf {
 
