@@ -48,6 +48,18 @@ TEST_CASE("validate_mesh: clear errors naming the element") {
   CHECK_THROWS_WITH_AS(smf::validate_mesh(bad, "x.obj", nullptr, o), doctest::Contains("face 2 (line 102)"), std::invalid_argument);
 }
 
+TEST_CASE("validate_mesh: its warnings go through smf::warn, unless quiet") {
+  smf::Mesh bad = smf::icosphere(1);
+  bad.F(7, 2) = bad.F(7, 0);
+  std::vector<std::string> seen;
+  smf::WarningCapture capture([&](const std::string& w) { seen.push_back(w); });
+  smf::validate_mesh(bad, "x.obj", nullptr, quiet());
+  CHECK(seen.empty());
+  smf::validate_mesh(bad, "x.obj");
+  REQUIRE(seen.size() >= 1);
+  CHECK(seen[0].find("x.obj: face 7 repeats a vertex index") != std::string::npos);
+}
+
 TEST_CASE("validate_mesh: zero-area faces and unreferenced vertices dropped") {
   smf::Mesh m = smf::icosphere(1);
   const int nf = int(m.F.rows()), nv = int(m.V.rows());

@@ -1,6 +1,6 @@
 # Configures, builds and runs the consumer project. MODE is find_package or add_subdirectory.
 # The consumer is built without optimisation (no build type): what is tested is that the package is
-# found and <smf/smf.hpp> compiles, links and runs; all of smf at -O3 costs minutes per build.
+# found and <smf/smf.hpp> compiles, links and runs, and optimising all of smf would only add compile time.
 file(REMOVE_RECURSE ${WORK})
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

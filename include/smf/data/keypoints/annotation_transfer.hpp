@@ -111,14 +111,14 @@ inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   for (Eigen::Index f = 0; f < F.rows(); ++f) comp_area[size_t(comps.face[f])] += area[f];
   const double big = 0.05 * area.sum();
   const double largest = *std::max_element(comp_area.begin(), comp_area.end());
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if (comp_area[size_t(comps.face[f])] >= std::min(big, largest))
-      for (int c = 0; c < 3; ++c) lo = lo.cwiseMin(V.row(F(f, c))), hi = hi.cwiseMax(V.row(F(f, c)));
-  if (!(hi.y() - lo.y() > 0)) throw std::invalid_argument(name + ": the mesh is flat along Y (Y must be up)");
   Working w;
   w.main.resize(size_t(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f) w.main[size_t(f)] = comp_area[size_t(comps.face[f])] >= std::min(big, largest);
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (w.main[size_t(f)])
+      for (int c = 0; c < 3; ++c) lo = lo.cwiseMin(V.row(F(f, c))), hi = hi.cwiseMax(V.row(F(f, c)));
+  if (!(hi.y() - lo.y() > 0)) throw std::invalid_argument(name + ": the mesh is flat along Y (Y must be up)");
   w.scale = kHeight / (hi.y() - lo.y());
   w.origin << 0.5 * (lo.x() + hi.x()), lo.y(), 0.5 * (lo.z() + hi.z());
   w.U = (V.rowwise() - w.origin) * w.scale;
