@@ -11,7 +11,9 @@
 // Each keypoint gets the faces whose centroid lies within its radius (default R = 0.06) of its
 // joint, at least the nearest one (annotation_from_joints). The program prints, per keypoint, the
 // face count and how far the resulting keypoint (mean face centroid) lies from the joint, so the
-// joints and radii can be adjusted until every keypoint sits where it should.
+// joints and radii can be adjusted until every keypoint sits where it should. An MD2 mesh brings its
+// animation: of each keypoint's faces only those that move with it over all frames stay
+// (coherent_annotation: legs pressed together at rest fall within one radius and part in a run).
 //
 // --auto finds the joints from the geometry alone (auto_annotate_humanoid: a standing humanoid in
 // T- or A-pose, Y up, facing anywhere about Y) and prints each keypoint's confidence; a mesh it
@@ -190,7 +192,15 @@ int main(int argc, char** argv) {
     const smf::Mesh mesh = smf::read_mesh(files[0]);
     const smf::KeypointJoints kj = smf::read_keypoint_joints(files[1], default_radius);
     const Eigen::MatrixXd& joints = kj.positions;
-    const smf::KeypointAnnotation a = smf::annotation_from_joints(mesh.V, mesh.F, joints, kj.radii);
+    smf::KeypointAnnotation a = smf::annotation_from_joints(mesh.V, mesh.F, joints, kj.radii);
+    if (std::filesystem::path(files[0]).extension() == ".md2") {
+      const smf::Md2Model md2 = smf::read_md2(files[0]);
+      const smf::KeypointAnnotation coherent = smf::coherent_annotation(a, joints, md2.frames, md2.F);
+      size_t dropped = 0;
+      for (int k = 0; k < smf::kNumKeypoints; ++k) dropped += a.faces[size_t(k)].size() - coherent.faces[size_t(k)].size();
+      std::cout << dropped << " faces dropped that part from their keypoint over the " << md2.num_frames() << " frames\n";
+      a = coherent;
+    }
     const Eigen::MatrixXd P = smf::keypoint_positions(mesh, a);
     std::cout << std::fixed << std::setprecision(3) << mesh.num_faces() << " faces\n";
     for (int k = 0; k < smf::kNumKeypoints; ++k)

@@ -2,7 +2,8 @@
 //   make_dataset OUT_DIR [--seed N] [--characters N] [--holed N] [--quadrupeds N]
 //                [--faces MIN:MAX] [--frames N] [--fps F] [--motions walk,squat,...]
 //                [--bvh a.bvh,b.bvh] [--test-motions FRACTION] [--test-characters FRACTION]
-//                [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]]      (--help says more)
+//                [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]] [--md2 FILE.md2:ANNOTATION.json,...]
+//                                                                   (--help says more)
 // The same options give byte-identical files. Progress goes to stderr.
 #include <chrono>
 #include <cstdio>
@@ -42,6 +43,7 @@ std::vector<double> numbers(const std::string& v, size_t min_count, size_t max_c
 
 int main(int argc, char** argv) {
   std::string out, faces, secondary;
+  std::vector<std::string> md2;
   smf::DatasetOptions o;
   std::string categories;
   for (const auto& m : smf::motion_categories(smf::BodyKind::Human)) categories += (categories.empty() ? "" : ",") + m;
@@ -61,6 +63,10 @@ int main(int argc, char** argv) {
   app.add_option("--secondary-motion", secondary,
                  "soft tissue lagging the skinning, AMPLITUDE[:HZ[:DAMPING]] (default off; 1 = up to ~3 cm on a jump at the "
                  "fleshiest vertex, 3 Hz, damping 0.3)");
+  app.add_option("--md2", md2,
+                 "artist-animated characters for training, FILE.md2:ANNOTATION.json each (every animation one sequence, "
+                 "in the training side of both splits)")
+      ->delimiter(',');
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   try {
     if (!faces.empty()) {
@@ -72,6 +78,12 @@ int main(int argc, char** argv) {
       o.secondary_motion.amplitude = p[0];
       if (p.size() > 1) o.secondary_motion.frequency = p[1];
       if (p.size() > 2) o.secondary_motion.damping = p[2];
+    }
+    for (const std::string& m : md2) {
+      const size_t colon = m.rfind(':');
+      if (colon == std::string::npos || colon == 0 || colon + 1 == m.size())
+        throw CLI::ValidationError("--md2: '" + m + "' is not FILE.md2:ANNOTATION.json");
+      o.md2.emplace_back(m.substr(0, colon), m.substr(colon + 1));
     }
   } catch (const CLI::ValidationError& e) {
     std::cerr << "make_dataset: " << e.what() << "\n";

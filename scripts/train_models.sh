@@ -29,10 +29,10 @@ bash scripts/build.sh make_dataset train export_model
 [ -f "$data/split.json" ] || ./build/examples/make_dataset "$data" --seed 1 --characters 16 --holed 1 --quadrupeds 1 \
   --faces 1000:1600 --frames 96 --bvh /usr/share/assimp/models/BVH/01_01.bvh
 mkdir -p "$runs"
-train() {  # name, extra options
+train() {  # name, extra options (Kinetic Codes steps from KC_STEPS, default 1500: CLI11 takes an option once)
   local name="$1"
   shift
-  OMP_NUM_THREADS=1 ./build/examples/train --dataset "$data" --out "$runs/$name" --preset fast --kc-steps 1500 --kc-batch 8 \
+  OMP_NUM_THREADS=1 ./build/examples/train --dataset "$data" --out "$runs/$name" --preset fast --kc-steps "${KC_STEPS:-1500}" --kc-batch 8 \
     --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 "$@" > "$runs/$name.out" 2>&1
 }
 base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned"'
@@ -45,7 +45,7 @@ pair() {  # two trainings side by side (each a quoted option list); fails if eit
 }
 pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --sw-edge-weight 100 --config '{$base,\"rest_gate\":0.05}'"
 pair "perframe --no-temporal --steps 2000 --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 --config '$small_lr'"
-train weights_only --kc-steps 0 --steps 0 --config "{$base}"
+KC_STEPS=0 train weights_only --steps 0 --config "{$base}"
 export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3" "${@:4}"; }
 # the models with a corrective filter it over frames (config.hpp corrective_smoothing; eval/probes/);
 # the per-frame ablation stays per frame, and learned weights alone have no corrective

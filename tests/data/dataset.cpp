@@ -132,6 +132,42 @@ TEST_CASE("dataset loader: damaged files give clear errors") {
   CHECK_THROWS_WITH(DatasetLoader((a.path / "nowhere").string()), doctest::Contains("cannot open"));
 }
 
+TEST_CASE("make_dataset --md2: an artist-animated character joins training, the held-out draws unchanged") {
+  TempDir a("dataset_md2_a"), b("dataset_md2_b");
+  DatasetOptions o = small_options(42);
+  o.bvh.clear();
+  const nlohmann::json plain = make_dataset(a.path.string(), o);
+  const std::string faerie = assimp_model("MD2/faerie.md2");
+  o.md2 = {{faerie, std::string(SMF_SOURCE_DIR) + "/data/annotations/faerie.json"}};
+  const nlohmann::json with = make_dataset(b.path.string(), o);
+  CHECK(with["test_motions"] == plain["test_motions"]);
+  CHECK(with["test_characters"] == plain["test_characters"]);
+  CHECK(with["characters"]["a0_faerie"] == "md2");
+  for (const char* by : {"by_motion", "by_character"}) {
+    CHECK(with[by]["test"] == plain[by]["test"]);
+    CHECK(with[by]["train"].size() == plain[by]["train"].size() + 16);  // faerie's 16 animations
+  }
+  CHECK(bytes(a.path / "c0_human-walk" / "frames.npy") == bytes(b.path / "c0_human-walk" / "frames.npy"));
+  // A sequence is the animation's own frames, read back with its annotation.
+  const Md2Model md2 = read_md2(faerie);
+  const Md2Animation& run = md2.animations[size_t(md2.find_animation("run"))];
+  const Sequence s = read_sequence((b.path / "a0_faerie-md2_run").string());
+  REQUIRE(s.num_frames() == run.count);
+  CHECK((s.frames[2] - md2.frames[size_t(run.first + 2)]).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(s.rest.F == md2.F);
+  CHECK(s.extra["kind"] == "md2");
+  CHECK((s.keypoints.row(2) - keypoint_sequence({s.frames[2]}, s.rest.F, s.annotation)).cwiseAbs().maxCoeff() < 1e-6);
+  o.md2 = {{faerie, "/nonexistent.json"}};
+  CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("MD2 character file '/nonexistent.json' not found"), std::invalid_argument);
+  nlohmann::json wrong;  // an annotation of another mesh: faces past faerie's 654
+  for (const std::string& name : keypoint_names()) wrong[name] = {670};
+  const std::string wrong_path = (a.path / "wrong.json").string();
+  std::ofstream(wrong_path) << wrong.dump();
+  o.md2 = {{faerie, wrong_path}};
+  CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("wrong.json"), std::exception);
+  CHECK(!fs::exists("/tmp/never"));
+}
+
 TEST_CASE("make_dataset rejects bad options") {
   DatasetOptions o;
   o.characters = 2;

@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -137,34 +139,80 @@ TEST_CASE("per-keypoint radii and hand-placed joints from JSON") {
   CHECK_THROWS_WITH_AS(smf::keypoint_joints_from_json(j, 0.5), doctest::Contains("'head' is missing"), std::runtime_error);
 }
 
-TEST_CASE("the shipped sydney.md2 annotation: reproducible and following all 198 frames") {
-  const std::string path = assimp_model("MD2/sydney.md2");
-  const smf::Md2Model md2 = smf::read_md2(path);
-  const std::string dir = std::string(SMF_SOURCE_DIR) + "/data/annotations/";
-  const smf::KeypointAnnotation shipped = smf::read_keypoint_annotation(dir + "sydney.json", int(md2.F.rows()));
-  // The documented recipe (README.md there) gives exactly the shipped file.
-  const smf::KeypointJoints kj = smf::read_keypoint_joints(dir + "sydney_joints.json", 0.06);
-  const smf::Mesh rest = md2.rest();
-  CHECK(smf::annotation_from_joints(rest.V, rest.F, kj.positions, kj.radii).faces == shipped.faces);
-  const Eigen::MatrixXd P0 = smf::keypoint_positions(rest, shipped);
-  CHECK((P0 - kj.positions).rowwise().norm().maxCoeff() < 0.06);
-  const Eigen::MatrixXd S = smf::keypoint_sequence(md2.frames, md2.F, shipped);
-  REQUIRE(S.rows() == 198);
-  CHECK(S.allFinite());
-  // Upright in every standing and running frame; the shin keeps its length within 20%.
-  const double shin0 = (P0.row(4) - P0.row(7)).norm();
-  for (const char* anim : {"stand", "run"}) {
-    const smf::Md2Animation& a = md2.animations[size_t(md2.find_animation(anim))];
-    for (int t = a.first; t < a.first + a.count; ++t) {
+TEST_CASE("the shipped MD2 annotations (sydney, faerie): reproducible and following all 198 frames") {
+  for (const std::string name : {"sydney", "faerie"}) {
+    CAPTURE(name);
+    const smf::Md2Model md2 = smf::read_md2(assimp_model("MD2/" + name + ".md2"));
+    const std::string dir = std::string(SMF_SOURCE_DIR) + "/data/annotations/";
+    const smf::KeypointAnnotation shipped = smf::read_keypoint_annotation(dir + name + ".json", int(md2.F.rows()));
+    // The documented recipe (README.md there) gives exactly the shipped file.
+    const smf::KeypointJoints kj = smf::read_keypoint_joints(dir + name + "_joints.json", 0.06);
+    const smf::Mesh rest = md2.rest();
+    const smf::KeypointAnnotation by_radius = smf::annotation_from_joints(rest.V, rest.F, kj.positions, kj.radii);
+    CHECK(smf::coherent_annotation(by_radius, kj.positions, md2.frames, md2.F).faces == shipped.faces);
+    const Eigen::MatrixXd P0 = smf::keypoint_positions(rest, shipped);
+    CHECK((P0 - kj.positions).rowwise().norm().maxCoeff() < 0.06);
+    const Eigen::MatrixXd S = smf::keypoint_sequence(md2.frames, md2.F, shipped);
+    REQUIRE(S.rows() == 198);
+    CHECK(S.allFinite());
+    // Upright in every standing and running frame; the shin keeps its length within 20%.
+    const double shin0 = (P0.row(4) - P0.row(7)).norm();
+    for (const char* anim : {"stand", "run"}) {
+      const smf::Md2Animation& a = md2.animations[size_t(md2.find_animation(anim))];
+      for (int t = a.first; t < a.first + a.count; ++t) {
+        const Eigen::MatrixXd K = smf::keypoint_frame(S, t);
+        CAPTURE(t);
+        CHECK(K(15, 1) > K(12, 1));
+        CHECK(K(12, 1) > K(0, 1));
+        CHECK(K(0, 1) > K(7, 1));
+        CHECK(K(0, 1) > K(8, 1));
+        CHECK((K.row(4) - K.row(7)).norm() == doctest::Approx(shin0).epsilon(0.2));
+      }
+    }
+    // No keypoint leaves the body in any frame (a face set spanning both feet would, once they part).
+    double worst = 0;
+    for (int t = 0; t < md2.num_frames(); ++t) {
       const Eigen::MatrixXd K = smf::keypoint_frame(S, t);
-      CAPTURE(t);
-      CHECK(K(15, 1) > K(12, 1));
-      CHECK(K(12, 1) > K(0, 1));
-      CHECK(K(0, 1) > K(7, 1));
-      CHECK(K(0, 1) > K(8, 1));
-      CHECK((K.row(4) - K.row(7)).norm() == doctest::Approx(shin0).epsilon(0.2));
+      for (int k = 0; k < smf::kNumKeypoints; ++k)
+        worst = std::max(worst, std::sqrt((md2.frames[size_t(t)].rowwise() - K.row(k)).rowwise().squaredNorm().minCoeff()));
+    }
+    CHECK(worst < 0.1);
+    // Nor does a face set spread: its farthest face from the keypoint stays within 10 cm of the rest's.
+    for (int k = 0; k < smf::kNumKeypoints; ++k) {
+      auto spread = [&](const Eigen::MatrixXd& V) {
+        const Eigen::RowVector3d p = smf::keypoint_positions(V, md2.F, shipped).row(k);
+        double r = 0;
+        for (int f : shipped.faces[size_t(k)]) r = std::max(r, (smf::annotation_detail::centroid(V, md2.F, f) - p).norm());
+        return r;
+      };
+      const double r0 = spread(rest.V);
+      double r = 0;
+      for (const Eigen::MatrixXd& V : md2.frames) r = std::max(r, spread(V));
+      CAPTURE(smf::keypoint_names()[size_t(k)]);
+      CHECK(r < r0 + 0.1);
     }
   }
+}
+
+TEST_CASE("coherent_annotation keeps the faces that move with the keypoint") {
+  // Three triangles near the origin: 0 and 1 move together, 2 parts from them in frame 1.
+  Eigen::MatrixXd V0(9, 3);
+  V0 << 0, 0, 0, 0.01, 0, 0, 0, 0.01, 0,  //
+      0.02, 0, 0, 0.03, 0, 0, 0.02, 0.01, 0,  //
+      0, -0.02, 0, 0.01, -0.02, 0, 0, -0.01, 0;
+  Eigen::MatrixXi F(3, 3);
+  F << 0, 1, 2, 3, 4, 5, 6, 7, 8;
+  Eigen::MatrixXd V1 = V0;
+  V1.topRows(6).rowwise() += Eigen::RowVector3d(0.5, 0, 0);  // 0 and 1 translate; 2 stays: 0.5 m apart
+  Eigen::MatrixXd joints = Eigen::MatrixXd::Zero(smf::kNumKeypoints, 3);
+  const smf::KeypointAnnotation a = smf::annotation_from_joints(V0, F, joints, 0.05);
+  REQUIRE(a.faces[0] == std::vector<int>{0, 1, 2});
+  const smf::KeypointAnnotation c = smf::coherent_annotation(a, joints, {V0, V1}, F);
+  CHECK(c.faces[0] == std::vector<int>{0, 1});  // the core (face 0, nearest the joint) and its partner
+  CHECK(smf::coherent_annotation(a, joints, {V0}, F).faces == a.faces);  // no motion: nothing parts
+  joints(0, 1) = -0.02;  // core face 2: faces 0 and 1 part from it
+  CHECK(smf::coherent_annotation(smf::annotation_from_joints(V0, F, joints, 0.05), joints, {V0, V1}, F).faces[0] == std::vector<int>{2});
+  CHECK_THROWS_WITH_AS(smf::coherent_annotation(a, joints, {}, F), doctest::Contains("no frames"), std::invalid_argument);
 }
 
 }  // namespace data_keypoint_annotation_test

@@ -6,7 +6,8 @@
 //    "by_motion": {"train": [...], "test": [...]}, "by_character": {"train": [...], "test": [...]}}
 // by_motion holds out whole motion categories, by_character whole characters. Everything derives
 // from the seed through a portable generator and deterministic loops, so the same options give
-// byte-identical files.
+// byte-identical files. Artist-animated MD2 characters (md2_sequences.hpp) may join the training
+// side of both splits; they take no part in the held-out draws, which stay those of the seed.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include "smf/data/synth/motion.hpp"
 #include "smf/data/keypoints/retarget.hpp"
 #include "smf/io/rng.hpp"
+#include "smf/data/dataset/md2_sequences.hpp"
 #include "smf/data/dataset/sequence.hpp"
 
 namespace smf {
@@ -41,6 +43,7 @@ struct DatasetOptions {
   double test_motion_fraction = 0.2;  // of the categories (at least one when there are two)
   double test_character_fraction = 0.25;
   SecondaryMotionOptions secondary_motion;  // soft tissue lagging the skinned path (off by default)
+  std::vector<std::pair<std::string, std::string>> md2;  // (MD2 file, its keypoint annotation): training only
 };
 
 // progress(done, total, what), called after each sequence
@@ -64,6 +67,9 @@ inline void check_dataset_options(const DatasetOptions& o) {
     if (std::find(human.begin(), human.end(), m) == human.end()) bad("unknown motion category '" + m + "'");
   for (const auto& b : o.bvh)
     if (!std::filesystem::is_regular_file(b)) bad("BVH file '" + b + "' not found");
+  for (const auto& [mesh, annotation] : o.md2)
+    for (const std::string& f : {mesh, annotation})
+      if (!std::filesystem::is_regular_file(f)) bad("MD2 character file '" + f + "' not found");
 }
 
 namespace dataset_detail {
@@ -87,6 +93,11 @@ inline std::string two_digits(int i, int n) {
 inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions& opt, const DatasetProgress& progress = {}) {
   check_dataset_options(opt);
   namespace fs = std::filesystem;
+  // Artist-animated characters, read (and checked) before anything is written.
+  std::vector<std::vector<Sequence>> md2;
+  for (size_t i = 0; i < opt.md2.size(); ++i)
+    md2.push_back(md2_sequences(opt.md2[i].first, opt.md2[i].second,
+                                "a" + dataset_detail::two_digits(int(i), int(opt.md2.size())) + "_" + fs::path(opt.md2[i].first).stem().string()));
   fs::create_directories(dir);
   Rng rng(opt.seed);
   // Mocap clips, read once; retargeted per character.
@@ -102,6 +113,7 @@ inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions&
   std::sort(all_motions.begin(), all_motions.end());
   const int n_human = opt.characters - opt.holed - opt.quadrupeds;
   int total = 0;
+  for (const auto& c : md2) total += int(c.size());
   for (int i = 0; i < opt.characters; ++i)
     total += i < n_human + opt.holed ? int(human_motions.size() + clips.size()) : int(quad_motions.size());
 
@@ -143,6 +155,16 @@ inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions&
       write_sequence(dir + "/" + seq, s);
       seqs.emplace_back(seq, name);
       seq_motion.push_back(m.category);
+      if (progress) progress(++done, total, seq);
+    }
+  }
+  for (const std::vector<Sequence>& character : md2) {  // after the draws' inputs: in no held-out set
+    split["characters"][character.front().character] = "md2";
+    for (const Sequence& s : character) {
+      const std::string seq = s.character + "-" + s.category;
+      write_sequence(dir + "/" + seq, s);
+      seqs.emplace_back(seq, s.character);
+      seq_motion.push_back(s.category);
       if (progress) progress(++done, total, seq);
     }
   }

@@ -12,6 +12,7 @@
 //     frames     N poses (#V by 3 each, Y up)
 //     keypoints  N matrices 22 by 3 (or empty: none drawn)
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross
 #include <algorithm>
 #include <array>
 #include <cmath>

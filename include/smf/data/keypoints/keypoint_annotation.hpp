@@ -171,6 +171,41 @@ inline KeypointAnnotation annotation_from_joints(const Eigen::MatrixXd& V, const
   return annotation_from_joints(V, F, joints, radii);
 }
 
+// Keep, of each keypoint's faces, those that move with it over an animation: a face stays when its
+// centroid's distance to the keypoint's core face (the face nearest the joint at rest) changes by at
+// most `tolerance` in every frame. At rest two parts that touch (legs pressed together, hair lying
+// on the back) fall within one radius and part once the character moves; the keypoint, their mean,
+// would then float between them. The core face always stays.
+// a        annotation of the rest mesh frames[0]
+// joints   22 by 3 joint positions the annotation was made from
+// frames   T poses (#V by 3 each), frames[0] the rest
+// F        #F by 3 faces
+inline KeypointAnnotation coherent_annotation(const KeypointAnnotation& a, const Eigen::MatrixXd& joints,
+                                              const std::vector<Eigen::MatrixXd>& frames, const Eigen::MatrixXi& F,
+                                              double tolerance = 0.1) {
+  if (frames.empty()) throw std::invalid_argument("coherent_annotation: no frames");
+  if (joints.rows() != kNumKeypoints || joints.cols() != 3)
+    throw std::invalid_argument("coherent_annotation: joints must be 22 by 3, got " + std::to_string(joints.rows()) + " by " +
+                                std::to_string(joints.cols()));
+  validate_keypoint_annotation(a, int(F.rows()), "coherent_annotation");
+  using annotation_detail::centroid;
+  KeypointAnnotation out;
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const std::vector<int>& faces = a.faces[size_t(k)];
+    int core = faces.front();
+    for (int f : faces)
+      if ((centroid(frames[0], F, f) - joints.row(k)).squaredNorm() < (centroid(frames[0], F, core) - joints.row(k)).squaredNorm()) core = f;
+    for (int f : faces) {
+      const double rest = (centroid(frames[0], F, f) - centroid(frames[0], F, core)).norm();
+      bool keep = true;
+      for (size_t t = 1; t < frames.size() && keep; ++t)
+        keep = std::abs((centroid(frames[t], F, f) - centroid(frames[t], F, core)).norm() - rest) <= tolerance;
+      if (keep) out.faces[size_t(k)].push_back(f);
+    }
+  }
+  return out;
+}
+
 // Hand-placed joints for annotation_from_joints, as read from JSON: all 22 keypoints, each
 // [x, y, z] or {"position": [x, y, z], "radius": r} (radius defaults to `default_radius`).
 struct KeypointJoints {
