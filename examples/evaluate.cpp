@@ -3,8 +3,9 @@
 //            [--md2 sydney.md2 --md2-annotation sydney.json]
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
-//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets] [--no-codes] [--centred] [--no-cross-fade]
+//            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets | --sets ID,ID] [--no-codes] [--centred] [--no-cross-fade]
 //            [--placement absolute|relative] [--genus1-seed S] [--render] --out DIR
+//   --sets      only these evaluation sets (ids below), e.g. --sets md2 for an MD2 character alone
 //   --centred compares frames moved to their vertex means (placement errors left out)
 //   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
 //   --placement how predictions (and the rest pose) are placed, placement.hpp (default absolute)
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
            {"drift-faces", "the drift character's faces (default: a held-out human's)"},
            {"drift-seed", "the drift character's seed (default 20251)"},
            {"max-sequences", "at most this many sequences per set, evenly spread"},
+           {"sets", "only these evaluation sets, ID,ID (unseen_motion, unseen_character, unseen_both, unseen_genus1, quadruped, md2)"},
            {"face-chunk", "faces per chunk of inference"},
            {"wks-cache", "folder of cached WKS descriptors (default OUT/wks_cache)"},
            {"placement", "absolute or relative"},
@@ -211,6 +213,17 @@ int main(int argc, char** argv) {
         for (const smf::Predictor& p : preds) found |= p.name == n;
         if (!found) throw std::invalid_argument("--drift-models: no model called '" + n + "'");
       }
+    std::set<std::string> wanted_sets;  // empty: all
+    if (a.count("sets")) {
+      if (no_sets) usage("--sets and --no-sets exclude each other");
+      for (const std::string& id : split_list(a["sets"])) {
+        bool known = false;
+        for (const smf::EvaluationSet& si : smf::evaluation_sets()) known |= si.id == id;
+        if (!known) throw std::invalid_argument("--sets: no evaluation set '" + id + "' (see evaluate --help)");
+        wanted_sets.insert(id);
+      }
+    }
+    auto evaluated = [&](const std::string& id) { return !no_sets && (wanted_sets.empty() || wanted_sets.count(id) > 0); };
     const smf::DatasetLoader loader(a["dataset"]);
     std::filesystem::create_directories(out);
     for (smf::Predictor& p : preds) p.model = smf::load_model_checkpoint(p.path);
@@ -237,7 +250,7 @@ int main(int argc, char** argv) {
           si.note = quad_trained ? "the quadruped's other motions were in training: not a pure human-to-quadruped transfer"
                                  : "no quadruped sequence was in training: human-to-quadruped transfer";
       for (const smf::EvaluationSet& si : sets) {
-        if (si.id == "md2") continue;
+        if (si.id == "md2" || !evaluated(si.id)) continue;
         for (const std::string& s : smf::spread_evenly(members[si.id], max_seq)) {
           const smf::DatasetSequenceInfo& i = info.at(s);
           auto it = target_of_character.find(i.character);
@@ -259,7 +272,7 @@ int main(int argc, char** argv) {
     std::vector<smf::Sequence> generated;
     bool holed_held_out = false;
     for (const auto& [s, i] : info) holed_held_out |= i.unseen_character && i.kind == "human_hole";
-    if (!no_sets && !holed_held_out && !info.empty()) {
+    if (evaluated("unseen_genus1") && !holed_held_out && !info.empty()) {
       const uint64_t seed = uint64_t(num("genus1-seed", 20252));
       const nlohmann::json m0 = loader.meta(info.begin()->first);
       const int frames = loader.num_frames(info.begin()->first);
@@ -284,7 +297,7 @@ int main(int argc, char** argv) {
     }
     smf::Md2Model md2;
     smf::KeypointAnnotation md2_ann;
-    if (a.count("md2") && !no_sets) {
+    if (a.count("md2") && evaluated("md2")) {
       md2 = smf::read_md2(a["md2"]);
       md2_ann = smf::read_keypoint_annotation(a["md2-annotation"], int(md2.F.rows()));
       const int t = int(targets.size());
@@ -293,8 +306,9 @@ int main(int argc, char** argv) {
       for (const auto& an : md2.animations) anims.push_back(an.name);
       for (const std::string& name : smf::spread_evenly(anims, max_seq)) {
         const smf::Md2Animation& an = md2.animations[size_t(md2.find_animation(name))];
-        jobs.push_back(Job{"md2", "sydney-" + an.name, "md2/" + an.name, t, an.first, an.count});
+        jobs.push_back(Job{"md2", std::filesystem::path(a["md2"]).stem().string() + "-" + an.name, "md2/" + an.name, t, an.first, an.count});
       }
+      sets.back().title = std::filesystem::path(a["md2"]).filename().string() + " on its MD2 animations";
       sets.back().note = "keypoints from " + a["md2-annotation"] + "; each animation starts at its own first frame";
     }
 

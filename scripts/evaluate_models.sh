@@ -8,6 +8,8 @@
 # OUT_DIR/render/*.png         the first sequence of each set: truth | each method coloured by vertex error
 # OUT_DIR/drift.{md,csv,png}   per-frame L2-V over all 4511 frames of CMU 01_03 (120 fps, as recorded)
 # OUT_DIR/drift_30fps/         the same clip resampled to the training data's 30 fps (1128 frames)
+# OUT_DIR/md2_all/{sydney,faerie}/  every animation of the two Quake II characters (16 each, 198 frames),
+#                              artist-animated meshes no model trained on (faerie.md2 is nowhere in training)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data="${1:-/work/data/smf_v2}"
@@ -30,5 +32,10 @@ OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --n
 b=$!
 wait $a
 wait $b
+for c in sydney faerie; do
+  OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --sets md2 --no-codes --max-sequences 1000 \
+    --md2 /usr/share/assimp/models/MD2/$c.md2 --md2-annotation data/annotations/$c.json --out "$out/md2_all/$c" &
+done
+wait
 python3 scripts/compress_png.py "$out"/render/*.png  # the heat maps, a few hundred KB -> tens
-echo "evaluate_models: wrote $out/{metrics,kinetic_codes,drift}.md and $out/drift_30fps/drift.md"
+echo "evaluate_models: wrote $out/{metrics,kinetic_codes,drift}.md, $out/drift_30fps/drift.md and $out/md2_all/{sydney,faerie}/metrics.md"
