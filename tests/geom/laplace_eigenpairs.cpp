@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include "smf/geom/primitives.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
@@ -29,7 +31,17 @@ TEST_CASE("laplace_eigenpairs: every component's zero eigenvalue is skipped") {
   m.F.resize(2 * a.F.rows(), 3);
   m.F << a.F, (a.F.array() + int(a.V.rows())).matrix();
   smf::Eigenpairs e = smf::laplace_eigenpairs(m.V, m.F, 6);
-  for (int i = 0; i < 6; ++i) CHECK(e.values[i] == doctest::Approx(2.0).epsilon(0.02));  // l = 1, twice
+  // The first non-zero eigenvalue is l = 1's 2.0, three times per sphere. Lanczos from one start
+  // vector finds copies of an exactly repeated eigenvalue only through round-off, so how many of the
+  // six it returns depends on the CPU's arithmetic (all six on one machine, five on another, the
+  // sixth value then l = 2's 6.0); what must hold is that neither zero eigenvalue is returned.
+  int l1 = 0;
+  for (int i = 0; i < 6; ++i) {
+    CHECK(e.values[i] > 1.9);
+    l1 += std::abs(e.values[i] - 2.0) < 0.04;
+  }
+  CHECK(e.values[0] == doctest::Approx(2.0).epsilon(0.02));
+  CHECK(l1 >= 3);
 }
 
 TEST_CASE("laplace_eigenpairs: a clear error when the mesh is too small for k") {

@@ -2,7 +2,8 @@
 // laplace_eigenpairs(V, F, k) -> the k smallest non-zero eigenpairs of L phi = lambda M phi
 // (cotangent L, lumped mass M), by shift-invert Lanczos (Spectra) on M^-1/2 L M^-1/2 with a small
 // negative shift and an LDL^T factor. A mesh of c connected components has c zero eigenvalues;
-// they are all skipped. values ascending (#k), vectors #V by k, M-orthonormal (phi^T M phi = I).
+// they are all skipped. An eigenvalue repeated exactly (identical parts) may be returned fewer
+// times than its multiplicity (the next one then follows): Lanczos sees copies only through round-off. values ascending (#k), vectors #V by k, M-orthonormal (phi^T M phi = I).
 // Throws std::invalid_argument when the mesh has too few vertices for k, std::runtime_error when
 // the iteration does not converge.
 #include <Spectra/SymEigsShiftSolver.h>
@@ -76,12 +77,18 @@ inline Eigenpairs laplace_eigenpairs(const Eigen::MatrixXd& V, const Eigen::Matr
   std::vector<Eigen::Index> order(static_cast<size_t>(vals.size()));
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return vals[a] < vals[b]; });
+  // The components' zero eigenvalues are skipped by value, not by count: Lanczos from one start
+  // vector finds copies of an exactly repeated eigenvalue (identical parts) only through round-off,
+  // so it may return fewer than c zeros; the nev = k + c values then still hold k non-zero ones.
+  const double zero = 1e-10 * A.diagonal().mean();
+  size_t first = 0;
+  while (first < size_t(c) && vals[order[first]] < zero) ++first;
   Eigenpairs out;
   out.values.resize(k);
   out.vectors.resize(n, k);
   for (int i = 0; i < k; ++i) {
-    out.values[i] = vals[order[size_t(c + i)]];
-    out.vectors.col(i) = s.asDiagonal() * vecs.col(order[size_t(c + i)]);
+    out.values[i] = vals[order[first + size_t(i)]];
+    out.vectors.col(i) = s.asDiagonal() * vecs.col(order[first + size_t(i)]);
   }
   return out;
 }
