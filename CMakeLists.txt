@@ -17,6 +17,7 @@ option(SMF_USE_CHOLMOD "Use SuiteSparse CHOLMOD for the Poisson factorization wh
 option(SMF_USE_ASSIMP "Read rigged assets (FBX, glTF, ...) through assimp when found" ON)
 option(SMF_NATIVE "Compile the project's own programs with -march=native" ${SMF_MAIN_PROJECT})
 option(SMF_SANITIZE "Compile the project's own programs with AddressSanitizer and UBSan (scripts/test_sanitized.sh)" OFF)
+option(SMF_UNITY_BUILD "Compile the test binaries in batches of files and the example programs as one unit (faster full builds; OFF: faster rebuilds of one file)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND SMF_MAIN_PROJECT)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

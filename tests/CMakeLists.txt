@@ -1,7 +1,6 @@
 # One doctest binary per layer (tests mirror include/smf/<layer>/); each layer's .cpp files are
 # globbed, so adding a test file needs no CMake change.
 find_package(doctest REQUIRED)
-option(SMF_UNITY_BUILD "Compile each test binary's files in batches (faster builds)" ON)
 
 add_library(smf_test_main OBJECT main.cpp)
 target_link_libraries(smf_test_main PUBLIC smf::smf doctest::doctest smf_project_options)
