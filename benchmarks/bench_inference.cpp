@@ -14,6 +14,7 @@
 // long motion, each in its
 // own process (this program re-run with --memory-run). Before timing: a gradient check of the
 // pipeline at small size, and the streamed result against forward_window.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +27,7 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/streaming_inference.hpp"
+#include "smf/tensor/gemm.hpp"
 
 using namespace smf;
 
@@ -144,17 +146,20 @@ double cpu_seconds() {
 
 std::string wks_cache() { return (std::filesystem::temp_directory_path() / "smf_bench_inference_wks").string(); }
 
-// Raw Eigen GEMM of one f_D layer's shape over a window and a face chunk, GFLOP/s: the peer of
-// the rates below.
+// Raw Eigen GEMM and smf's gemm (gemm.hpp: oneDNN when built with it) of one f_D layer's shape
+// over a window and a face chunk, GFLOP/s; the faster is the peer of the rates below.
 double gemm_gflops() {
   using M = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const int64_t rows = 32 * 2048;
   const M X = M::Random(rows, 256), W = M::Random(256, 256);
   M Y(rows, 256);
-  const double s = bench::median_seconds([&] { Y.noalias() = X * W; }, 9, 2);
-  const double gflops = 2.0 * double(rows) * 256 * 256 / s * 1e-9;
-  std::printf("peer        raw Eigen GEMM %lldx256 by 256x256: %.1f GFLOP/s (checksum %.3g)\n", (long long)rows, gflops, double(Y.sum()));
-  return gflops;
+  const double flop = 2.0 * double(rows) * 256 * 256 * 1e-9;
+  const double eigen = flop / bench::median_seconds([&] { Y.noalias() = X * W; }, 9, 2);
+  const double eigen_sum = double(Y.sum());
+  const double ours = flop / bench::median_seconds([&] { gemm(false, false, rows, 256, 256, X.data(), W.data(), false, Y.data()); }, 9, 2);
+  std::printf("peer        raw Eigen GEMM %lldx256 by 256x256: %.1f GFLOP/s (checksum %.3g); smf gemm (%s): %.1f GFLOP/s (checksum %.3g)\n",
+              (long long)rows, eigen, eigen_sum, gemm_backend().c_str(), ours, double(Y.sum()));
+  return std::max(eigen, ours);
 }
 
 void speed(const std::string& preset, int64_t faces, int64_t frames, double peer, int64_t face_chunk) {

@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev doctest-dev libtinyobjloader-dev nlohmann-json3-dev
-          libspectra-dev libsuitesparse-dev libassimp-dev assimp-testmodels libcli11-dev)
+          libspectra-dev libsuitesparse-dev libassimp-dev assimp-testmodels libcli11-dev libdnnl-dev)
 checks=false
 if [ "${1:-}" = "--output-checks" ]; then
   checks=true

@@ -1,6 +1,7 @@
 #pragma once
 // matmul (2-D, and batched over leading dimensions) and the fused linear layer x * W^T + b.
-// Products go to Eigen's GEMM (parallel through OpenMP when it is on).
+// Products go to gemm (gemm.hpp: oneDNN for float when built with it, else Eigen).
+#include "smf/tensor/gemm.hpp"
 #include "smf/tensor/parallel.hpp"
 #include "smf/tensor/var.hpp"
 
@@ -24,35 +25,32 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
   const int64_t batch = sa.numel() / (M * K == 0 ? 1 : M * K);
 
   if (shared_b) {
-    out.matrix(batch * M, N).noalias() = a.value().matrix(batch * M, K) * b.value().matrix(K, N);
+    gemm(false, false, batch * M, N, K, a.value().data(), b.value().data(), false, out.data());
   } else {
     const T *pa = a.value().data(), *pb = b.value().data();
     T* po = out.data();
     parallel_for(batch, M * K * N, [=](int64_t i) {
-      MatrixMap<T>(po + i * M * N, M, N).noalias() =
-          ConstMatrixMap<T>(pa + i * M * K, M, K) * ConstMatrixMap<T>(pb + i * K * N, K, N);
+      gemm(false, false, M, N, K, pa + i * M * K, pb + i * K * N, false, po + i * M * N);
     });
   }
   return record_op("matmul", std::move(out), {a, b}, [=](const Tensor<T>& g) {
-    if (shared_b) {
-      auto G = g.matrix(batch * M, N);
-      if (a.requires_grad()) a.grad().matrix(batch * M, K).noalias() += G * b.value().matrix(K, N).transpose();
-      if (b.requires_grad()) b.grad().matrix(K, N).noalias() += a.value().matrix(batch * M, K).transpose() * G;
-      return;
-    }
     const T *pa = a.value().data(), *pb = b.value().data(), *pg = g.data();
     T* ga = a.requires_grad() ? a.grad().data() : nullptr;
     T* gb = b.requires_grad() ? b.grad().data() : nullptr;
+    if (shared_b) {
+      if (ga) gemm(false, true, batch * M, K, N, pg, pb, true, ga);  // dA += G B^T
+      if (gb) gemm(true, false, K, N, batch * M, pa, pg, true, gb);  // dB += A^T G
+      return;
+    }
     parallel_for(batch, M * K * N, [=](int64_t i) {
-      ConstMatrixMap<T> G(pg + i * M * N, M, N);
-      if (ga) MatrixMap<T>(ga + i * M * K, M, K).noalias() += G * ConstMatrixMap<T>(pb + i * K * N, K, N).transpose();
-      if (gb) MatrixMap<T>(gb + i * K * N, K, N).noalias() += ConstMatrixMap<T>(pa + i * M * K, M, K).transpose() * G;
+      if (ga) gemm(false, true, M, K, N, pg + i * M * N, pb + i * K * N, true, ga + i * M * K);
+      if (gb) gemm(true, false, K, N, M, pa + i * M * K, pg + i * M * N, true, gb + i * K * N);
     });
   });
 }
 
 // x [..., in] times W [out, in] transposed, plus b [out] (b may be undefined: no bias).
-// One GEMM over all rows of x, the bias added in the same pass over the output.
+// One GEMM over all rows of x, accumulating onto the output prefilled with the bias.
 template <class T>
 Var<T> linear(const Var<T>& x, const Var<T>& W, const Var<T>& b = Var<T>()) {
   const Shape &sx = x.shape(), &sw = W.shape();
@@ -65,29 +63,26 @@ Var<T> linear(const Var<T>& x, const Var<T>& W, const Var<T>& b = Var<T>()) {
   std::vector<int64_t> od = sx.dims();
   od.back() = outf;
   Tensor<T> out = Tensor<T>::empty(Shape(od));
-  auto Y = out.matrix(rows, outf);
-  Y.noalias() = x.value().matrix(rows, in) * W.value().matrix().transpose();
+  T* py = out.data();
   if (has_bias) {
     auto bias = b.value().matrix(1, outf);
-    T* py = out.data();
-    parallel_for(rows, outf, [&](int64_t r) { MatrixMap<T>(py + r * outf, 1, outf) += bias; });
+    parallel_for(rows, outf, [&](int64_t r) { MatrixMap<T>(py + r * outf, 1, outf) = bias; });
   }
+  gemm(false, true, rows, outf, in, x.value().data(), W.value().data(), has_bias, py);  // Y (+)= x W^T
   std::vector<Var<T>> inputs{x, W};
   if (has_bias) inputs.push_back(b);
   return record_op("linear", std::move(out), inputs, [=](const Tensor<T>& g) {
-    auto G = g.matrix(rows, outf);
     bool acc;
     if (x.requires_grad()) {
-      auto gx = x.grad_buffer(acc).matrix(rows, in);
-      if (acc) gx.noalias() += G * W.value().matrix();
-      else gx.noalias() = G * W.value().matrix();
+      T* gx = x.grad_buffer(acc).data();
+      gemm(false, false, rows, in, outf, g.data(), W.value().data(), acc, gx);  // dx (+)= G W
     }
     if (W.requires_grad()) {
-      auto gw = W.grad_buffer(acc).matrix();
-      if (acc) gw.noalias() += G.transpose() * x.value().matrix(rows, in);
-      else gw.noalias() = G.transpose() * x.value().matrix(rows, in);
+      T* gw = W.grad_buffer(acc).data();
+      gemm(true, false, outf, in, rows, g.data(), x.value().data(), acc, gw);  // dW (+)= G^T x
     }
     if (has_bias && b.requires_grad()) {
+      auto G = g.matrix(rows, outf);
       auto gb = b.grad_buffer(acc).matrix(1, outf);
       if (acc) gb += G.colwise().sum();
       else gb = G.colwise().sum();
