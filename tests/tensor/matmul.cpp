@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include "support/random_tensor.hpp"
 
 using namespace smf;
@@ -25,6 +27,25 @@ TEST_CASE("matmul and linear pass gradcheck") {
   SMF_CHECK_GRAD([](const V& v) { return matmul(v[0], v[1]); }, {randn({2, 2, 3, 4}), randn({4, 2})});
   SMF_CHECK_GRAD([](const V& v) { return linear(v[0], v[1], v[2]); }, {randn({5, 4}), randn({3, 4}), randn({3})});
   SMF_CHECK_GRAD([](const V& v) { return linear(v[0], v[1]); }, {randn({2, 5, 4}), randn({3, 4})});
+  SMF_CHECK_GRAD([](const V& v) { return linear_relu(v[0], v[1], v[2]); }, {randn({6, 4}), randn({5, 4}), randn({5})});
+  SMF_CHECK_GRAD([](const V& v) { return linear_relu(v[0], v[1]); }, {randn({2, 5, 4}), randn({3, 4})});
+}
+
+TEST_CASE("linear and linear_relu over many tiles of rows equal one product, with and without bias") {
+  const Tensor<double> x = randn({2, 700, 9}), W = randn({5, 9}), b = randn({5});  // 1400 rows: 6 tiles
+  for (bool with_bias : {false, true}) {
+    const Var<double> bv = with_bias ? Var<double>::constant(b) : Var<double>();
+    const Tensor<double> y = linear(Var<double>::constant(x), Var<double>::constant(W), bv).value();
+    const Tensor<double> yr = linear_relu(Var<double>::constant(x), Var<double>::constant(W), bv).value();
+    double worst = 0;
+    for (int64_t r = 0; r < 1400; ++r)
+      for (int64_t o = 0; o < 5; ++o) {
+        double want = with_bias ? b[o] : 0.0;
+        for (int64_t k = 0; k < 9; ++k) want += x[r * 9 + k] * W[o * 9 + k];
+        worst = std::max({worst, std::abs(y[r * 5 + o] - want), std::abs(yr[r * 5 + o] - std::max(want, 0.0))});
+      }
+    CHECK(worst < 1e-12);
+  }
 }
 
 TEST_CASE("linear equals x W^T + b") {

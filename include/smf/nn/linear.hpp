@@ -32,9 +32,13 @@ class Linear : public Module<T> {
   }
 
   Var<T> forward(const Var<T>& x) const {
-    if (x.shape().rank() < 1 || x.shape()[-1] != options_.in)
-      shape_error("Linear", x.shape(), weight.shape(), "input's last dimension must equal in; input and weight");
+    check_input(x);
     return linear(x, weight, bias);
+  }
+  // relu(forward(x)), fused (linear_relu).
+  Var<T> forward_relu(const Var<T>& x) const {
+    check_input(x);
+    return linear_relu(x, weight, bias);
   }
   Var<T> operator()(const Var<T>& x) const { return forward(x); }
   const LinearOptions& options() const { return options_; }
@@ -42,6 +46,10 @@ class Linear : public Module<T> {
   Var<T> weight, bias;  // bias undefined without bias
 
  private:
+  void check_input(const Var<T>& x) const {
+    if (x.shape().rank() < 1 || x.shape()[-1] != options_.in)
+      shape_error("Linear", x.shape(), weight.shape(), "input's last dimension must equal in; input and weight");
+  }
   LinearOptions options_;
 };
 

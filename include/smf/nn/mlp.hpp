@@ -43,8 +43,13 @@ class MLP : public Module<T> {
   Var<T> forward_from(std::size_t first, Var<T> h) const {
     if (first > 0) h = activate(h, options_.activation);
     for (std::size_t i = first; i < layers_.size(); ++i) {
+      const bool activated = i + 1 < layers_.size() || options_.activate_last;
+      if (activated && options_.activation == Activation::relu) {
+        h = layers_[i]->forward_relu(h);  // the ReLU fused into the layer's product
+        continue;
+      }
       h = layers_[i]->forward(h);
-      if (i + 1 < layers_.size() || options_.activate_last) h = activate(h, options_.activation);
+      if (activated) h = activate(h, options_.activation);
     }
     return h;
   }

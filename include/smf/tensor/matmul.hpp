@@ -1,6 +1,9 @@
 #pragma once
-// matmul (2-D, and batched over leading dimensions) and the fused linear layer x * W^T + b.
+// matmul (2-D, and batched over leading dimensions) and the fused linear layer x * W^T + b,
+// with or without the ReLU after it.
 // Products go to gemm (gemm.hpp: oneDNN for float when built with it, else Eigen).
+#include <algorithm>
+
 #include "smf/tensor/gemm.hpp"
 #include "smf/tensor/parallel.hpp"
 #include "smf/tensor/var.hpp"
@@ -49,29 +52,54 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
   });
 }
 
-// x [..., in] times W [out, in] transposed, plus b [out] (b may be undefined: no bias).
-// One GEMM over all rows of x, accumulating onto the output prefilled with the bias.
+namespace detail {
+
+// Rows of x per tile of the linear layer's forward: a [256, out] output tile and its [256, in]
+// input stay in L2 while the bias is written, the product accumulates and the ReLU runs.
+constexpr int64_t kLinearTileRows = 256;
+
+// Y [rows, out] = act(x [rows, in] W^T + b), act = ReLU or identity, one tile of rows at a time
+// (tiles side by side on the threads; the single-tile case lets gemm use the threads itself).
 template <class T>
-Var<T> linear(const Var<T>& x, const Var<T>& W, const Var<T>& b = Var<T>()) {
+void linear_forward(const T* x, const T* W, const T* b, int64_t rows, int64_t in, int64_t out, bool relu, T* y) {
+  const int64_t tiles = (rows + kLinearTileRows - 1) / kLinearTileRows;
+  parallel_for(tiles, kLinearTileRows * in * out, [=](int64_t t) {
+    const int64_t r0 = t * kLinearTileRows, n = std::min(kLinearTileRows, rows - r0);
+    T* yt = y + r0 * out;
+    if (b)
+      for (int64_t r = 0; r < n; ++r) std::copy(b, b + out, yt + r * out);
+    gemm(false, true, n, out, in, x + r0 * in, W, b != nullptr, yt);
+    if (relu)
+      for (int64_t i = 0; i < n * out; ++i) yt[i] = yt[i] > T(0) ? yt[i] : T(0);
+  });
+}
+
+template <class T>
+Var<T> linear(const char* name, const Var<T>& x, const Var<T>& W, const Var<T>& b, bool relu) {
   const Shape &sx = x.shape(), &sw = W.shape();
   if (sx.rank() < 1 || sw.rank() != 2 || sx[-1] != sw[1])
-    shape_error("linear", sx, sw, "input and weight [out, in] do not match:");
+    shape_error(name, sx, sw, "input and weight [out, in] do not match:");
   const bool has_bias = b.defined();
   const int64_t in = sw[1], outf = sw[0], rows = sx.numel() / (in ? in : 1);
   if (has_bias && (b.shape().rank() != 1 || b.shape()[0] != outf))
-    shape_error("linear", sw, b.shape(), "bias must be [out] for weight");
+    shape_error(name, sw, b.shape(), "bias must be [out] for weight");
   std::vector<int64_t> od = sx.dims();
   od.back() = outf;
   Tensor<T> out = Tensor<T>::empty(Shape(od));
-  T* py = out.data();
-  if (has_bias) {
-    auto bias = b.value().matrix(1, outf);
-    parallel_for(rows, outf, [&](int64_t r) { MatrixMap<T>(py + r * outf, 1, outf) = bias; });
-  }
-  gemm(false, true, rows, outf, in, x.value().data(), W.value().data(), has_bias, py);  // Y (+)= x W^T
+  linear_forward(x.value().data(), W.value().data(), has_bias ? b.value().data() : nullptr, rows, in, outf, relu,
+                 out.data());
   std::vector<Var<T>> inputs{x, W};
   if (has_bias) inputs.push_back(b);
-  return record_op("linear", std::move(out), inputs, [=](const Tensor<T>& g) {
+  return record_op(name, std::move(out), inputs, [=](const Tensor<T>& g_out, const Tensor<T>& y) {
+    // Through the ReLU: the gradient where the output is positive, zero elsewhere.
+    Tensor<T> masked;
+    if (relu) {
+      masked = Tensor<T>::empty(y.shape());
+      const T *py = y.data(), *pg = g_out.data();
+      T* pm = masked.data();
+      parallel_for(rows * outf, 1, [=](int64_t i) { pm[i] = py[i] > T(0) ? pg[i] : T(0); });
+    }
+    const Tensor<T>& g = relu ? masked : g_out;
     bool acc;
     if (x.requires_grad()) {
       T* gx = x.grad_buffer(acc).data();
@@ -88,6 +116,21 @@ Var<T> linear(const Var<T>& x, const Var<T>& W, const Var<T>& b = Var<T>()) {
       else gb = G.colwise().sum();
     }
   });
+}
+
+}  // namespace detail
+
+// x [..., in] times W [out, in] transposed, plus b [out] (b may be undefined: no bias).
+template <class T>
+Var<T> linear(const Var<T>& x, const Var<T>& W, const Var<T>& b = Var<T>()) {
+  return detail::linear("linear", x, W, b, false);
+}
+
+// relu(linear(x, W, b)) as one op: the ReLU runs on each output tile as the product leaves it
+// (no second pass over the output, no pre-activation kept for backward).
+template <class T>
+Var<T> linear_relu(const Var<T>& x, const Var<T>& W, const Var<T>& b = Var<T>()) {
+  return detail::linear("linear_relu", x, W, b, true);
 }
 
 }  // namespace smf
