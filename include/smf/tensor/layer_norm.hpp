@@ -3,6 +3,8 @@
 // The forward keeps each row's mean and 1/std for the backward.
 #include <cmath>
 
+#include <Eigen/Core>
+
 #include "smf/tensor/parallel.hpp"
 #include "smf/tensor/var.hpp"
 
@@ -22,11 +24,11 @@ Var<T> layer_norm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta, T ep
   T *py = out.data(), *pst = stats.data();
   parallel_for(rows, D, [=](int64_t r) {
     const T* xr = px + r * D;
-    T mu = 0, var = 0;
-    for (int64_t j = 0; j < D; ++j) mu += xr[j];
-    mu /= T(D);
-    for (int64_t j = 0; j < D; ++j) var += (xr[j] - mu) * (xr[j] - mu);
-    T rstd = T(1) / std::sqrt(var / T(D) + eps);
+    // Eigen's reductions: vectorized, with several accumulators (a plain loop is one add chain).
+    const Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> row(xr, D);
+    const T mu = row.sum() / T(D);
+    const T var = (row - mu).square().sum();
+    const T rstd = T(1) / std::sqrt(var / T(D) + eps);
     for (int64_t j = 0; j < D; ++j) py[r * D + j] = (xr[j] - mu) * rstd * pgam[j] + pbet[j];
     pst[2 * r] = mu, pst[2 * r + 1] = rstd;
   });

@@ -54,8 +54,8 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
 
 namespace detail {
 
-// Rows of x per tile of the linear layer's forward: a [256, out] output tile and its [256, in]
-// input stay in L2 while the bias is written, the product accumulates and the ReLU runs.
+// Rows of x per tile of the linear layer's forward: a [256, out] output tile stays in L2 from
+// the product to the epilogue that adds the bias and applies the ReLU.
 constexpr int64_t kLinearTileRows = 256;
 
 // Y [rows, out] = act(x [rows, in] W^T + b), act = ReLU or identity, one tile of rows at a time
@@ -66,11 +66,18 @@ void linear_forward(const T* x, const T* W, const T* b, int64_t rows, int64_t in
   parallel_for(tiles, kLinearTileRows * in * out, [=](int64_t t) {
     const int64_t r0 = t * kLinearTileRows, n = std::min(kLinearTileRows, rows - r0);
     T* yt = y + r0 * out;
-    if (b)
-      for (int64_t r = 0; r < n; ++r) std::copy(b, b + out, yt + r * out);
-    gemm(false, true, n, out, in, x + r0 * in, W, b != nullptr, yt);
-    if (relu)
-      for (int64_t i = 0; i < n * out; ++i) yt[i] = yt[i] > T(0) ? yt[i] : T(0);
+    gemm(false, true, n, out, in, x + r0 * in, W, false, yt);
+    if (!b && !relu) return;
+    // The epilogue, one pass over the tile while it is in cache: bias, then ReLU.
+    for (int64_t r = 0; r < n; ++r) {
+      T* yr = yt + r * out;
+      if (b && relu)
+        for (int64_t j = 0; j < out; ++j) yr[j] = std::max(yr[j] + b[j], T(0));
+      else if (b)
+        for (int64_t j = 0; j < out; ++j) yr[j] += b[j];
+      else
+        for (int64_t j = 0; j < out; ++j) yr[j] = std::max(yr[j], T(0));
+    }
   });
 }
 
