@@ -213,6 +213,9 @@ TEST_CASE("coherent_annotation keeps the faces that move with the keypoint") {
   joints(0, 1) = -0.02;  // core face 2: faces 0 and 1 part from it
   CHECK(smf::coherent_annotation(smf::annotation_from_joints(V0, F, joints, 0.05), joints, {V0, V1}, F).faces[0] == std::vector<int>{2});
   CHECK_THROWS_WITH_AS(smf::coherent_annotation(a, joints, {}, F), doctest::Contains("no frames"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(smf::coherent_annotation(a, joints, {V0, Eigen::MatrixXd(V0.topRows(V0.rows() - 1))}, F),
+                       doctest::Contains("frame 1 is"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(smf::coherent_annotation(a, joints, {V0}, F, -1.0), doctest::Contains("tolerance"), std::invalid_argument);
 }
 
 }  // namespace data_keypoint_annotation_test

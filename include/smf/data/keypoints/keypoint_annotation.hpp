@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -188,6 +189,16 @@ inline KeypointAnnotation coherent_annotation(const KeypointAnnotation& a, const
     throw std::invalid_argument("coherent_annotation: joints must be 22 by 3, got " + std::to_string(joints.rows()) + " by " +
                                 std::to_string(joints.cols()));
   validate_keypoint_annotation(a, int(F.rows()), "coherent_annotation");
+  if (!(tolerance >= 0) || !std::isfinite(tolerance))
+    throw std::invalid_argument("coherent_annotation: tolerance must be a finite distance >= 0, got " + std::to_string(tolerance));
+  const Eigen::Index vertices = frames[0].rows();
+  if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= vertices))
+    throw std::invalid_argument("coherent_annotation: faces index vertices 0.." + std::to_string(F.maxCoeff()) +
+                                " but frame 0 has " + std::to_string(vertices));
+  for (size_t t = 0; t < frames.size(); ++t)
+    if (frames[t].rows() != vertices || frames[t].cols() != 3)
+      throw std::invalid_argument("coherent_annotation: frame " + std::to_string(t) + " is " + std::to_string(frames[t].rows()) +
+                                  " by " + std::to_string(frames[t].cols()) + ", frame 0 " + std::to_string(vertices) + " by 3");
   using annotation_detail::centroid;
   KeypointAnnotation out;
   for (int k = 0; k < kNumKeypoints; ++k) {
