@@ -210,6 +210,9 @@ TEST_CASE("SkinningWeightNet untrained is keypoint skinning; trained on one char
     adam.step();
     net.zero_grad();
   }
+  tape<float>().clear();
+  last = skinning_weight_loss(net.forward(features, base, graph), G).item();  // the loss of the final weights
+  tape<float>().clear();
   const Eigen::MatrixXd W = net.weights(h.ch.rest, ks);
   const double ks_mse = skinned_mse(ks, ks.weights(), h.s), learned_mse = skinned_mse(ks, W, h.s);
   INFO("rms " << std::sqrt(first) << " -> " << std::sqrt(last) << " cm; keypoint skinning " << std::sqrt(ks_mse) * cm << " cm, learned "

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <type_traits>
+
 #include "nn_test_util.hpp"
 
 using namespace smf;
@@ -39,6 +41,14 @@ TEST_CASE("Linear init: Kaiming and Xavier bounds, zero init, same seed same wei
   Linear<float> nb(LinearOptions(4, 4).with_bias(false), r1);
   CHECK_FALSE(nb.bias.defined());
   CHECK(nb.named_parameters().size() == 1);
+}
+
+TEST_CASE("Linear init draws from smf::Rng itself: the weights do not depend on the standard library") {
+  static_assert(std::is_same_v<Rng, smf::Rng>);
+  Rng r(7), expected(7);
+  Linear<double> a(LinearOptions(5, 3), r);
+  const double bound = std::sqrt(6.0 / 5);
+  for (int64_t i = 0; i < 15; ++i) CHECK(a.weight.value()[i] == expected.uniform(-bound, bound));
 }
 
 TEST_CASE("SkipInitGuard: zeros without drawing, on this thread, while alive, nested") {

@@ -11,12 +11,14 @@
 #include <utility>
 #include <vector>
 
+#include "smf/io/rng.hpp"
 #include "smf/tensor.hpp"
 
 namespace smf::nn {
 
-// The generator every initializer draws from: one seed gives the same parameters everywhere.
-using Rng = std::mt19937_64;
+// The generator every initializer draws from: smf::Rng (io/rng.hpp), whose numbers do not depend
+// on the standard library, so one seed gives the same parameters everywhere.
+using Rng = smf::Rng;
 
 template <class T>
 class Module {

@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cstring>
 #include <random>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "smf/io/rng.hpp"
 #include "smf/tensor/buffer_pool.hpp"
 #include "smf/tensor/shape.hpp"
 
@@ -54,19 +56,29 @@ class Tensor {
     std::copy(values.begin(), values.end(), t.data_);
     return t;
   }
-  // Normal(0, stddev) entries from a caller-owned generator (deterministic for a seed).
-  template <class Rng>
-  static Tensor randn(const Shape& shape, Rng& rng, T stddev = T(1)) {
-    std::normal_distribution<double> dist{0.0, double(stddev)};
+  // Normal(0, stddev) and uniform [lo, hi) entries from a caller-owned generator (deterministic
+  // for a seed). smf::Rng draws its own numbers, the same with every standard library; any other
+  // generator goes through std:: distributions, whose output the standard leaves to the library.
+  template <class Generator>
+  static Tensor randn(const Shape& shape, Generator& rng, T stddev = T(1)) {
     Tensor t = empty(shape);
-    for (int64_t i = 0; i < t.numel(); ++i) t.data_[i] = T(dist(rng));
+    if constexpr (std::is_same_v<Generator, Rng>) {
+      for (int64_t i = 0; i < t.numel(); ++i) t.data_[i] = T(double(stddev) * rng.normal());
+    } else {
+      std::normal_distribution<double> dist{0.0, double(stddev)};
+      for (int64_t i = 0; i < t.numel(); ++i) t.data_[i] = T(dist(rng));
+    }
     return t;
   }
-  template <class Rng>
-  static Tensor uniform(const Shape& shape, Rng& rng, T lo, T hi) {
-    std::uniform_real_distribution<double> dist{double(lo), double(hi)};
+  template <class Generator>
+  static Tensor uniform(const Shape& shape, Generator& rng, T lo, T hi) {
     Tensor t = empty(shape);
-    for (int64_t i = 0; i < t.numel(); ++i) t.data_[i] = T(dist(rng));
+    if constexpr (std::is_same_v<Generator, Rng>) {
+      for (int64_t i = 0; i < t.numel(); ++i) t.data_[i] = T(rng.uniform(double(lo), double(hi)));
+    } else {
+      std::uniform_real_distribution<double> dist{double(lo), double(hi)};
+      for (int64_t i = 0; i < t.numel(); ++i) t.data_[i] = T(dist(rng));
+    }
     return t;
   }
 
