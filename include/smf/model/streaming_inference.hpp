@@ -27,6 +27,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "smf/data/keypoints/keypoint_annotation.hpp"
@@ -177,25 +178,33 @@ class StreamingInference {
       k.weight.assign(size_t(k.J.size(0)), T(0));
       return k;
     };
-    // The window that starts at block a and runs over b (null at the end of the motion).
+    // The window that starts at block a and runs over b (null at the end of the motion), a face
+    // chunk at a time: the chunk's frames are gathered from both blocks and its weighted
+    // correctives go straight back into them (no window-sized copy of J or of the correctives).
     auto window = [&](Block& a, Block* b) {
       const int64_t la = a.J.size(0), lb = b ? b->J.size(0) : 0, F = target_.num_faces();
-      Tensor<T> J = Tensor<T>::empty({la + lb, F, 9});
-      std::copy_n(a.J.data(), la * F * 9, J.data());
-      if (b) std::copy_n(b->J.data(), lb * F * 9, J.data() + la * F * 9);
       std::vector<T> w(size_t(la + lb));
       for (int64_t u = 0; u < la + lb; ++u) w[size_t(u)] = std::min(T(u) + T(0.5), T(2 * H - u) - T(0.5)) / T(H);
-      Tensor<T> C(J.shape());  // weighted correctives of the window
+      auto frame_of = [&](int64_t u) -> std::pair<Block*, int64_t> { return u < la ? std::make_pair(&a, u) : std::make_pair(b, u - la); };
       std::vector<TemporalState<T>>& chain = state[(a.start / H) % 2];
       for (size_t i = 0; i < chain.size(); ++i) {
-        const Tensor<T> Jc = take_chunk(J, i);
-        add_chunk(C, i, model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], chain[i], motion(a.start, la + lb)).value(), Jc, &w);
+        const int64_t c0 = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - c0;
+        Tensor<T> Jc = Tensor<T>::empty({la + lb, m, 9});
+        for (int64_t u = 0; u < la + lb; ++u) {
+          const auto [k, v] = frame_of(u);
+          std::copy_n(k->J.data() + (v * F + c0) * 9, m * 9, Jc.data() + u * m * 9);
+        }
+        const Tensor<T> out = model_.temporal->forward(Var<T>::constant(Jc), target_.J0[i], chain[i], motion(a.start, la + lb)).value();
+        for (int64_t u = 0; u < la + lb; ++u) {
+          const auto [k, v] = frame_of(u);
+          const T s = w[size_t(u)], *po = out.data() + u * m * 9, *pj = Jc.data() + u * m * 9;
+          T* corr = k->corr.data() + (v * F + c0) * 9;
+          for (int64_t j = 0; j < m * 9; ++j) corr[j] += s * (po[j] - pj[j]);
+        }
       }
       for (int64_t u = 0; u < la + lb; ++u) {
-        Block& k = u < la ? a : *b;
-        const int64_t v = u < la ? u : u - la;
-        k.weight[size_t(v)] += w[size_t(u)];
-        for (int64_t j = 0; j < F * 9; ++j) k.corr[v * F * 9 + j] += C[u * F * 9 + j];
+        const auto [k, v] = frame_of(u);
+        k->weight[size_t(v)] += w[size_t(u)];
       }
     };
     auto finish = [&](Block& k) {
