@@ -2,8 +2,8 @@
 // gemm: the one matrix product behind matmul and linear. Row-major, contiguous operands:
 //   C [M, N] (+)= op(A) op(B),  op(A) [M, K], op(B) [K, N]; op transposes when asked.
 // float goes to oneDNN's sgemm when smf is built with it (SMF_HAVE_ONEDNN: on this project's
-// AVX-512 machines 1.5-2x Eigen's GEMM on the model's shapes, eval/speed/gemm_backends.md);
-// double, and every build without oneDNN, to Eigen's GEMM.
+// Zen 5 machine 1.5-2x Eigen's GEMM on the model's shapes; bench_inference's "peer" line prints
+// both, eval/speed/inference.txt); double, and every build without oneDNN, to Eigen's GEMM.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
