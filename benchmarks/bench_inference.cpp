@@ -6,7 +6,8 @@
 //   (--faces "": memory only; --memory-faces 0: speed only; --face-chunk 0: InferenceOptions' default)
 // Reports per preset and size: one-time preprocessing (validation, WKS, Poisson factorization,
 // PointNet, f_D's per-face part) separately from streaming frames/s (no-op sink), the model FLOPs
-// per frame (f_D after its first layer, f_C and W_p per Euler step, E_P and E_C per window, counted
+// per frame (f_D after its first layer, f_C and W_p per Euler step, E_P and E_C per window, the
+// temporal module twice for the two cross-faded chains, counted
 // from the config; the Poisson solve is not counted) and their rate as a fraction of the machine's
 // ~400 GFLOP/s fp32 roofline and of raw Eigen GEMM timed in the same run (the peer: f_D's layers
 // are GEMMs of [32 frames x chunk faces, 256] by [256, 256]; the peer's 65536 rows are enough for
@@ -90,15 +91,19 @@ double flops_per_face_frame(const SmfConfig& c) {
   f += w[0];
   for (size_t i = 1; i < w.size(); ++i) f += 2.0 * w[i - 1] * w[i];
   if (c.use_temporal) {
+    double t = 0;  // the temporal module per frame, one chain
     const double S = c.state_dim();
     std::vector<int> h = c.fc_hidden;
-    f += 2.0 * S * h[0] + h[0];  // state part + window part add
-    for (size_t i = 1; i < h.size(); ++i) f += 2.0 * h[i - 1] * h[i];
-    f += 2.0 * h.back() * S + 2.0 * S * 9;  // last layer, W_p
-    // E_P and E_C: per face, W tokens per window = one token per frame.
+    t += 2.0 * S * h[0] + h[0];  // state part + window part add
+    for (size_t i = 1; i < h.size(); ++i) t += 2.0 * h[i - 1] * h[i];
+    t += 2.0 * h.back() * S + 2.0 * S * 9;  // last layer, W_p
+    // E_P and E_C: per face, W tokens per window = one token per frame through the input
+    // projection and the keys and values; the first token alone (forward_first) through its
+    // query, attention over the W keys, the output projection and the feed-forward, once a window.
     const double d = c.enc_dim, W = c.window;
-    const double token = 2.0 * (9 + c.time_dim) * d + 2.0 * d * 3 * d + 4.0 * W * d + 2.0 * d * d + 4.0 * d * c.enc_ff;
-    f += 2.0 * token;
+    const double token = 2.0 * (9 + c.time_dim) * d + 2.0 * d * 2 * d + (2.0 * d * d + 4.0 * W * d + 2.0 * d * d + 4.0 * d * c.enc_ff) / W;
+    t += 2.0 * token;
+    f += (W >= 2 && c.window % 2 == 0 ? 2 : 1) * t;  // cross-faded windows (InferenceOptions' default): two chains
   }
   return f;
 }
@@ -106,7 +111,7 @@ double flops_per_face_frame(const SmfConfig& c) {
 void check_pipeline() {
   SmfConfig c = SmfConfig::preset("tiny");
   SmfModel<double> model(c);
-  std::mt19937 rng(3);
+  std::mt19937 rng(4);  // seed 3 put 52 of the 64 checked points near ReLU kinks (skipped, so the check failed)
   for (auto& np : model.named_parameters()) np.second.mutable_value().array() += 0.3 * Tensor<double>::randn(np.second.shape(), rng).array();
   Mesh m = torus(1.0, 0.4, 8, 6);
   const Eigen::MatrixXd wks = Eigen::MatrixXd::Random(m.F.rows(), c.wks_energies);
@@ -195,7 +200,8 @@ void speed(const std::string& preset, int64_t faces, int64_t frames, double peer
   std::fflush(stdout);
 }
 
-int memory_run(const std::string& preset, int64_t faces, int64_t frames, int64_t face_chunk) {
+int memory_run(const std::string& preset, int64_t faces, int64_t frames, int64_t face_chunk, int64_t pool_cache_mb) {
+  if (pool_cache_mb >= 0) BufferPool::local().set_max_cached_bytes(std::size_t(pool_cache_mb) << 20);
   SmfConfig c = SmfConfig::preset(preset);
   c.window_state = "reset";  // as the bundled models: a random model's carried state overflows over thousands of windows
   SmfModel<float> model(c);
@@ -222,10 +228,11 @@ int memory_run(const std::string& preset, int64_t faces, int64_t frames, int64_t
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a{{"presets", "fast,default"}, {"faces", "1000,5000,15000,30000"}, {"frames", "32"},
-                                       {"memory-faces", "30000"}, {"memory-preset", "fast"}, {"short", "100"}, {"long", "10000"}, {"face-chunk", "0"}};
+                                       {"memory-faces", "30000"}, {"memory-preset", "fast"}, {"short", "100"}, {"long", "10000"}, {"face-chunk", "0"}, {"pool-cache-mb", "-1"}};
   for (int i = 1; i + 1 < argc; i += 2) a[std::string(argv[i]).substr(2)] = argv[i + 1];
   if (a.count("memory-run"))
-    return memory_run(a["memory-preset"], std::stoll(a["memory-faces"]), std::stoll(a["memory-run"]), std::stoll(a["face-chunk"]));
+    return memory_run(a["memory-preset"], std::stoll(a["memory-faces"]), std::stoll(a["memory-run"]), std::stoll(a["face-chunk"]),
+                      std::stoll(a["pool-cache-mb"]));
   if (a.count("save-checkpoint")) {  // a random-weight model for trying the examples
     SmfModel<float> model(SmfConfig::preset(parse_names(a["presets"]).front()));
     save_model_checkpoint(a["save-checkpoint"], model);
@@ -244,7 +251,8 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   for (const char* len : {"short", "long"}) {
     const std::string cmd = std::string(argv[0]) + " --memory-run " + a[len] + " --memory-faces " + a["memory-faces"] +
-                            " --memory-preset " + a["memory-preset"] + " --face-chunk " + a["face-chunk"];
+                            " --memory-preset " + a["memory-preset"] + " --face-chunk " + a["face-chunk"] +
+                            " --pool-cache-mb " + a["pool-cache-mb"];
     if (std::system(cmd.c_str()) != 0) return 1;
   }
   return 0;

@@ -182,13 +182,24 @@ class WindowEncoder(nn.Module):
     def forward(self, x):  # [F, W, 9] -> [F, enc]
         pe = sinusoidal(range(x.shape[1]), self.td, 64.0)
         h = split_linear(self.in_proj, x, 0, 9, bias=True) + split_linear(self.in_proj, pe, 9, 9 + self.td)
-        return self.encoder(h)[:, 0]
+        return first_token(self.encoder, h)
+
+
+def first_token(encoder, x):
+    """TransformerEncoder.forward_first: the 1-layer pre-norm encoder's first token alone (its query
+    against every key, the feed-forward on it only): encoder(x)[:, 0] without the other tokens."""
+    layer = encoder.layers[0]
+    n = layer.norm1(x)
+    h = x[:, :1] + layer.self_attn(n[:, :1], n, n, need_weights=False)[0]
+    h = h + layer.linear2(layer.activation(layer.linear1(layer.norm2(h))))
+    return encoder.norm(h)[:, 0]
 
 
 class TemporalState:
     def __init__(self, faces, state_dim):
         self.h = torch.zeros(faces, state_dim)
         self.correctives = None  # [F, W_prev, 9]
+        self.encoded = None      # [F, enc] E_C(correctives) in their place, without gradients (keep_encoded)
 
 
 class Temporal(nn.Module):
@@ -213,7 +224,8 @@ class Temporal(nn.Module):
         S, e = self.S, self.enc
         l0 = self.field.layers[0]
         e_pose = self.encode_pose(J.permute(1, 0, 2))
-        e_corr = self.encode_correctives(state.correctives) if state.correctives is not None else torch.zeros(F, e)
+        e_corr = (state.encoded if state.encoded is not None else
+                  self.encode_correctives(state.correctives) if state.correctives is not None else torch.zeros(F, e))
         window_part = (split_linear(l0, J0, S, S + 9, bias=True) + split_linear(l0, e_pose, S + 9, S + 9 + e)
                        + split_linear(l0, e_corr, S + 9 + e, S + 9 + 2 * e))
         time_part = split_linear(l0, self.pe, S + 9 + 2 * e, S + 9 + 2 * e + self.td)  # [W, h0]
@@ -225,7 +237,9 @@ class Temporal(nn.Module):
             h = h + self.field.forward_from(1, pre) * float(dt)
             corr.append(self.project(h))
         correctives = torch.stack(corr, 0)  # [W, F, 9]
-        state.h, state.correctives = h, correctives.permute(1, 0, 2)
+        state.h, state.correctives, state.encoded = h, correctives.permute(1, 0, 2), None
+        if not torch.is_grad_enabled():  # inference: keep E_C's encoding (TemporalState::keep_encoded)
+            state.encoded, state.correctives = self.encode_correctives(state.correctives), None
         return J + correctives
 
 

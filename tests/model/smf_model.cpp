@@ -146,6 +146,32 @@ TEST_CASE("temporal_frame_input and temporal_motion_input: f_C driven frame by f
   CHECK_THROWS_WITH_AS(tm.forward(J, J0, state), doctest::Contains("needs the window's keypoint displacements"), ShapeError);
 }
 
+TEST_CASE("a temporal state that keeps E_C's encoding (inference) gives the same windows") {
+  SmfConfig c = SmfConfig::preset("tiny");
+  nn::Rng init(4);
+  TemporalModule<double> tm(c, init);
+  for (auto& np : tm.named_parameters()) np.second.mutable_value().array() += smf::test::randn(np.second.shape(), 0.3).array();
+  const int64_t F = 3;
+  auto J = Var<double>::constant(smf::test::randn({c.window, F, 9})), J0 = Var<double>::constant(smf::test::randn({F, 9}));
+  TemporalState<double> recorded = tm.initial_state(F), plain = tm.initial_state(F);
+  plain.keep_encoded = true;
+  Tensor<double> a[3], b[3];
+  for (int w = 0; w < 3; ++w) a[w] = tm.forward(J, J0, recorded).value();
+  CHECK(recorded.correctives.defined());
+  CHECK(!recorded.encoded.defined());
+  for (int w = 0; w < 3; ++w) b[w] = tm.forward(J, J0, plain).value();
+  // without gradients the correctives are kept by default, for training's warm-up windows
+  TemporalState<double> warm = tm.initial_state(F);
+  {
+    NoGradGuard guard;
+    tm.forward(J, J0, warm);
+  }
+  CHECK(warm.correctives.defined());
+  CHECK(!plain.correctives.defined());
+  REQUIRE(plain.encoded.shape() == Shape{F, c.enc_dim});
+  for (int w = 0; w < 3; ++w) CHECK((a[w].array() - b[w].array()).abs().maxCoeff() < 1e-14);
+}
+
 TEST_CASE("at initialization f_D and W_p are zero: the pipeline reproduces the rest pose") {
   SmfConfig c = SmfConfig::preset("tiny");
   SmfModel<double> model(c);

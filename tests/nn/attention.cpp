@@ -9,25 +9,26 @@ using smf::test::Vd;
 
 namespace {
 // Plain per-head softmax(Q K^T / sqrt(dh)) V, one sequence and one head at a time, three loops.
+// q [..., Tq, d], k and v [..., Tk, d], mask [..., Tk].
 Tensor<double> naive_attention(const Tensor<double>& q, const Tensor<double>& k, const Tensor<double>& v, int heads,
                                const Tensor<double>& mask) {
-  const int64_t Tn = q.shape()[-2], d = q.shape()[-1], dh = d / heads, B = q.numel() / (Tn * d);
+  const int64_t Tq = q.shape()[-2], Tk = k.shape()[-2], d = q.shape()[-1], dh = d / heads, B = q.numel() / (Tq * d);
   Tensor<double> out(q.shape());
   for (int64_t b = 0; b < B; ++b)
     for (int h = 0; h < heads; ++h)
-      for (int64_t i = 0; i < Tn; ++i) {
-        std::vector<double> s(Tn, 0.0), p(Tn, 0.0);
+      for (int64_t i = 0; i < Tq; ++i) {
+        std::vector<double> s(Tk, 0.0), p(Tk, 0.0);
         double mx = -1e300, z = 0;
-        for (int64_t j = 0; j < Tn; ++j) {
-          for (int64_t c = 0; c < dh; ++c) s[j] += q[(b * Tn + i) * d + h * dh + c] * k[(b * Tn + j) * d + h * dh + c];
+        for (int64_t j = 0; j < Tk; ++j) {
+          for (int64_t c = 0; c < dh; ++c) s[j] += q[(b * Tq + i) * d + h * dh + c] * k[(b * Tk + j) * d + h * dh + c];
           s[j] /= std::sqrt(double(dh));
-          if (!mask.defined() || mask[b * Tn + j] != 0) mx = std::max(mx, s[j]);
+          if (!mask.defined() || mask[b * Tk + j] != 0) mx = std::max(mx, s[j]);
         }
-        for (int64_t j = 0; j < Tn; ++j)
-          if (!mask.defined() || mask[b * Tn + j] != 0) z += (p[j] = std::exp(s[j] - mx));
-        for (int64_t j = 0; j < Tn; ++j)
+        for (int64_t j = 0; j < Tk; ++j)
+          if (!mask.defined() || mask[b * Tk + j] != 0) z += (p[j] = std::exp(s[j] - mx));
+        for (int64_t j = 0; j < Tk; ++j)
           for (int64_t c = 0; c < dh; ++c)
-            if (z > 0) out[(b * Tn + i) * d + h * dh + c] += p[j] / z * v[(b * Tn + j) * d + h * dh + c];
+            if (z > 0) out[(b * Tq + i) * d + h * dh + c] += p[j] / z * v[(b * Tk + j) * d + h * dh + c];
       }
   return out;
 }
@@ -59,6 +60,14 @@ TEST_CASE("attention matches a naive per-head reference, with and without a key 
   auto q4 = randn({2, 3, 4, 6});
   auto c4 = Var<double>::constant(q4);
   CHECK(max_abs_diff(attention(c4, c4, c4, 3).value(), naive_attention(q4, q4, q4, 3, {})) < 1e-12);
+  // Fewer queries than keys (a sequence's first token attending to all of it).
+  auto qf = randn({3, 2, 8});
+  auto cqf = Var<double>::constant(qf);
+  for (int heads : {1, 4}) {
+    CHECK(max_abs_diff(attention(cqf, ck, cv, heads).value(), naive_attention(qf, k, v, heads, {})) < 1e-12);
+    Tensor<double> mask = padding_mask(3, 5, {5, 2, 1});
+    CHECK(max_abs_diff(attention(cqf, ck, cv, heads, mask).value(), naive_attention(qf, k, v, heads, mask)) < 1e-12);
+  }
 }
 
 TEST_CASE("attention passes gradcheck w.r.t. q, k and v, with and without a mask") {
@@ -67,6 +76,9 @@ TEST_CASE("attention passes gradcheck w.r.t. q, k and v, with and without a mask
   Tensor<double> mask = padding_mask(3, 4, {4, 2, 1});
   auto fm = [&](const Vd& v) { return attention(v[0], v[1], v[2], 3, mask); };
   SMF_CHECK_GRAD(fm, {randn({3, 4, 6}), randn({3, 4, 6}), randn({3, 4, 6})});
+  // One query per sequence against four keys, with a mask on the keys.
+  SMF_CHECK_GRAD(f, {randn({3, 1, 6}), randn({3, 4, 6}), randn({3, 4, 6})});
+  SMF_CHECK_GRAD(fm, {randn({3, 1, 6}), randn({3, 4, 6}), randn({3, 4, 6})});
   // q = k = v: one input used three times accumulates three gradients.
   SMF_CHECK_GRAD([](const Vd& v) { return attention(v[0], v[0], v[0], 1); }, {randn({2, 5, 3})});
   // The composed-op version (the benchmark's peer) through its own ops' backward.
@@ -86,9 +98,13 @@ TEST_CASE("attention with every key masked gives zeros, not NaN") {
 
 TEST_CASE("attention reports bad shapes with both shapes") {
   auto a = Var<double>::constant(randn({2, 3, 4})), b = Var<double>::constant(randn({2, 3, 5}));
-  CHECK_THROWS_WITH_AS(attention(a, b, a, 2), "attention: q and k differ: [2, 3, 4] and [2, 3, 5]", ShapeError);
+  CHECK_THROWS_WITH_AS(attention(a, b, b, 2), "attention: k must be q's shape but for its token count; q and k [2, 3, 4] and [2, 3, 5]",
+                       ShapeError);
+  CHECK_THROWS_WITH_AS(attention(a, a, b, 2), "attention: k and v differ: [2, 3, 4] and [2, 3, 5]", ShapeError);
+  auto other_lead = Var<double>::constant(randn({3, 3, 4}));
+  CHECK_THROWS_AS(attention(a, other_lead, other_lead, 2), ShapeError);
   CHECK_THROWS_WITH_AS(attention(a, a, a, 3), "attention: d = 4 of [2, 3, 4] is not divisible by heads = 3", ShapeError);
   CHECK_THROWS_WITH_AS(attention(a, a, a, 2, Tensor<double>({2, 4})),
-                       "attention: key_mask must be q's shape without d; q and key_mask [2, 3, 4] and [2, 4]", ShapeError);
+                       "attention: key_mask must be k's shape without d; k and key_mask [2, 3, 4] and [2, 4]", ShapeError);
   CHECK_THROWS_AS(attention(Var<double>::constant(randn({4})), a, a, 1), ShapeError);
 }

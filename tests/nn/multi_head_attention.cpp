@@ -35,3 +35,16 @@ TEST_CASE("MultiHeadAttention passes gradcheck w.r.t. input and parameters, with
   Tensor<double> mask = Tensor<double>::from({2, 3}, {1, 1, 0, 1, 0, 0});
   SMF_CHECK_MODULE_GRAD(mha, {randn({2, 3, 4})}, [&](const Vd& v) { return mha(v[0], mask); });
 }
+
+TEST_CASE("MultiHeadAttention::attend: some tokens' queries against all keys, and its gradcheck") {
+  Rng rng(8);
+  MultiHeadAttention<double> mha(MultiHeadAttentionOptions(4, 2), rng);
+  test::randomize_parameters(mha);
+  auto x = Var<double>::constant(randn({3, 5, 4}));
+  auto first = mha.attend(slice(x, 1, 0, 1), x);  // [3, 1, 4]
+  REQUIRE(first.shape() == Shape{3, 1, 4});
+  CHECK((first.value().array() - slice(mha(x), 1, 0, 1).value().array()).abs().maxCoeff() < 1e-14);
+  SMF_CHECK_MODULE_GRAD(mha, {randn({2, 1, 4}), randn({2, 3, 4})}, [&](const Vd& v) { return mha.attend(v[0], v[1]); });
+  CHECK_THROWS_WITH_AS(mha.attend(Var<double>::constant(randn({3, 1, 6})), x),
+                       "MultiHeadAttention: input must be [..., T, 4], got [3, 1, 6]", ShapeError);
+}

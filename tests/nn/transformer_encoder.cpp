@@ -42,6 +42,28 @@ TEST_CASE("TransformerEncoder stacks named layers and a final norm, and passes g
   CHECK(bare.named_parameters().back().first == "layers.0.linear2.bias");
 }
 
+TEST_CASE("forward_first is the first token of forward, for a layer and a stack, and passes gradcheck") {
+  Rng rng(17);
+  TransformerEncoderLayer<double> layer(TransformerEncoderLayerOptions(8, 2, 16), rng);
+  test::randomize_parameters(layer);
+  auto x = Var<double>::constant(randn({3, 5, 8}));
+  Tensor<double> mask = Tensor<double>::from({3, 5}, {1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 0, 1, 0, 1});
+  for (const Tensor<double>& m : {Tensor<double>(), mask}) {
+    const auto first = layer.forward_first(x, m);
+    REQUIRE(first.shape() == Shape{3, 1, 8});
+    CHECK((first.value().array() - slice(layer(x, m), 1, 0, 1).value().array()).abs().maxCoeff() < 1e-13);
+  }
+  TransformerEncoder<double> enc(TransformerEncoderOptions(TransformerEncoderLayerOptions(4, 2, 8), 2), rng);
+  test::randomize_parameters(enc);
+  auto y = Var<double>::constant(randn({2, 4, 4}));
+  CHECK((enc.forward_first(y).value().array() - slice(enc(y), 1, 0, 1).value().array()).abs().maxCoeff() < 1e-13);
+  SMF_CHECK_MODULE_GRAD(layer, {randn({2, 3, 8})}, [&](const Vd& v) { return layer.forward_first(v[0]); });
+  SMF_CHECK_MODULE_GRAD(enc, {randn({2, 3, 4})}, [&](const Vd& v) { return enc.forward_first(v[0]); });
+  // one sequence (rank 2): the token axis is the first
+  auto z = Var<double>::constant(randn({5, 8}));
+  CHECK((layer.forward_first(z).value().array() - slice(layer(z), 0, 0, 1).value().array()).abs().maxCoeff() < 1e-13);
+}
+
 namespace {
 // Toy sequence task: every token must output sum_j x_j / sqrt(T) of its sequence of scalars,
 // which needs attention across tokens (a per-token model cannot beat MSE (T-1)/T = 0.875).

@@ -227,7 +227,10 @@ class StreamingInference {
   std::vector<TemporalState<T>> initial_states() const {
     std::vector<TemporalState<T>> s(target_.fd_part.size());
     if (model_.temporal)
-      for (size_t i = 0; i < s.size(); ++i) s[i] = model_.temporal->initial_state(target_.chunk_begin[i + 1] - target_.chunk_begin[i]);
+      for (size_t i = 0; i < s.size(); ++i) {
+        s[i] = model_.temporal->initial_state(target_.chunk_begin[i + 1] - target_.chunk_begin[i]);
+        s[i].keep_encoded = true;  // E_C's [chunk, enc] instead of the [chunk, W, 9] correctives
+      }
     return s;
   }
 
@@ -266,13 +269,14 @@ class StreamingInference {
   }
 
   // The corrected Jacobians J [w, F, 9] of frames [start, start + w) and their prior: the rest
-  // gate (SmfModel::gate_correction), one Poisson solve, placement, the target's units, each frame to the sink.
+  // gate and the corrective's filter (in place, correct_in_place), one Poisson solve, placement,
+  // the target's units, each frame to the sink. J is overwritten.
   // smoothed [F, 9]: the filtered correction of the frame before `start` (empty before the first)
-  void emit(const Tensor<T>& J, const Var<T>& prior, const T* g0, int64_t start, const FrameSink& sink, Tensor<T>& smoothed) const {
-    const int64_t w = J.size(0), F = J.size(1), V = target_.num_vertices(), KD = model_.config.motion_dim();
-    Var<T> Jg = model_.gate_correction(Var<T>::constant(J), prior, target_.inputs.J0.value());
-    if (model_.config.corrective_smoothing > 0) Jg = Var<T>::constant(smooth_correction(Jg.value(), prior, smoothed));
-    const Tensor<T> X = poisson_solve(target_.inputs.solver, reshape(Jg, {w, F, 3, 3})).value();  // [w, V, 3]
+  void emit(Tensor<T>& J, const Var<T>& prior, const T* g0, int64_t start, const FrameSink& sink, Tensor<T>& smoothed) const {
+    const int64_t w = J.size(0), V = target_.num_vertices(), KD = model_.config.motion_dim();
+    if (prior.defined()) correct_in_place(J, prior, smoothed);
+    Tensor<T> X = Tensor<T>::empty({w, V, 3});
+    target_.inputs.solver->solve(J.data(), w, X.data());  // J [w, F, 3, 3] as poisson_solve takes it
     Eigen::MatrixXd out(V, 3);
     for (int64_t t = 0; t < w; ++t) {
       ConstMatrixMap<T> Xt(X.data() + t * V * 3, V, 3);
@@ -282,23 +286,29 @@ class StreamingInference {
     }
   }
 
-  // J [w, F, 9] corrected Jacobians, prior [w, F, P] -> J^S + c_s frame by frame (config.corrective_smoothing)
-  Tensor<T> smooth_correction(const Tensor<T>& J, const Var<T>& prior, Tensor<T>& smoothed) const {
-    const int64_t w = J.size(0), F9 = J.size(1) * 9, P = prior.shape()[2];
-    const T a = T(model_.config.corrective_smoothing);
-    const Tensor<T>& S = prior.value();
-    Tensor<T> out = J;
-    if (smoothed.numel() != F9) {  // the first frame: c_s(0) = c(0)
-      smoothed = Tensor<T>::empty({J.size(1), 9});
-      for (int64_t j = 0; j < F9; ++j) smoothed[j] = J[j] - S[(j / 9) * P + j % 9];
-    }
+  // J [w, F, 9] -> J^S + c in place, with J^S the prior's Jacobians [w, F, 9 of P] and c the
+  // correction J - J^S: times the rest gate g (SmfModel::gate_correction's, config.rest_gate), then
+  // filtered over frames (config.corrective_smoothing a: c_s(t) = a c_s(t-1) + (1 - a) c(t) from
+  // c_s(0) = c(0); `smoothed` [F, 9] carries c_s from window to window).
+  void correct_in_place(Tensor<T>& J, const Var<T>& prior, Tensor<T>& smoothed) const {
+    const SmfConfig& c = model_.config;
+    const bool gate = c.rest_gate > 0, smooth = c.corrective_smoothing > 0;
+    if (!gate && !smooth) return;
+    const int64_t w = J.size(0), F = J.size(1), F9 = F * 9, P = prior.shape()[2];
+    const Tensor<T> sliced = P == 9 ? Tensor<T>() : slice(prior, 2, 0, 9).value();  // the local corrective's J^S part
+    const Tensor<T>& JS = P == 9 ? prior.value() : sliced;
+    const Tensor<T> g = gate ? model_.rest_gate(JS, target_.inputs.J0.value()).value() : Tensor<T>();  // [w, F, 1]
+    const T a = T(c.corrective_smoothing);
+    const bool first = smooth && smoothed.numel() != F9;  // the motion's first frame
+    if (first) smoothed = Tensor<T>::empty({F, 9});
     for (int64_t t = 0; t < w; ++t)
       for (int64_t j = 0; j < F9; ++j) {
-        const T js = S[(t * F9 / 9 + j / 9) * P + j % 9];
-        smoothed[j] = a * smoothed[j] + (T(1) - a) * (J[t * F9 + j] - js);
-        out[t * F9 + j] = js + smoothed[j];
+        const int64_t i = t * F9 + j;
+        T corr = J[i] - JS[i];
+        if (gate) corr *= g[t * F + j / 9];
+        if (smooth) corr = smoothed[j] = (first && t == 0 ? corr : a * smoothed[j] + (T(1) - a) * corr);
+        J[i] = JS[i] + corr;
       }
-    return out;
   }
 
   void check_motion(const Tensor<T>& gamma) const {

@@ -15,7 +15,7 @@
 //   h_k by Euler (or midpoint/RK4), one step per frame, dt = 1 / W
 //   J^C_k = W_p h_k                               (Linear 9 + A -> 9, zero at init)
 // and the window's final Jacobians are J + J^C. Each encoder is Linear([9, PE]) -> a 1-layer
-// pre-norm transformer over the window's tokens -> the first token.
+// pre-norm transformer over the window's tokens -> the first token (computed alone: forward_first).
 #include <algorithm>
 
 #include "smf/model/config.hpp"
@@ -44,8 +44,8 @@ class WindowEncoder : public nn::Module<T> {
     const int64_t F = s[0], W = s[1];
     Var<T> pe = Var<T>::constant(nn::sinusoidal_encoding<T>(W, time_dim_, 0.0, 64.0).reshaped({1, W, time_dim_}));
     auto p = split_linear_parts(in_proj, {x, pe}, {9, time_dim_});
-    Var<T> h = encoder(p[0] + p[1]);                          // [F, W, enc]
-    return reshape(slice(h, 1, 0, 1), {F, h.shape()[2]});    // first token
+    Var<T> h = encoder.forward_first(p[0] + p[1]);  // [F, 1, enc]: the first token, all that is read
+    return reshape(h, {F, h.shape()[2]});
   }
   Var<T> operator()(const Var<T>& x) const { return forward(x); }
 
@@ -61,10 +61,16 @@ template <class T>
 struct TemporalState {
   Var<T> h;            // [F, 9 + A] ODE state
   Var<T> correctives;  // [F, W_prev, 9] J^C of the previous window (undefined before the first)
+  Var<T> encoded;      // [F, enc] E_C(correctives) in their place, with keep_encoded
+  // Keep E_C's encoding of each window's correctives instead of them (StreamingInference): the same
+  // e_C, W_prev * 9 / enc times smaller. Training leaves it off: it encodes them in the next window,
+  // so that E_C's parameters get their gradient there (also after warm-up windows run without).
+  bool keep_encoded = false;
   // Cuts the gradient path into earlier windows (truncated backpropagation).
   void detach() {
     if (h.defined()) h = h.detach();
     if (correctives.defined()) correctives = correctives.detach();
+    if (encoded.defined()) encoded = encoded.detach();
   }
 };
 
@@ -100,8 +106,9 @@ class TemporalModule : public nn::Module<T> {
       shape_error("TemporalModule", "state does not match " + std::to_string(F) + " faces; use initial_state()");
     const int64_t enc = config_.enc_dim;
     Var<T> e_pose = encode_pose(permute(J, {1, 0, 2}));  // [F, enc]
-    Var<T> e_corr = state.correctives.defined() ? encode_correctives(state.correctives)
-                                                : Var<T>::constant(Tensor<T>({F, enc}));
+    Var<T> e_corr = state.encoded.defined()       ? state.encoded
+                    : state.correctives.defined() ? encode_correctives(state.correctives)
+                                                  : Var<T>::constant(Tensor<T>({F, enc}));
     // f_C's first layer: the window's part once, the time part per step, the state part per face.
     std::vector<int64_t> widths{config_.state_dim(), 9, enc, enc, config_.time_dim};
     const size_t frame_slot = widths.size(), motion_slot = frame_slot + (config_.temporal_frame_input ? 1 : 0);
@@ -140,6 +147,8 @@ class TemporalModule : public nn::Module<T> {
     Var<T> correctives = stack(corr, 0);                         // [W, F, 9]
     state.h = states.back();
     state.correctives = permute(correctives, {1, 0, 2});         // [F, W, 9]
+    state.encoded = Var<T>();
+    if (state.keep_encoded) state.encoded = encode_correctives(state.correctives), state.correctives = Var<T>();
     return J + correctives;
   }
 

@@ -1,15 +1,17 @@
 #pragma once
-// attention: fused multi-head scaled dot-product self-attention, softmax(Q K^T / sqrt(dh)) V per
-// head, as one tape op. q, k, v are [..., T, d] with d = heads * dh; head h owns channels
-// [h*dh, (h+1)*dh) of every token. Every leading index b is one independent sequence (a mesh face,
-// a batch element), and the (b, head) pairs run in parallel.
+// attention: fused multi-head scaled dot-product attention, softmax(Q K^T / sqrt(dh)) V per head,
+// as one tape op. q is [..., Tq, d], k and v [..., Tk, d] with the same leading dimensions and
+// d = heads * dh; head h owns channels [h*dh, (h+1)*dh) of every token. Tq = Tk is self-attention;
+// Tq < Tk lets a few queries (a sequence's first token, when only it is read) attend to all keys.
+// Every leading index b is one independent sequence (a mesh face, a batch element), and the
+// (b, head) pairs run in parallel.
 //
 // The forward keeps only each row's log-sum-exp; the backward recomputes the probabilities
-// (as flash attention does), so the tape holds O(T) per head instead of O(T^2):
+// (as flash attention does), so the tape holds O(Tq) per head instead of O(Tq Tk):
 //   P = exp(S - lse),  dV = P^T dO,  dP = dO V^T,  dS = P * (dP - rowsum(dO * O)),
 //   dQ = dS K / sqrt(dh),  dK = dS^T Q / sqrt(dh).
 //
-// key_mask (optional, [..., T], q's shape without its last dimension): key j of sequence b takes
+// key_mask (optional, [..., Tk], k's shape without its last dimension): key j of sequence b takes
 // part iff key_mask[b, j] != 0 (a key padding mask). A query whose keys are all masked gets a zero
 // output and zero gradients, never NaN.
 #include <cmath>
@@ -43,22 +45,25 @@ template <class T>
 Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t heads,
                  const Tensor<T>& key_mask = Tensor<T>()) {
   const Shape& s = q.shape();
+  const Shape& sk = k.shape();
   if (s.rank() < 2) shape_error("attention", "q must be [..., T, d], got " + s.str());
-  if (k.shape() != s) shape_error("attention", s, k.shape(), "q and k differ:");
-  if (v.shape() != s) shape_error("attention", s, v.shape(), "q and v differ:");
-  const int64_t Tn = s[-2], d = s[-1];
+  if (v.shape() != sk) shape_error("attention", sk, v.shape(), "k and v differ:");
+  std::vector<int64_t> lead = s.dims(), lead_k = sk.dims();
+  if (sk.rank() != s.rank() || sk[-1] != s[-1] || (lead.resize(lead.size() - 2), lead_k.resize(lead_k.size() - 2), lead != lead_k))
+    shape_error("attention", s, sk, "k must be q's shape but for its token count; q and k");
+  const int64_t Tq = s[-2], Tk = sk[-2], d = s[-1];
   if (heads <= 0 || d % heads)
     shape_error("attention", "d = " + std::to_string(d) + " of " + s.str() + " is not divisible by heads = " +
                                  std::to_string(heads));
-  const int64_t dh = d / heads, B = Tn * d != 0 ? s.numel() / (Tn * d) : 0;
+  const int64_t dh = d / heads, B = Tq * d != 0 ? s.numel() / (Tq * d) : 0;
   const bool masked = key_mask.defined();
   if (masked) {
-    std::vector<int64_t> md = s.dims();
+    std::vector<int64_t> md = sk.dims();
     md.pop_back();
-    if (key_mask.shape() != Shape(md)) shape_error("attention", s, key_mask.shape(), "key_mask must be q's shape without d; q and key_mask");
+    if (key_mask.shape() != Shape(md)) shape_error("attention", sk, key_mask.shape(), "key_mask must be k's shape without d; k and key_mask");
   }
   const T scale = T(1) / std::sqrt(T(dh));
-  const bool small = Tn <= detail::kSmallAttention && dh <= detail::kSmallAttention;
+  const bool small = Tq <= detail::kSmallAttention && Tk <= detail::kSmallAttention && dh <= detail::kSmallAttention;
   auto product = [small](auto&& dst, const auto& a, const auto& b) {
     if (small) dst = a.lazyProduct(b);
     else dst.noalias() = a * b;
@@ -70,23 +75,23 @@ Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t head
   const T neg_inf = -std::numeric_limits<T>::infinity();
 
   Tensor<T> out = Tensor<T>::empty(s);
-  Tensor<T> lse = Tensor<T>::empty(Shape{B, heads, Tn});  // log-sum-exp of each row's scores
+  Tensor<T> lse = Tensor<T>::empty(Shape{B, heads, Tq});  // log-sum-exp of each row's scores
   {
     const T *pq = q.value().data(), *pk = k.value().data(), *pv = v.value().data();
     const T* pm = masked ? key_mask.data() : nullptr;
     T *po = out.data(), *pl = lse.data();
-    parallel_for(B * heads, Tn * Tn * dh, [=](int64_t bh) {
-      const int64_t b = bh / heads, h = bh % heads, off = b * Tn * d + h * dh;
-      detail::ConstHeadMap<T> Q(pq + off, Tn, dh, Eigen::OuterStride<>(d)), K(pk + off, Tn, dh, Eigen::OuterStride<>(d)),
-          V(pv + off, Tn, dh, Eigen::OuterStride<>(d));
-      detail::HeadMap<T> O(po + off, Tn, dh, Eigen::OuterStride<>(d));
-      MatrixRM<T>& S = detail::attention_scratch<T>(0, Tn, Tn);  // [T, T] scores, then probabilities
+    parallel_for(B * heads, Tq * Tk * dh, [=](int64_t bh) {
+      const int64_t b = bh / heads, h = bh % heads, off = b * Tq * d + h * dh, off_k = b * Tk * d + h * dh;
+      const Eigen::OuterStride<> st(d);
+      detail::ConstHeadMap<T> Q(pq + off, Tq, dh, st), K(pk + off_k, Tk, dh, st), V(pv + off_k, Tk, dh, st);
+      detail::HeadMap<T> O(po + off, Tq, dh, st);
+      MatrixRM<T>& S = detail::attention_scratch<T>(0, Tq, Tk);  // [Tq, Tk] scores, then probabilities
       product(S, scale * Q, K.transpose());
       if (pm)
-        for (int64_t j = 0; j < Tn; ++j)
-          if (pm[b * Tn + j] == T(0)) S.col(j).setConstant(neg_inf);
-      T* l = pl + bh * Tn;
-      for (int64_t i = 0; i < Tn; ++i) {
+        for (int64_t j = 0; j < Tk; ++j)
+          if (pm[b * Tk + j] == T(0)) S.col(j).setConstant(neg_inf);
+      T* l = pl + bh * Tq;
+      for (int64_t i = 0; i < Tq; ++i) {
         auto row = S.row(i).array();
         const T m = row.maxCoeff();
         if (m == neg_inf) {  // every key masked: zero output, and lse = +inf zeroes P in the backward
@@ -104,44 +109,44 @@ Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t head
   }
 
   return record_op("attention", std::move(out), {q, k, v},
-                   [q, k, v, heads, key_mask, lse = std::move(lse), B, Tn, d, dh, scale, product, add_product](const Tensor<T>& g,
-                                                                                        const Tensor<T>& o) {
+                   [q, k, v, heads, key_mask, lse = std::move(lse), B, Tq, Tk, d, dh, scale, product, add_product](const Tensor<T>& g,
+                                                                                            const Tensor<T>& o) {
     const T *pq = q.value().data(), *pk = k.value().data(), *pv = v.value().data(), *pg = g.data(), *po = o.data();
     const T *pl = lse.data(), *pm = key_mask.defined() ? key_mask.data() : nullptr;
     // Gradients are taken (allocated) here, outside the parallel loop.
     T* gq = q.requires_grad() ? q.grad().data() : nullptr;
     T* gk = k.requires_grad() ? k.grad().data() : nullptr;
     T* gv = v.requires_grad() ? v.grad().data() : nullptr;
-    parallel_for(B * heads, Tn * Tn * dh, [=](int64_t bh) {
-      const int64_t b = bh / heads, h = bh % heads, off = b * Tn * d + h * dh;
+    parallel_for(B * heads, Tq * Tk * dh, [=](int64_t bh) {
+      const int64_t b = bh / heads, h = bh % heads, off = b * Tq * d + h * dh, off_k = b * Tk * d + h * dh;
       const Eigen::OuterStride<> st(d);
-      detail::ConstHeadMap<T> Q(pq + off, Tn, dh, st), K(pk + off, Tn, dh, st), V(pv + off, Tn, dh, st),
-          G(pg + off, Tn, dh, st), O(po + off, Tn, dh, st);
-      MatrixRM<T>& P = detail::attention_scratch<T>(0, Tn, Tn);
-      MatrixRM<T>& dS = detail::attention_scratch<T>(1, Tn, Tn);
+      detail::ConstHeadMap<T> Q(pq + off, Tq, dh, st), K(pk + off_k, Tk, dh, st), V(pv + off_k, Tk, dh, st),
+          G(pg + off, Tq, dh, st), O(po + off, Tq, dh, st);
+      MatrixRM<T>& P = detail::attention_scratch<T>(0, Tq, Tk);
+      MatrixRM<T>& dS = detail::attention_scratch<T>(1, Tq, Tk);
       product(P, scale * Q, K.transpose());
-      P.array().colwise() -= Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>(pl + bh * Tn, Tn);
+      P.array().colwise() -= Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>(pl + bh * Tq, Tq);
       P.array() = P.array().exp();
       if (pm)
-        for (int64_t j = 0; j < Tn; ++j)
-          if (pm[b * Tn + j] == T(0)) P.col(j).setZero();
+        for (int64_t j = 0; j < Tk; ++j)
+          if (pm[b * Tk + j] == T(0)) P.col(j).setZero();
       if (gv) {
-        detail::HeadMap<T> dV(gv + off, Tn, dh, st);
+        detail::HeadMap<T> dV(gv + off_k, Tk, dh, st);
         add_product(dV, P.transpose(), G);
       }
       if (!gq && !gk) return;
       product(dS, G, V.transpose());  // dP
-      for (int64_t i = 0; i < Tn; ++i) {
+      for (int64_t i = 0; i < Tq; ++i) {
         const T Di = G.row(i).dot(O.row(i));
-        T *ds = dS.data() + i * Tn, *p = P.data() + i * Tn;
-        for (int64_t j = 0; j < Tn; ++j) ds[j] = p[j] * (ds[j] - Di) * scale;
+        T *ds = dS.data() + i * Tk, *p = P.data() + i * Tk;
+        for (int64_t j = 0; j < Tk; ++j) ds[j] = p[j] * (ds[j] - Di) * scale;
       }
       if (gq) {
-        detail::HeadMap<T> dQ(gq + off, Tn, dh, st);
+        detail::HeadMap<T> dQ(gq + off, Tq, dh, st);
         add_product(dQ, dS, K);
       }
       if (gk) {
-        detail::HeadMap<T> dK(gk + off, Tn, dh, st);
+        detail::HeadMap<T> dK(gk + off_k, Tk, dh, st);
         add_product(dK, dS.transpose(), Q);
       }
     });

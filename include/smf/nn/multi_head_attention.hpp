@@ -1,6 +1,8 @@
 #pragma once
 // MultiHeadAttention: self-attention over the token axis of x [..., T, d]:
 //   out_proj(attention(q_proj(x), k_proj(x), v_proj(x)))
+// and attend(queries [..., Tq, d], x): the same for some of x's tokens only (their queries against
+// all of x's keys), as when only the first token's output is read.
 // with the fused kernel of attention.hpp. Every leading index is its own sequence, so one call
 // attends over time for every mesh face at once ([F, W, d]). Projections are Xavier-initialized.
 #include "smf/nn/attention.hpp"
@@ -33,10 +35,15 @@ class MultiHeadAttention : public Module<T> {
 
   // x [..., T, dim]; key_mask (optional) [..., T], nonzero = attend to that token.
   Var<T> forward(const Var<T>& x, const Tensor<T>& key_mask = Tensor<T>()) const {
-    if (x.shape().rank() < 2 || x.shape()[-1] != options_.dim)
-      shape_error("MultiHeadAttention", "input must be [..., T, " + std::to_string(options_.dim) + "], got " +
-                                            x.shape().str());
-    return out_proj(attention(q_proj(x), k_proj(x), v_proj(x), options_.heads, key_mask));
+    return attend(x, x, key_mask);
+  }
+  // queries [..., Tq, dim] (typically tokens of x), x [..., T, dim] -> [..., Tq, dim].
+  Var<T> attend(const Var<T>& queries, const Var<T>& x, const Tensor<T>& key_mask = Tensor<T>()) const {
+    for (const Var<T>* a : {&queries, &x})
+      if (a->shape().rank() < 2 || a->shape()[-1] != options_.dim)
+        shape_error("MultiHeadAttention", "input must be [..., T, " + std::to_string(options_.dim) + "], got " +
+                                              a->shape().str());
+    return out_proj(attention(q_proj(queries), k_proj(x), v_proj(x), options_.heads, key_mask));
   }
   Var<T> operator()(const Var<T>& x, const Tensor<T>& key_mask = Tensor<T>()) const { return forward(x, key_mask); }
   const MultiHeadAttentionOptions& options() const { return options_; }

@@ -34,6 +34,12 @@ class TransformerEncoder : public Module<T> {
     for (auto& l : layers_) x = l->forward(x, key_mask);
     return norm_ ? norm_->forward(x) : x;
   }
+  // x [..., T, dim] -> [..., 1, dim], forward(x)'s first token: the last layer computes it alone.
+  Var<T> forward_first(Var<T> x, const Tensor<T>& key_mask = Tensor<T>()) const {
+    for (size_t i = 0; i + 1 < layers_.size(); ++i) x = layers_[i]->forward(x, key_mask);
+    x = layers_.back()->forward_first(x, key_mask);
+    return norm_ ? norm_->forward(x) : x;
+  }
   Var<T> operator()(const Var<T>& x, const Tensor<T>& key_mask = Tensor<T>()) const { return forward(x, key_mask); }
   TransformerEncoderLayer<T>& layer(std::size_t i) { return *layers_.at(i); }
   std::size_t num_layers() const { return layers_.size(); }

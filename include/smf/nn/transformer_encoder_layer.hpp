@@ -2,6 +2,8 @@
 // TransformerEncoderLayer, pre-norm (Xiong et al. 2020; stable without warm-up):
 //   x = x + attn(norm1(x), key_mask)
 //   x = x + linear2(act(linear1(norm2(x))))
+// forward_first: the first token's output alone ([..., 1, dim]): its query against every key, and
+// the feed-forward on that token only; what the other tokens' outputs would cost is never spent.
 #include "smf/nn/activation.hpp"
 #include "smf/nn/layer_norm.hpp"
 #include "smf/nn/multi_head_attention.hpp"
@@ -38,6 +40,14 @@ class TransformerEncoderLayer : public Module<T> {
   // x [..., T, dim] -> [..., T, dim].
   Var<T> forward(const Var<T>& x, const Tensor<T>& key_mask = Tensor<T>()) const {
     Var<T> h = add(x, attn(norm1(x), key_mask));
+    return add(h, linear2(activate(linear1(norm2(h)), options_.activation)));
+  }
+  // x [..., T, dim] -> [..., 1, dim], equal to forward(x)'s first token.
+  Var<T> forward_first(const Var<T>& x, const Tensor<T>& key_mask = Tensor<T>()) const {
+    if (x.shape().rank() < 2) shape_error("TransformerEncoderLayer", "input must be [..., T, dim], got " + x.shape().str());
+    const int token_axis = int(x.shape().rank()) - 2;
+    const Var<T> n = norm1(x);
+    Var<T> h = add(slice(x, token_axis, 0, 1), attn.attend(slice(n, token_axis, 0, 1), n, key_mask));
     return add(h, linear2(activate(linear1(norm2(h)), options_.activation)));
   }
   Var<T> operator()(const Var<T>& x, const Tensor<T>& key_mask = Tensor<T>()) const { return forward(x, key_mask); }
