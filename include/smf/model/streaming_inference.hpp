@@ -98,13 +98,18 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   t.rest_keypoints = keypoint_positions(scaled, a);
   t.cross_fade_windows = opt.cross_fade_windows;
   NoGradGuard guard;
-  MeshFeatures<T> mf = model.mesh_features(t.inputs);
   for (int64_t b = 0; b < F; b += opt.face_chunk) t.chunk_begin.push_back(b);
   t.chunk_begin.push_back(F);
-  for (size_t i = 0; i + 1 < t.chunk_begin.size(); ++i) {
-    t.fd_part.push_back(slice(mf.fd_part, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
-    t.J0.push_back(slice(t.inputs.J0, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
+  {
+    MeshFeatures<T> mf = model.mesh_features(t.inputs);
+    for (size_t i = 0; i + 1 < t.chunk_begin.size(); ++i) {
+      t.fd_part.push_back(slice(mf.fd_part, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
+      t.J0.push_back(slice(t.inputs.J0, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
+    }
   }
+  // PointNet's [F, hidden] activations are of sizes the frames never ask for: their cached blocks
+  // would stay resident for the whole motion (~70 MB at 30k faces).
+  BufferPool::local().release_cached();
   return t;
 }
 
