@@ -50,6 +50,28 @@ TEST_CASE("gradients through a 10-step integration pass gradcheck, for every met
   }
 }
 
+TEST_CASE("integrate_each visits the states integrate returns, in order, and passes gradcheck") {
+  const V p{Var<double>::constant(randn({2, 3})), Var<double>::constant(randn({4, 5}, 0.5)), Var<double>::constant(randn({4})),
+            Var<double>::constant(randn({3, 4}, 0.5)), Var<double>::constant(randn({2, 2}))};
+  auto rate = [&](const Var<double>& h, double t) { return field(p, h, t); };
+  const auto states = ode::integrate(ode::Method::rk4, rate, p[0], 0.0, 0.1, 6);
+  int visits = 0;
+  const Var<double> last = ode::integrate_each(ode::Method::rk4, rate, p[0], 0.0, 0.1, 6, [&](int k, const Var<double>& h) {
+    CHECK(k == ++visits);
+    CHECK((h.value().array() - states[size_t(k - 1)].value().array()).abs().maxCoeff() == 0.0);
+  });
+  CHECK(visits == 6);
+  CHECK((last.value().array() - states.back().value().array()).abs().maxCoeff() == 0.0);
+  // the visited states' sum (as the temporal module projects each one) through the steps' backward
+  auto f = [](const V& q) {
+    Var<double> total;
+    ode::integrate_each(ode::Method::euler, [&](const Var<double>& h, double t) { return field(q, h, t); }, q[0], 0.0, 0.1, 5,
+                        [&](int, const Var<double>& h) { total = total.defined() ? total + h : h; });
+    return total;
+  };
+  SMF_CHECK_GRAD(f, {randn({2, 3}), randn({4, 5}, 0.5), randn({4}), randn({3, 4}, 0.5), randn({2, 2})});
+}
+
 TEST_CASE("with a truncation horizon, the gradient is that of the last segment from its (fixed) start, which passes gradcheck") {
   // 8 steps, horizon 3: the state is cut before steps 3 and 6, so the output's gradient is the one
   // of steps 6-7 started from h_6 held fixed.

@@ -59,7 +59,8 @@ class WindowEncoder : public nn::Module<T> {
 // What carries from one window to the next.
 template <class T>
 struct TemporalState {
-  Var<T> h;            // [F, 9 + A] ODE state
+  Var<T> h;            // [F, 9 + A] ODE state (window_state "carry" only)
+  int64_t faces = 0;   // F
   Var<T> correctives;  // [F, W_prev, 9] J^C of the previous window (undefined before the first)
   Var<T> encoded;      // [F, enc] E_C(correctives) in their place, with keep_encoded
   // Keep E_C's encoding of each window's correctives instead of them (StreamingInference): the same
@@ -91,8 +92,13 @@ class TemporalModule : public nn::Module<T> {
     this->register_module("project", project);
   }
 
+  // window_state "reset" keeps no h: every window starts from 0 (h would be [F, 9 + A] per chain
+  // of windows, 64 MB at 30k faces with the default sizes, never read).
   TemporalState<T> initial_state(int64_t num_faces) const {
-    return {Var<T>::constant(Tensor<T>({num_faces, int64_t(config_.state_dim())})), Var<T>()};
+    TemporalState<T> s;
+    if (carries_state()) s.h = Var<T>::constant(Tensor<T>({num_faces, int64_t(config_.state_dim())}));
+    s.faces = num_faces;
+    return s;
   }
 
   // J [W, F, 9] (this window's f_D Jacobians; W may be shorter than the window for the last one),
@@ -102,7 +108,7 @@ class TemporalModule : public nn::Module<T> {
     const Shape& s = J.shape();
     if (s.rank() != 3 || s[2] != 9) shape_error("TemporalModule", "Jacobians must be [W, F, 9], got " + s.str());
     const int64_t W = s[0], F = s[1];
-    if (!state.h.defined() || state.h.shape() != Shape{F, int64_t(config_.state_dim())})
+    if (state.faces != F || (carries_state() && (!state.h.defined() || state.h.shape() != Shape{F, int64_t(config_.state_dim())})))
       shape_error("TemporalModule", "state does not match " + std::to_string(F) + " faces; use initial_state()");
     const int64_t enc = config_.enc_dim;
     Var<T> e_pose = encode_pose(permute(J, {1, 0, 2}));  // [F, enc]
@@ -140,12 +146,12 @@ class TemporalModule : public nn::Module<T> {
       if (motion_part.defined()) pre = pre + frame_at(motion_part, double(t) * W_full());  // [1, h0] broadcast
       return field.forward_from(1, pre);  // [F, 9 + A]
     };
-    Var<T> h0 = config_.window_state == "reset" ? Var<T>::constant(Tensor<T>(state.h.shape())) : state.h;
-    std::vector<Var<T>> states = ode::integrate(method_, rate, h0, T(0), T(1) / T(W_full()), int(W));
-    std::vector<Var<T>> corr;
-    for (const Var<T>& h : states) corr.push_back(project(h));  // [F, 9] each
+    Var<T> h0 = carries_state() ? state.h : Var<T>::constant(Tensor<T>({F, int64_t(config_.state_dim())}));
+    std::vector<Var<T>> corr;  // [F, 9] each: W_p h_k, the states themselves not kept
+    corr.reserve(size_t(W));
+    Var<T> last = ode::integrate_each(method_, rate, h0, T(0), T(1) / T(W_full()), int(W), [&](int, const Var<T>& h) { corr.push_back(project(h)); });
+    if (carries_state()) state.h = last;
     Var<T> correctives = stack(corr, 0);                         // [W, F, 9]
-    state.h = states.back();
     state.correctives = permute(correctives, {1, 0, 2});         // [F, W, 9]
     state.encoded = Var<T>();
     if (state.keep_encoded) state.encoded = encode_correctives(state.correctives), state.correctives = Var<T>();
@@ -158,6 +164,7 @@ class TemporalModule : public nn::Module<T> {
 
  private:
   int64_t W_full() const { return config_.window; }
+  bool carries_state() const { return config_.window_state != "reset"; }
   // z [W, M] -> [W, 3M]: [z, W dz, W^2 d2z] of displacements z, central differences, ends clamped
   Var<T> motion_with_derivatives(const Var<T>& z) const {
     const int64_t W = z.shape()[0];

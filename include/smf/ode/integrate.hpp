@@ -4,6 +4,9 @@
 // the state every that many steps (truncated backpropagation for long sequences).
 //   step(method, f, h, t, dt)                      -> h(t + dt)
 //   integrate(method, f, h0, t0, dt, steps, ...)   -> the states h_1 .. h_steps
+//   integrate_each(method, f, h0, t0, dt, steps, visit, ...) -> h_steps, visit(k, h_k) on the way
+//                                                   (the states are not kept: without gradients each
+//                                                   is freed once the next is taken)
 // f: (const Var<T>& h, T t) -> Var<T> of h's shape; anything it conditions on is captured.
 #include <stdexcept>
 #include <string>
@@ -51,15 +54,22 @@ Var<T> step(Method method, F&& f, const Var<T>& h, T t, T dt) {
 }
 
 // horizon > 0: the state is detached after every `horizon` steps, so no gradient flows further back.
+// visit(int k, const Var<T>& h_k) for k = 1 .. steps; returns h_steps.
+template <class T, class F, class Visit>
+Var<T> integrate_each(Method method, F&& f, Var<T> h, T t0, T dt, int steps, Visit&& visit, int horizon = 0) {
+  for (int k = 0; k < steps; ++k) {
+    if (horizon > 0 && k > 0 && k % horizon == 0) h = h.detach();
+    h = step(method, f, h, t0 + T(k) * dt, dt);
+    visit(k + 1, h);
+  }
+  return h;
+}
+
 template <class T, class F>
 std::vector<Var<T>> integrate(Method method, F&& f, Var<T> h, T t0, T dt, int steps, int horizon = 0) {
   std::vector<Var<T>> states;
   states.reserve(steps);
-  for (int k = 0; k < steps; ++k) {
-    if (horizon > 0 && k > 0 && k % horizon == 0) h = h.detach();
-    h = step(method, f, h, t0 + T(k) * dt, dt);
-    states.push_back(h);
-  }
+  integrate_each(method, f, std::move(h), t0, dt, steps, [&](int, const Var<T>& s) { states.push_back(s); }, horizon);
   return states;
 }
 
