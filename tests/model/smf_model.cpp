@@ -146,6 +146,32 @@ TEST_CASE("temporal_frame_input and temporal_motion_input: f_C driven frame by f
   CHECK_THROWS_WITH_AS(tm.forward(J, J0, state), doctest::Contains("needs the window's keypoint displacements"), ShapeError);
 }
 
+TEST_CASE("mesh_parts: f_D's per-face part chunk by chunk equals mesh_features' rows, with and without the skinning prior") {
+  for (const char* prior : {"rest", "skinning"}) {
+    SmfConfig c = SmfConfig::preset("tiny");
+    c.deformation_prior = prior;
+    SmfModel<double> model(c);
+    for (auto& np : model.named_parameters()) np.second.mutable_value().array() += smf::test::randn(np.second.shape(), 0.3).array();
+    const Mesh mesh = tiny_mesh();
+    const Eigen::MatrixXd wks = Eigen::MatrixXd::Random(mesh.F.rows(), c.wks_energies);
+    const KeypointAnnotation a = smf::test::spread_annotation(int(mesh.F.rows()));
+    MeshInputs<double> m = make_mesh_inputs<double>(mesh, wks, nullptr, c.skinning_prior() ? &a : nullptr);
+    const int64_t F = m.num_faces();
+    const Tensor<double> whole = model.mesh_features(m).fd_part.value();
+    const std::vector<int64_t> chunks{0, 3, F / 2, F};
+    const auto parts = model.mesh_parts(m, chunks);
+    REQUIRE(parts.size() == 3);
+    const int64_t h0 = whole.shape()[1];
+    double diff = 0;
+    for (size_t i = 0; i < 3; ++i) {
+      REQUIRE(parts[i].shape() == Shape{chunks[i + 1] - chunks[i], h0});
+      for (int64_t j = 0; j < parts[i].numel(); ++j) diff = std::max(diff, std::abs(parts[i].value()[j] - whole[chunks[i] * h0 + j]));
+    }
+    CAPTURE(prior);
+    CHECK(diff < 1e-12);
+  }
+}
+
 TEST_CASE("a temporal state that keeps E_C's encoding (inference) gives the same windows") {
   SmfConfig c = SmfConfig::preset("tiny");
   nn::Rng init(4);

@@ -35,6 +35,24 @@ TEST_CASE("PointNet equals the head MLP over [local, broadcast global max]") {
                        "PointNet: input must be [N, 3] or [B, N, 3] with N >= 1, got [7, 4]", ShapeError);
 }
 
+TEST_CASE("PointNet over a point set in parts: the parts' pooled max, then each part's head") {
+  Rng rng(14);
+  PointNet<double> pn(PointNetOptions(3, 2).with_local({4}).with_global({5}).with_head_hidden({6}), rng);
+  test::randomize_parameters(pn);
+  auto x = Var<double>::constant(randn({9, 3}));
+  const Tensor<double> whole = pn(x).value();
+  auto a = pn.local(slice(x, 0, 0, 4)), b = pn.local(slice(x, 0, 4, 9));
+  Tensor<double> glob = pn.pooled(a).value();
+  glob.array() = glob.array().max(pn.pooled(b).value().array());
+  const auto g = Var<double>::constant(glob);
+  const Tensor<double> top = pn.head_from(a, g).value(), bottom = pn.head_from(b, g).value();
+  for (int64_t i = 0; i < 8; ++i) CHECK(top[i] == doctest::Approx(whole[i]).epsilon(1e-12));
+  for (int64_t i = 0; i < 10; ++i) CHECK(bottom[i] == doctest::Approx(whole[8 + i]).epsilon(1e-12));
+  // a part's own pool alone is not the whole's (the test can tell the two apart)
+  CHECK((pn.head_from(a, pn.pooled(a)).value().array() - top.array()).abs().maxCoeff() > 1e-9);
+  SMF_CHECK_MODULE_GRAD(pn, {randn({4, 3}), randn({1, 5})}, [&](const Vd& v) { return pn.head_from(pn.local(v[0]), v[1]); });
+}
+
 TEST_CASE("PointNet passes gradcheck w.r.t. input and parameters (away from max ties)") {
   Rng rng(13);
   PointNet<double> pn(PointNetOptions(3, 2).with_local({4}).with_global({5}).with_head_hidden({4}), rng);

@@ -94,11 +94,32 @@ class SmfModel : public nn::Module<T> {
   }
 
   MeshFeatures<T> mesh_features(const MeshInputs<T>& m) const {
-    if (m.face_inputs.shape()[1] != config.face_input_dim())
-      shape_error("SmfModel", "mesh inputs have " + std::to_string(m.face_inputs.shape()[1]) +
-                                  " features per face, the model takes " + std::to_string(config.face_input_dim()));
+    check_face_inputs(m);
     Var<T> C = features(m.face_inputs);
     return {C, deformation.mesh_part(m.J0, C)};
+  }
+
+  // mesh_features(m).fd_part's rows [chunk_begin[i], chunk_begin[i + 1]) for each face chunk i,
+  // without gradients (inference): PointNet's global feature pooled chunk by chunk, then each
+  // chunk's head and f_D part, so that no [F, hidden] activation is ever whole.
+  std::vector<Var<T>> mesh_parts(const MeshInputs<T>& m, const std::vector<int64_t>& chunk_begin) const {
+    check_face_inputs(m);
+    NoGradGuard guard;
+    const size_t n = chunk_begin.size() - 1;
+    std::vector<Var<T>> loc(n), parts;
+    Tensor<T> glob;  // [1, ng]
+    for (size_t i = 0; i < n; ++i) {
+      loc[i] = features.local(slice(m.face_inputs, 0, chunk_begin[i], chunk_begin[i + 1]));
+      const Tensor<T> g = features.pooled(loc[i]).value();
+      if (i == 0) glob = g;
+      else glob.array() = glob.array().max(g.array());
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const Var<T> C = features.head_from(loc[i], Var<T>::constant(glob));
+      parts.push_back(deformation.mesh_part(slice(m.J0, 0, chunk_begin[i], chunk_begin[i + 1]), C));
+      loc[i] = Var<T>();
+    }
+    return parts;
   }
 
   TemporalState<T> initial_state(const MeshInputs<T>& m) const {
@@ -142,6 +163,12 @@ class SmfModel : public nn::Module<T> {
         g[t * F + f] = T(d2 / (d2 + e2));
       }
     return Var<T>::constant(std::move(g));
+  }
+
+  void check_face_inputs(const MeshInputs<T>& m) const {
+    if (m.face_inputs.shape()[1] != config.face_input_dim())
+      shape_error("SmfModel", "mesh inputs have " + std::to_string(m.face_inputs.shape()[1]) +
+                                  " features per face, the model takes " + std::to_string(config.face_input_dim()));
   }
 
   // Parameters trained in stage 2 (everything but the Kinetic Codes and the skinning weights).

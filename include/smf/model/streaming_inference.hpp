@@ -5,7 +5,7 @@
 // Once per target (InferenceTarget, prepare_inference_target):
 //   validate the mesh (degenerate faces dropped: the annotation is renumbered to match), scale it
 //   to config.character_height (Y extent) for the network, MeshInputs (WKS, Poisson factor, J0),
-//   PointNet features C and f_D's per-face first-layer part, cut into face chunks, and the
+//   PointNet features C and f_D's per-face first-layer part, chunk by chunk (SmfModel::mesh_parts), and the
 //   keypoint-face placement.
 // Once per motion: the Kinetic Codes of the whole motion ([T, K*D]: tiny).
 // Then window by window (W = config.window frames): the skinning prior's Jacobians of the window
@@ -100,15 +100,10 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   NoGradGuard guard;
   for (int64_t b = 0; b < F; b += opt.face_chunk) t.chunk_begin.push_back(b);
   t.chunk_begin.push_back(F);
-  {
-    MeshFeatures<T> mf = model.mesh_features(t.inputs);
-    for (size_t i = 0; i + 1 < t.chunk_begin.size(); ++i) {
-      t.fd_part.push_back(slice(mf.fd_part, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
-      t.J0.push_back(slice(t.inputs.J0, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
-    }
-  }
-  // PointNet's [F, hidden] activations are of sizes the frames never ask for: their cached blocks
-  // would stay resident for the whole motion (~70 MB at 30k faces).
+  t.fd_part = model.mesh_parts(t.inputs, t.chunk_begin);
+  for (size_t i = 0; i + 1 < t.chunk_begin.size(); ++i) t.J0.push_back(slice(t.inputs.J0, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
+  // The preprocessing's blocks (the WKS, PointNet's activations) are of sizes the frames never ask
+  // for: cached, they would stay resident for the whole motion.
   BufferPool::local().release_cached();
   return t;
 }

@@ -42,9 +42,16 @@ class PointNet : public Module<T> {
     if ((s.rank() != 2 && s.rank() != 3) || s[-1] != options_.in || s[-2] < 1)
       shape_error("PointNet", "input must be [N, " + std::to_string(options_.in) + "] or [B, N, " +
                                   std::to_string(options_.in) + "] with N >= 1, got " + s.str());
+    Var<T> loc = local(x);                // [..., N, nl]
+    return head_from(loc, pooled(loc));
+  }
+  // loc [..., N, nl] = local(x) -> the global feature [..., 1, ng]: the max over the points of
+  // global(loc). Over a point set in parts, the elementwise max of the parts' pooled features.
+  Var<T> pooled(const Var<T>& loc) const { return max(global(loc), -2, true); }
+  // loc [..., N, nl], glob [..., 1, ng] -> the head's output [..., N, out] for loc's points (glob
+  // may pool more points than loc holds: a chunk of a mesh's faces).
+  Var<T> head_from(const Var<T>& loc, const Var<T>& glob) const {
     const int64_t nl = options_.local_widths.back();
-    Var<T> loc = local(x);                          // [..., N, nl]
-    Var<T> glob = max(global(loc), -2, true);       // [..., 1, ng]
     const Linear<T>& first = head.layer(0);
     const int64_t nin = first.weight.shape()[1];
     Var<T> w_local = slice(first.weight, 1, 0, nl), w_global = slice(first.weight, 1, nl, nin);
