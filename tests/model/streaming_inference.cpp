@@ -103,6 +103,7 @@ TEST_CASE("streaming inference: two windows streamed in face chunks equal forwar
     const Tensor<double> gamma = random_motion(n, 3);
     InferenceOptions opt;
     opt.face_chunk = 7;  // 80 faces: 12 chunks, the last one short
+    opt.fd_rows = 15;    // f_D two frames at a time
     opt.cross_fade_windows = false;
     StreamingInference<double> chunked(model, mesh, a, opt);
     REQUIRE(chunked.target().fd_part.size() == 12);
@@ -187,6 +188,7 @@ TEST_CASE("streaming inference: skinning prior with the rest gate equals forward
     const KeypointAnnotation a = test::spread_annotation(int(mesh.F.rows()), 5);
     InferenceOptions opt;
     opt.face_chunk = 7;
+    opt.fd_rows = 21;    // f_D three frames at a time: the window is 3 + 1
     const int64_t n = 3 * c.window - 1;
     for (bool cross_fade : {true, false}) {
       CAPTURE(cross_fade);

@@ -44,6 +44,9 @@ struct InferenceOptions {
   // 2048 at 30k faces (bench_inference --face-chunk): default preset peak 478.7 vs 777.4 MB
   // (1 thread), 8.56 vs 8.54 frames/s; fast 23.6 vs 20.7 frames/s (2 threads).
   int64_t face_chunk = 1024;
+  // Rows (frames x faces of a chunk) per f_D pass: bounds f_D's [rows, hidden] activations within
+  // a chunk's frames (a window's 16 frames of 1024 faces would be 16 MB per activation by default).
+  int64_t fd_rows = 8192;
   std::string wks_cache_dir;  // empty: WKS not cached
   std::string source = "target mesh";  // names the mesh in error messages
   Placement placement = Placement::absolute;  // placement.hpp
@@ -62,6 +65,7 @@ struct InferenceTarget {
   std::vector<int64_t> chunk_begin;     // [chunks + 1] face ranges
   std::vector<Var<T>> fd_part, J0;      // per chunk: [chunk, h0], [chunk, 9]
   bool cross_fade_windows = true;       // InferenceOptions
+  int64_t fd_rows = 8192;               // InferenceOptions
   int64_t num_faces() const { return rest.F.rows(); }
   int64_t num_vertices() const { return rest.V.rows(); }
 };
@@ -72,6 +76,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
                                             const InferenceOptions& opt = {}, const Eigen::MatrixXd* wks = nullptr) {
   const SmfConfig& c = model.config;
   if (opt.face_chunk <= 0) throw std::invalid_argument("StreamingInference: face_chunk must be positive");
+  if (opt.fd_rows <= 0) throw std::invalid_argument("StreamingInference: fd_rows must be positive");
   if (c.num_keypoints != kNumKeypoints)
     throw std::invalid_argument("StreamingInference: the model takes " + std::to_string(c.num_keypoints) + " keypoints, annotations have " +
                                 std::to_string(kNumKeypoints));
@@ -97,6 +102,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   t.placement = KeypointPlacement(scaled, a, c.keypoint_dim, opt.placement);
   t.rest_keypoints = keypoint_positions(scaled, a);
   t.cross_fade_windows = opt.cross_fade_windows;
+  t.fd_rows = opt.fd_rows;
   NoGradGuard guard;
   for (int64_t b = 0; b < F; b += opt.face_chunk) t.chunk_begin.push_back(b);
   t.chunk_begin.push_back(F);
@@ -243,10 +249,14 @@ class StreamingInference {
     prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim), c.local_corrective());  // [w, F, 9] or none
     Tensor<T> J = Tensor<T>::empty({w, F, 9});
     for (size_t i = 0; i < target_.fd_part.size(); ++i) {
-      const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, target_.chunk_begin[i], target_.chunk_begin[i + 1]) : Var<T>();
-      const Tensor<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], zw, prior_chunk).value();  // [w, chunk, 9]
       const int64_t b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
-      for (int64_t t = 0; t < w; ++t) std::copy_n(Jc.data() + t * m * 9, m * 9, J.data() + (t * F + b) * 9);
+      const int64_t step = std::max<int64_t>(1, target_.fd_rows / m);  // frames per pass
+      for (int64_t t0 = 0; t0 < w; t0 += step) {
+        const int64_t n = std::min(step, w - t0);
+        const Var<T> prior_part = prior.defined() ? slice(slice(prior, 0, t0, t0 + n), 1, b, b + m) : Var<T>();
+        const Tensor<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], slice(zw, 0, t0, t0 + n), prior_part).value();  // [n, m, 9]
+        for (int64_t t = 0; t < n; ++t) std::copy_n(Jc.data() + t * m * 9, m * 9, J.data() + ((t0 + t) * F + b) * 9);
+      }
     }
     return J;
   }
