@@ -169,6 +169,7 @@ double gemm_gflops() {
 
 void speed(const std::string& preset, int64_t faces, int64_t frames, double peer, int64_t face_chunk) {
   SmfConfig c = SmfConfig::preset(preset);
+  c.window_state = "reset";  // as the bundled models (and memory_run)
   SmfModel<float> model(c);
   const Mesh mesh = target_of(faces);
   InferenceOptions opt;
@@ -193,10 +194,12 @@ void speed(const std::string& preset, int64_t faces, int64_t frames, double peer
   const double cpu = (cpu_seconds() - c0) / 4.0;
   const double fps = double(frames) / s;
   const double gflop = flops_per_face_frame(c) * double(mesh.F.rows()) * 1e-9;
+  char of_peer[64] = "";  // peer <= 0: not measured (peer_smf infer, whose peak memory it would set)
+  if (peer > 0) std::snprintf(of_peer, sizeof of_peer, " = %4.1f%% of the GEMM peer", 100.0 * gflop * fps / peer);
   std::printf("%-8s %6lld faces | prep %6.2f s%s | %7.2f frames/s wall (%lld frames, median of 3), %7.2f per CPU-second | "
-              "%5.2f GFLOP/frame: %5.1f GFLOP/s wall = %4.1f%% of 400 = %4.1f%% of the GEMM peer, %5.1f per CPU-second\n",
+              "%5.2f GFLOP/frame: %5.1f GFLOP/s wall = %4.1f%% of 400%s, %5.1f per CPU-second\n",
               preset.c_str(), (long long)mesh.F.rows(), prep, cached ? " (WKS cached)" : "", fps, (long long)frames,
-              double(frames) / cpu, gflop, gflop * fps, 100.0 * gflop * fps / 400.0, 100.0 * gflop * fps / peer, gflop * double(frames) / cpu);
+              double(frames) / cpu, gflop, gflop * fps, 100.0 * gflop * fps / 400.0, of_peer, gflop * double(frames) / cpu);
   std::fflush(stdout);
 }
 

@@ -12,8 +12,8 @@
 //     random). A random preset model gets N(0, noise^2) added to every parameter so that the
 //     zero-initialized output layers (f_D's last, W_p) take part in the comparison.
 //   peer_smf infer --preset P --faces N [--frames 32] [--face-chunk 0]
-//     bench_inference's speed() (streaming inference, median of 3 after a warm-up, the GEMM peer
-//     first), then the process's peak resident set (VmHWM).
+//     bench_inference's speed() (streaming inference, median of 3 after a warm-up; no GEMM peer,
+//     whose matrices would be the peak), then the process's peak resident set (VmHWM).
 //   peer_smf train --preset P [--faces 2000] [--reps 5]
 //     bench_train_step's step (window_loss, backward, Adam) on its 2k-face torus, median of reps
 //     after a warm-up, then VmHWM.
@@ -65,7 +65,9 @@ int export_run(Args& a) {
   if (a.count("checkpoint")) {
     model = load_model_checkpoint(a["checkpoint"]);
   } else {
-    model = std::make_unique<SmfModel<float>>(SmfConfig::preset(a["preset"]));
+    SmfConfig c = SmfConfig::preset(a["preset"]);
+    c.window_state = "reset";  // as the bundled models (and bench_inference's speed())
+    model = std::make_unique<SmfModel<float>>(c);
     const float noise = std::stof(a.count("noise") ? a["noise"] : "0.02");
     std::mt19937_64 rng(7);
     if (noise > 0)
@@ -158,9 +160,9 @@ int export_run(Args& a) {
 int infer_run(Args& a) {
   const std::string preset = a["preset"];
   const int64_t faces = std::stoll(a["faces"]), frames = std::stoll(a.count("frames") ? a["frames"] : "32");
-  const double peer = gemm_gflops();
-  // speed() prints bench_inference's line; run_peers.py reads its "frames/s wall" figure.
-  speed(preset, faces, frames, peer, a.count("face-chunk") ? std::stoll(a["face-chunk"]) : 0);
+  // speed() prints bench_inference's line; run_peers.py reads its "frames/s wall" figure. No GEMM
+  // peer before it: its two [65536, 256] matrices (128 MB) would be this process's peak memory.
+  speed(preset, faces, frames, 0, a.count("face-chunk") ? std::stoll(a["face-chunk"]) : 0);
   std::printf("RESULT mode=infer impl=smf preset=%s faces=%lld frames=%lld peak_mb=%.1f\n", preset.c_str(), (long long)faces,
               (long long)frames, peak_mb());
   return 0;
@@ -171,7 +173,8 @@ int train_run(Args& a) {
   const int faces_target = std::stoi(a.count("faces") ? a["faces"] : "2000");
   const int reps = std::stoi(a.count("reps") ? a["reps"] : "5");
   const Mesh mesh = torus(1.0, 0.4, faces_target / 50, 25);  // bench_train_step's
-  const SmfConfig c = SmfConfig::preset(preset);
+  SmfConfig c = SmfConfig::preset(preset);
+  c.window_state = "reset";  // as the bundled models, and as export writes it for the PyTorch side
   SmfModel<float> model(c);
   auto m = make_mesh_inputs<float>(mesh, Eigen::MatrixXd::Random(mesh.F.rows(), c.wks_energies));
   std::mt19937_64 rng(3);

@@ -217,7 +217,10 @@ class Temporal(nn.Module):
         self.pe = sinusoidal(range(self.W), self.td, 64.0)  # PE(t W) at each step's start t = k / W
 
     def initial_state(self, faces):
-        return TemporalState(faces, self.S)
+        s = TemporalState(faces, self.S)
+        if self.reset:
+            s.h = None  # window_state reset keeps no h (TemporalModule::initial_state)
+        return s
 
     def forward(self, J, J0, state):  # J [W, F, 9] -> J + J^C; state moves on
         W, F = J.shape[0], J.shape[1]
@@ -229,7 +232,7 @@ class Temporal(nn.Module):
         window_part = (split_linear(l0, J0, S, S + 9, bias=True) + split_linear(l0, e_pose, S + 9, S + 9 + e)
                        + split_linear(l0, e_corr, S + 9 + e, S + 9 + 2 * e))
         time_part = split_linear(l0, self.pe, S + 9 + 2 * e, S + 9 + 2 * e + self.td)  # [W, h0]
-        h = torch.zeros_like(state.h) if self.reset else state.h
+        h = torch.zeros(F, S) if self.reset else state.h
         dt = np.float32(1.0) / np.float32(self.W)
         corr = []
         for k in range(W):
@@ -237,7 +240,8 @@ class Temporal(nn.Module):
             h = h + self.field.forward_from(1, pre) * float(dt)
             corr.append(self.project(h))
         correctives = torch.stack(corr, 0)  # [W, F, 9]
-        state.h, state.correctives, state.encoded = h, correctives.permute(1, 0, 2), None
+        state.h = None if self.reset else h  # reset: no state kept between windows (window_state)
+        state.correctives, state.encoded = correctives.permute(1, 0, 2), None
         if not torch.is_grad_enabled():  # inference: keep E_C's encoding (TemporalState::keep_encoded)
             state.encoded, state.correctives = self.encode_correctives(state.correctives), None
         return J + correctives
@@ -423,9 +427,13 @@ class StreamingTorch:
 
     def deform(self, z, start, w):  # [w, F, 9], the prior of those frames (or None)
         prior = self.inp.prior[start:start + w] if self.inp.prior is not None else None
-        return torch.cat([self.m.deformation(self.fd_part[i], self.J0[i], z[start:start + w],
-                                             prior[:, b:e] if prior is not None else None)
-                          for i, (b, e) in enumerate(self.chunks)], 1), prior
+        out = []
+        for i, (b, e) in enumerate(self.chunks):
+            step = max(1, 8192 // (e - b))  # InferenceOptions::fd_rows: frames per f_D pass
+            out.append(torch.cat([self.m.deformation(self.fd_part[i], self.J0[i], z[start + t:start + min(t + step, w)],
+                                                     prior[t:t + step, b:e] if prior is not None else None)
+                                  for t in range(0, w, step)], 0))
+        return torch.cat(out, 1), prior
 
     def temporal_chunks(self, J, chain):  # the correctives J^C [w, F, 9] of the window J
         return torch.cat([self.m.temporal(J[:, b:e], self.J0[i], chain[i]) - J[:, b:e]
