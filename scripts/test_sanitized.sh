@@ -2,8 +2,8 @@
 # Layer test suites built with AddressSanitizer + UBSan (-O1 -g, into build-asan/) and run; any
 # sanitizer report fails the run.
 #   scripts/test_sanitized.sh [LAYER ...]     (default: io tensor nn geom ode data model eval)
-# scripts/test.sh runs it for the layers that hold the kernels and the mesh/JSON/file code (io
-# tensor nn geom ode eval); data and model take about 40 more minutes so on 2 cores (README).
+# Not part of scripts/test.sh (CI): its build would about double CI's time (README, "Fuzzing the
+# readers"); data and model take about 40 more minutes so on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 layers=("$@")
