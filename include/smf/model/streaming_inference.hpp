@@ -251,9 +251,10 @@ class StreamingInference {
     for (size_t i = 0; i < target_.fd_part.size(); ++i) {
       const int64_t b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
       const int64_t step = std::max<int64_t>(1, target_.fd_rows / m);  // frames per pass
+      const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, b, b + m) : Var<T>();  // [w, m, P]
       for (int64_t t0 = 0; t0 < w; t0 += step) {
         const int64_t n = std::min(step, w - t0);
-        const Var<T> prior_part = prior.defined() ? slice(slice(prior, 0, t0, t0 + n), 1, b, b + m) : Var<T>();
+        const Var<T> prior_part = prior_chunk.defined() && n < w ? slice(prior_chunk, 0, t0, t0 + n) : prior_chunk;
         const Tensor<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], slice(zw, 0, t0, t0 + n), prior_part).value();  // [n, m, 9]
         for (int64_t t = 0; t < n; ++t) std::copy_n(Jc.data() + t * m * 9, m * 9, J.data() + ((t0 + t) * F + b) * 9);
       }

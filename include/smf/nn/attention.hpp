@@ -48,9 +48,9 @@ Var<T> attention(const Var<T>& q, const Var<T>& k, const Var<T>& v, int64_t head
   const Shape& sk = k.shape();
   if (s.rank() < 2) shape_error("attention", "q must be [..., T, d], got " + s.str());
   if (v.shape() != sk) shape_error("attention", sk, v.shape(), "k and v differ:");
-  std::vector<int64_t> lead = s.dims(), lead_k = sk.dims();
-  if (sk.rank() != s.rank() || sk[-1] != s[-1] || (lead.resize(lead.size() - 2), lead_k.resize(lead_k.size() - 2), lead != lead_k))
-    shape_error("attention", s, sk, "k must be q's shape but for its token count; q and k");
+  bool same = sk.rank() == s.rank() && sk[-1] == s[-1];  // all but the token axis
+  for (int i = 0; same && i + 2 < s.rank(); ++i) same = sk[i] == s[i];
+  if (!same) shape_error("attention", s, sk, "k must be q's shape but for its token count; q and k");
   const int64_t Tq = s[-2], Tk = sk[-2], d = s[-1];
   if (heads <= 0 || d % heads)
     shape_error("attention", "d = " + std::to_string(d) + " of " + s.str() + " is not divisible by heads = " +
