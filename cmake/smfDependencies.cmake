@@ -24,8 +24,15 @@ if(SMF_USE_CHOLMOD AND NOT TARGET smf_cholmod)
 endif()
 
 # oneDNN: float GEMM 1.5-2x Eigen's on AVX-512 (tensor/gemm.hpp).
+# Debian's dnnl-config requires OpenCL (its GPU runtime) and fails the configure without it, QUIET
+# or not: look for OpenCL first and build on Eigen's GEMM where it is missing.
 if(SMF_USE_ONEDNN AND NOT TARGET DNNL::dnnl)
-  find_package(dnnl CONFIG QUIET)
+  find_package(OpenCL QUIET)
+  if(OpenCL_FOUND)
+    find_package(dnnl CONFIG QUIET)
+  else()
+    message(STATUS "smf: OpenCL (ocl-icd-opencl-dev) not found, so oneDNN is not used: float GEMM on Eigen")
+  endif()
 endif()
 
 if(SMF_USE_ASSIMP AND NOT TARGET assimp::assimp)

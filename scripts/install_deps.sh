@@ -7,7 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev doctest-dev libtinyobjloader-dev nlohmann-json3-dev
-          libspectra-dev libsuitesparse-dev libassimp-dev assimp-testmodels libcli11-dev libdnnl-dev)
+          libspectra-dev libsuitesparse-dev libassimp-dev assimp-testmodels libcli11-dev libdnnl-dev
+          ocl-icd-opencl-dev)  # libdnnl-dev's CMake config requires OpenCL (only recommended by the package)
 checks=false
 if [ "${1:-}" = "--output-checks" ]; then
   checks=true
