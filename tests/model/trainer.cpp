@@ -62,7 +62,9 @@ Sequence moving_blob(const std::string& motion, int T, double twist, double bend
 // A dataset of blob motions: names of the training and held-out motion sequences.
 std::string blob_dataset(const std::string& name, const std::vector<Sequence>& train, const std::vector<Sequence>& test) {
   const std::string dir = temp_dir(name);
-  nlohmann::json split = {{"seed", 0}, {"characters", {{"blob", "test"}}}, {"test_characters", nlohmann::json::array()}};
+  nlohmann::json split = {{"seed", 0}, {"characters", nlohmann::json::object()}, {"test_characters", nlohmann::json::array()}};
+  for (auto* set : {&train, &test})
+    for (const Sequence& s : *set) split["characters"][s.character] = "test";
   split["by_motion"] = {{"train", nlohmann::json::array()}, {"test", nlohmann::json::array()}};
   split["by_character"] = {{"train", nlohmann::json::array()}, {"test", nlohmann::json::array()}};
   for (auto* set : {&train, &test})
@@ -73,6 +75,15 @@ std::string blob_dataset(const std::string& name, const std::vector<Sequence>& t
     }
   std::ofstream(dir + "/split.json") << split.dump(1);
   return dir;
+}
+
+// The same motion on a wider blob: another character.
+Sequence widened(Sequence s, const std::string& motion) {
+  s.character = "wide", s.category = motion;
+  s.rest.V.col(0) *= 1.4;
+  for (Eigen::MatrixXd& X : s.frames) X.col(0) *= 1.4;
+  s.keypoints = keypoint_sequence(s.frames, s.rest.F, s.annotation);
+  return s;
 }
 
 SmfConfig small_config() {
@@ -203,6 +214,41 @@ TEST_CASE("learned skinning weights: stage 0 fits them first, is checkpointed, s
   // The priors of the training data carry the learned weights.
   const MeshInputs<float>& m = resumed.data().inputs(0);
   CHECK((m.skinning->weights() - m1->skin_weights->weights(m.rest, KeypointSkinning(m.rest, m.skinning->rest_keypoints()))).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("cross-fitted skinning priors: each training character's from a net that never saw it, cached for a resumed run") {
+  const std::string data = blob_dataset("folds", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1), moving_blob("b", 16, -0.5, 0.3, 1.0, 0.4),
+                                                  widened(moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1), "wa"),
+                                                  widened(moving_blob("b", 16, -0.5, 0.3, 1.0, 0.4), "wb")}, {});
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.deformation_prior = "skinning", c.skinning_weights = "learned", c.sw_hidden = {16};
+  const std::string out = temp_dir("folds_run");
+  TrainerOptions o = quick_options(data, out, 0, 0);
+  o.sw_steps = 30, o.sw_lr = 3e-3, o.sw_folds = 2;
+  Trainer t(c, o);
+  t.run();
+  REQUIRE(t.data().num_characters() == 2);
+  auto own = [&](Trainer& tr, int ch) {  // the model's own net's weights (trained on both characters)
+    const MeshInputs<float>& m = tr.data().character(ch).inputs;
+    return tr.model().skin_weights->weights(m.rest, KeypointSkinning(m.rest, m.skinning->rest_keypoints()));
+  };
+  std::vector<Eigen::MatrixXd> prior;
+  for (int ch = 0; ch < 2; ++ch) {
+    const TrainingCharacter& character = t.data().character(ch);
+    prior.push_back(character.inputs.skinning->weights());
+    const double off = (prior.back() - own(t, ch)).cwiseAbs().maxCoeff();
+    MESSAGE(character.name << ": cross-fitted prior " << off << " from the model's own weights");
+    CHECK(off > 1e-3);
+    CHECK((npy_to_matrix(read_npy(out + "/skinning_folds/" + character.name + ".npy")) - prior.back()).cwiseAbs().maxCoeff() == 0.0);
+  }
+  // Resumed: the priors come back from the cache exactly, the model's net unchanged.
+  o.steps = 2, o.resume = true;
+  Trainer resumed(c, o);
+  resumed.run();
+  for (int ch = 0; ch < 2; ++ch) CHECK((resumed.data().character(ch).inputs.skinning->weights() - prior[size_t(ch)]).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((own(resumed, 0) - own(t, 0)).cwiseAbs().maxCoeff() == 0.0);
+  o.sw_folds = 3;  // not the run's folds
+  CHECK_THROWS_WITH_AS(Trainer(c, o).run(), doctest::Contains("began with sw_folds 2, resumed with 3"), std::runtime_error);
 }
 
 TEST_CASE("a non-finite gradient or loss stops training naming the step and the module; the last checkpoint stays") {

@@ -5,7 +5,8 @@
 // alone, full batch on every frame of the training sequences at once (skinning_weight_net.hpp), and
 // applies its weights to every character before the other stages; its log rows hold the mean
 // squared vertex error (cm^2) and, as val_*_cm, its root. It takes no step of the step count and
-// is checkpointed at its end (a minute or two): a run stopped inside it starts afresh.
+// is checkpointed at its end (a minute or two): a run stopped inside it starts afresh. With
+// sw_folds >= 2 the training characters' priors are cross-fitted (cross_fit_skinning_weights).
 // Stage 1 trains the Kinetic Codes alone on the training sequences' keypoints (random crops of up
 // to kc_chunk frames, kc_batch per step), validated on the held-out sequences. Stage 2 freezes
 // them, caches every sequence's codes, and trains PointNet + f_D + the temporal module end to end
@@ -25,7 +26,7 @@
 // an uninterrupted run exactly. Adam with gradient-norm clipping and cosine decay lr -> lr_min.
 // A non-finite loss or gradient stops training with TrainingError naming the step and the first
 // parameter (its module path) with a non-finite gradient; the last good checkpoint stays.
-// Files in options.out: model.smfc (checkpoint, atomic), train_log.csv, wks_cache/.
+// Files in options.out: model.smfc (checkpoint, atomic), train_log.csv, wks_cache/, skinning_folds/.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,9 +34,11 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "smf/io/atomic_file.hpp"
+#include "smf/io/npy.hpp"
 #include "smf/io/rng.hpp"
 #include "smf/model/losses.hpp"
 #include "smf/model/skinning_weight_net.hpp"
@@ -51,6 +54,7 @@ struct TrainerOptions {
   int sw_steps = 1000;                 // stage 0, full batch (only with learned skinning weights)
   double sw_lr = 1e-3;
   double sw_edge_weight = 0;           // stage 0's edge-vector term (skinning_edge_loss) next to the vertex term
+  int sw_folds = 0;                    // >= 2: cross-fitted priors in training (Trainer::cross_fit_skinning_weights)
   int kc_steps = 1000, kc_batch = 8;   // stage 1 (ignored without Kinetic Codes)
   int steps = 1000;                    // stage 2
   int window_count = 1;                // backprop horizon, in windows
@@ -220,10 +224,15 @@ class Trainer {
       seconds_before = st.at("seconds").get<double>();
       summary.log = st.at("log").get<std::vector<LogRow>>();
       loss_sum = st.at("loss_sum").get<double>(), loss_count = st.at("loss_count").get<int>();
+      if (st.value("sw_folds", 0) != options_.sw_folds)
+        throw std::runtime_error(checkpoint_path() + ": the run began with sw_folds " + std::to_string(st.value("sw_folds", 0)) +
+                                 ", resumed with " + std::to_string(options_.sw_folds));
       data_->apply_skinning_weights(*model_);
+      if (model_->skin_weights) cross_fit_skinning_weights(true);
     } else if (model_->skin_weights) {
-      skinning_weights_stage(summary.log);
+      train_skinning_net(*model_->skin_weights, train_, &summary.log);
       data_->apply_skinning_weights(*model_);
+      cross_fit_skinning_weights(false);
       save(0, "skinning_weights", nullptr, seconds(), summary.log, 0, 0);
     }
     const int64_t total = total_steps();
@@ -325,17 +334,19 @@ class Trainer {
     }
     return terms;
   }
-  void skinning_weights_stage(std::vector<LogRow>& log) {
+  // Stage 0 on `set`'s sequences; validated and logged into *log where given.
+  void train_skinning_net(const SkinningWeightNet<float>& net, const std::vector<int>& set, std::vector<LogRow>* log) {
     const auto t0 = std::chrono::steady_clock::now();
     const float edge_weight = float(options_.sw_edge_weight);
-    const SkinningTerms train = skinning_terms(train_, edge_weight > 0), vm = skinning_terms(val_motion_), vc = skinning_terms(val_character_);
-    const SkinningWeightNet<float>& net = *model_->skin_weights;
+    const SkinningTerms train = skinning_terms(set, edge_weight > 0);
+    const SkinningTerms vm = log ? skinning_terms(val_motion_) : SkinningTerms(), vc = log ? skinning_terms(val_character_) : SkinningTerms();
     nn::Adam<float> adam(net.named_parameters("skin_weights."), nn::AdamOptions().with_lr(options_.sw_lr));
     nn::CosineSchedule sched{options_.sw_lr, model_->config.lr_min, 0, options_.sw_steps};
     for (int step = 0; step <= options_.sw_steps; ++step) {
       tape<float>().clear();
       Var<float> loss = train.loss(net, edge_weight);
-      if (step % options_.val_every == 0 || step == options_.sw_steps) {
+      if (log && (step % options_.val_every == 0 || step == options_.sw_steps)) {
+        std::vector<LogRow>& rows = *log;
         NoGradGuard guard;
         LogRow r;
         // the vertex term alone, so that the log's rms is a vertex error whatever the edge weight
@@ -344,8 +355,8 @@ class Trainer {
         r.val_motion = a, r.val_character = b, r.val_motion_cm = std::sqrt(a), r.val_character_cm = std::sqrt(b);
         r.val = std::isfinite(a) && std::isfinite(b) ? 0.5 * (a + b) : std::isfinite(a) ? a : b;
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        log.push_back(r);
-        write_log(log);
+        rows.push_back(r);
+        write_log(rows);
         if (options_.verbose)
           std::fprintf(stderr, "[skin] step %d/%d rms %.3f cm val rms (motions %.3f, characters %.3f cm) %.0f s\n", step, options_.sw_steps,
                        std::sqrt(r.train), r.val_motion_cm, r.val_character_cm, r.seconds);
@@ -354,6 +365,53 @@ class Trainer {
       adam.set_lr(sched(step));
       backward(loss);
       finish_step(step, loss, adam, "skinning weights");
+    }
+  }
+
+  // Cross-fitting (options_.sw_folds >= 2): in use the corrective meets the prior of a character the
+  // skinning net never saw, but in training the net has fitted every training character, so their
+  // priors are closer to the truth than any in use. The training characters are dealt into sw_folds
+  // folds; each fold's priors take the weights of a net trained as stage 0 on the other folds. The
+  // model's own net (trained on all) stays the one used at inference and for the held-out
+  // characters (val_character); val_motion's sequences are training characters', so they see the
+  // cross-fitted priors. The weights are cached in OUT/skinning_folds/ for a resumed run.
+  void cross_fit_skinning_weights(bool resuming) {
+    if (options_.sw_folds < 2) return;
+    std::vector<int> chars;  // training characters, in order of first appearance
+    for (int i : train_)
+      if (std::find(chars.begin(), chars.end(), data_->sequence(i).character) == chars.end()) chars.push_back(data_->sequence(i).character);
+    const int K = std::min(options_.sw_folds, int(chars.size()));
+    const std::string dir = options_.out + "/skinning_folds";
+    std::filesystem::create_directories(dir);
+    auto file = [&](int c) { return dir + "/" + data_->character(c).name + ".npy"; };
+    for (int k = 0; k < K; ++k) {
+      std::vector<int> fold, others;
+      for (size_t j = 0; j < chars.size(); ++j) (int(j) % K == k ? fold : others).push_back(chars[j]);
+      std::map<int, Eigen::MatrixXd> W;
+      for (int c : fold)
+        if (resuming && std::filesystem::exists(file(c))) {
+          const NpyArray a = read_npy(file(c));
+          const int64_t V = data_->character(c).inputs.rest.num_vertices();
+          if (a.shape != std::vector<int64_t>{V, kNumKeypoints} || a.dtype != NpyDtype::Float64)
+            throw std::runtime_error(file(c) + ": not the " + std::to_string(V) + " by 22 float64 weights of " + data_->character(c).name);
+          W[c] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(a.data<double>(), V, kNumKeypoints);
+        }
+      if (W.size() < fold.size()) {
+        std::vector<int> set;  // the other folds' training sequences
+        for (int i : train_)
+          if (std::find(others.begin(), others.end(), data_->sequence(i).character) != others.end()) set.push_back(i);
+        Rng rng(Rng::derive(options_.seed, uint64_t(1000 + k)));
+        const SmfConfig& cfg = model_->config;
+        const SkinningWeightNet<float> net(cfg.sw_hidden, cfg.sw_smoothing, rng);
+        if (options_.verbose) std::fprintf(stderr, "[skin] fold %d/%d: a net on %zu sequences of the other folds\n", k + 1, K, set.size());
+        train_skinning_net(net, set, nullptr);
+        for (int c : fold) {
+          const Mesh& rest = data_->character(c).inputs.rest;
+          W[c] = net.weights(rest, KeypointSkinning(rest, data_->character(c).inputs.skinning->rest_keypoints()));
+          write_npy(file(c), W[c]);
+        }
+      }
+      for (int c : fold) data_->set_skinning_weights(c, W[c]);
     }
   }
 
@@ -491,7 +549,8 @@ class Trainer {
     const nlohmann::json st = {{"stage", stage}, {"step", done}, {"seconds", secs}, {"seed", options_.seed},
                                {"loss_sum", loss_sum}, {"loss_count", loss_count},
                                {"kc_steps", options_.kc_steps}, {"steps", options_.steps},
-                               {"window_count", options_.window_count}, {"rest_every", options_.rest_every}, {"log", log}};
+                               {"window_count", options_.window_count}, {"rest_every", options_.rest_every},
+                               {"sw_folds", options_.sw_folds}, {"log", log}};
     save_model_checkpoint(checkpoint_path(), *model_, st, adam);
   }
 

@@ -110,6 +110,8 @@ class TrainingData {
   void apply_skinning_weights(const SmfModel<float>& model) {
     for (auto& ch : characters_) model.apply_skinning_weights(ch.inputs);
   }
+  // Character c's prior with other vertex weights (#V by 22): the trainer's cross-fitted folds.
+  void set_skinning_weights(int c, const Eigen::MatrixXd& W) { SmfModel<float>::set_skinning_weights(W, characters_.at(size_t(c)).inputs); }
 
   // z of every sequence from the model's (frozen) Kinetic Codes, or gamma-delta without them;
   // gamma-delta itself beside it (the temporal module's motion input).
