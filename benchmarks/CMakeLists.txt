@@ -1,5 +1,8 @@
+# The programs' command lines through the examples' helper (examples/command_line.hpp, CLI11).
+find_package(CLI11 CONFIG REQUIRED)
+include_directories(${PROJECT_SOURCE_DIR}/examples)
 include(smfPrograms)
-smf_add_programs()
+smf_add_programs(CLI11::CLI11)
 
 # The engine benchmark again with Eigen's products sent to OpenBLAS (EIGEN_USE_BLAS). It measured no
 # gain over Eigen's own GEMM here, so smf has no BLAS option; this binary is kept to re-measure.

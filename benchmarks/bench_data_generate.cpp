@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "command_line.hpp"
 #include "smf/data/dataset/sequence.hpp"
 
 namespace {
@@ -19,7 +20,11 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int runs = argc > 1 ? std::atoi(argv[1]) : 3, faces = argc > 2 ? std::atoi(argv[2]) : 30000;
+  int runs = 3, faces = 30000;
+  CLI::App app{"Time to generate a character and to animate 1000 frames on it (median of runs).", "bench_data_generate"};
+  app.add_option("RUNS", runs, "runs")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("FACES", faces, "face budget")->check(CLI::PositiveNumber)->capture_default_str();
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::vector<double> t_char, t_anim, t_motion;
   int got_faces = 0;
   for (int r = 0; r < runs; ++r) {

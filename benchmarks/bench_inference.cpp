@@ -25,6 +25,7 @@
 #include <string>
 
 #include "bench_timer.hpp"
+#include "command_line.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/model/model_checkpoint.hpp"
 #include "smf/model/streaming_inference.hpp"
@@ -231,32 +232,46 @@ int memory_run(const std::string& preset, int64_t faces, int64_t frames, int64_t
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> a{{"presets", "fast,default"}, {"faces", "1000,5000,15000,30000"}, {"frames", "32"},
-                                       {"memory-faces", "30000"}, {"memory-preset", "fast"}, {"short", "100"}, {"long", "10000"}, {"face-chunk", "0"}, {"pool-cache-mb", "-1"}};
-  for (int i = 1; i + 1 < argc; i += 2) a[std::string(argv[i]).substr(2)] = argv[i + 1];
-  if (a.count("memory-run"))
-    return memory_run(a["memory-preset"], std::stoll(a["memory-faces"]), std::stoll(a["memory-run"]), std::stoll(a["face-chunk"]),
-                      std::stoll(a["pool-cache-mb"]));
-  if (a.count("save-checkpoint")) {  // a random-weight model for trying the examples
-    SmfModel<float> model(SmfConfig::preset(parse_names(a["presets"]).front()));
-    save_model_checkpoint(a["save-checkpoint"], model);
-    std::printf("wrote %s\n", a["save-checkpoint"].c_str());
+                                       {"memory-faces", "30000"}, {"memory-preset", "fast"}, {"short", "100"}, {"long", "10000"},
+                                       {"face-chunk", "0"}, {"pool-cache-mb", "-1"}};
+  CLI::App app{"Streaming inference: frames/s per preset and mesh size, then the peak memory of a short and a long motion.",
+               "bench_inference"};
+  for (auto& [name, value] : a) app.add_option("--" + name, value, "see the head of bench_inference.cpp")->capture_default_str();
+  std::string memory_run_frames, checkpoint;
+  app.add_option("--memory-run", memory_run_frames, "one memory run of this many frames (what the program runs itself in a child process)");
+  app.add_option("--save-checkpoint", checkpoint, "write a random-weight model of the first preset and stop");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  try {
+    if (!memory_run_frames.empty())
+      return memory_run(a["memory-preset"], std::stoll(a["memory-faces"]), std::stoll(memory_run_frames), std::stoll(a["face-chunk"]),
+                        std::stoll(a["pool-cache-mb"]));
+    if (!checkpoint.empty()) {  // a random-weight model for trying the examples
+      SmfModel<float> model(SmfConfig::preset(parse_names(a["presets"]).front()));
+      save_model_checkpoint(checkpoint, model);
+      std::printf("wrote %s\n", checkpoint.c_str());
+      return 0;
+    }
+    const char* threads = std::getenv("OMP_NUM_THREADS");
+    std::printf("bench_inference (OMP_NUM_THREADS=%s)\n", threads ? threads : "unset");
+    check_pipeline();
+    std::filesystem::remove_all(wks_cache());  // the first preset's preprocessing computes the WKS
+    const double peer = gemm_gflops();
+    for (const std::string& p : parse_names(a["presets"]))
+      for (int64_t f : parse_list(a["faces"])) speed(p, f, std::stoll(a["frames"]), peer, std::stoll(a["face-chunk"]));
+    if (std::stoll(a["memory-faces"]) <= 0) return 0;  // --memory-faces 0: speed only
+    std::printf("peak memory, each motion in its own process:\n");
+    std::fflush(stdout);
+    for (const char* len : {"short", "long"}) {
+      const std::string cmd = std::string(argv[0]) + " --memory-run " + a[len] + " --memory-faces " + a["memory-faces"] +
+                              " --memory-preset " + a["memory-preset"] + " --face-chunk " + a["face-chunk"] +
+                              " --pool-cache-mb " + a["pool-cache-mb"];
+      if (std::system(cmd.c_str()) != 0) return 1;
+    }
     return 0;
+  } catch (const std::exception& e) {
+    const std::string what = e.what();  // std::stoll says only its name
+    std::fprintf(stderr, "bench_inference: %s\n",
+                 what.rfind("stoll", 0) == 0 ? "an option that takes a number (or a comma-separated list of them) got something else" : what.c_str());
+    return 2;
   }
-  const char* threads = std::getenv("OMP_NUM_THREADS");
-  std::printf("bench_inference (OMP_NUM_THREADS=%s)\n", threads ? threads : "unset");
-  check_pipeline();
-  std::filesystem::remove_all(wks_cache());  // the first preset's preprocessing computes the WKS
-  const double peer = gemm_gflops();
-  for (const std::string& p : parse_names(a["presets"]))
-    for (int64_t f : parse_list(a["faces"])) speed(p, f, std::stoll(a["frames"]), peer, std::stoll(a["face-chunk"]));
-  if (std::stoll(a["memory-faces"]) <= 0) return 0;  // --memory-faces 0: speed only
-  std::printf("peak memory, each motion in its own process:\n");
-  std::fflush(stdout);
-  for (const char* len : {"short", "long"}) {
-    const std::string cmd = std::string(argv[0]) + " --memory-run " + a[len] + " --memory-faces " + a["memory-faces"] +
-                            " --memory-preset " + a["memory-preset"] + " --face-chunk " + a["face-chunk"] +
-                            " --pool-cache-mb " + a["pool-cache-mb"];
-    if (std::system(cmd.c_str()) != 0) return 1;
-  }
-  return 0;
 }

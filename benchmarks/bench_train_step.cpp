@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bench_timer.hpp"
+#include "command_line.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/model.hpp"
 #include "smf/nn.hpp"
@@ -20,7 +21,27 @@ static Var<T> window_loss(const SmfModel<T>& model, const MeshInputs<T>& m, cons
   return smf_loss(out.X, Var<T>::constant(X_gt), out.J, Var<T>::constant(J_gt), m.bases, model.config.jacobian_weight);
 }
 
+// The timed case: a torus of about `faces` faces (WKS random), one window of random codes z
+// [W, K*D] and targets X [W, V, 3], J [W, F, 9].
+struct TrainStepCase {
+  MeshInputs<float> m;
+  Tensor<float> z, X, J;
+};
+static TrainStepCase train_step_case(const SmfConfig& c, int faces) {
+  const Mesh mesh = torus(1.0, 0.4, faces / 50, 25);
+  TrainStepCase k{make_mesh_inputs<float>(mesh, Eigen::MatrixXd::Random(mesh.F.rows(), c.wks_energies)), {}, {}, {}};
+  std::mt19937_64 rng(3);
+  k.z = Tensor<float>::randn({c.window, c.motion_dim()}, rng, 0.1f);
+  k.X = Tensor<float>::randn({c.window, k.m.num_vertices(), 3}, rng);
+  k.J = Tensor<float>::randn({c.window, k.m.num_faces(), 9}, rng);
+  return k;
+}
+
 int main(int argc, char** argv) {
+  int faces_target = 2000;
+  CLI::App app{"One training step (forward, backward, Adam) of the default and fast presets on a torus.", "bench_train_step"};
+  app.add_option("FACES", faces_target, "about this many faces")->check(CLI::PositiveNumber)->capture_default_str();
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   {  // gradient check of one window on a tiny mesh, w.r.t. f_D's first layer and the temporal field
     SmfConfig c = SmfConfig::preset("tiny");
     SmfModel<double> model(c);
@@ -40,22 +61,17 @@ int main(int argc, char** argv) {
     }, params, opt);
     bench::require(r.ok, "pipeline", r.report);
   }
-  const int faces_target = argc > 1 ? std::stoi(argv[1]) : 2000;
-  Mesh mesh = torus(1.0, 0.4, faces_target / 50, 25);
   for (const char* preset : {"default", "fast"}) {
     SmfConfig c = SmfConfig::preset(preset);
     SmfModel<float> model(c);
-    auto m = make_mesh_inputs<float>(mesh, Eigen::MatrixXd::Random(mesh.F.rows(), c.wks_energies));
-    std::mt19937_64 rng(3);
-    auto z = Tensor<float>::randn({c.window, c.motion_dim()}, rng, 0.1f);
-    auto X = Tensor<float>::randn({c.window, m.num_vertices(), 3}, rng);
-    auto J = Tensor<float>::randn({c.window, m.num_faces(), 9}, rng);
+    const TrainStepCase k = train_step_case(c, faces_target);
+    const MeshInputs<float>& m = k.m;
     nn::Adam<float> adam(model.named_parameters());
     std::size_t tape_bytes = 0;
     auto& pool = BufferPool::local();
     double t = bench::median_seconds([&] {
       model.zero_grad();
-      Var<float> loss = window_loss(model, m, z, X, J);
+      Var<float> loss = window_loss(model, m, k.z, k.X, k.J);
       tape_bytes = tape<float>().bytes();
       backward(loss);
       adam.step();

@@ -172,20 +172,16 @@ int train_run(Args& a) {
   const std::string preset = a["preset"];
   const int faces_target = std::stoi(a.count("faces") ? a["faces"] : "2000");
   const int reps = std::stoi(a.count("reps") ? a["reps"] : "5");
-  const Mesh mesh = torus(1.0, 0.4, faces_target / 50, 25);  // bench_train_step's
   SmfConfig c = SmfConfig::preset(preset);
   c.window_state = "reset";  // as the bundled models, and as export writes it for the PyTorch side
   SmfModel<float> model(c);
-  auto m = make_mesh_inputs<float>(mesh, Eigen::MatrixXd::Random(mesh.F.rows(), c.wks_energies));
-  std::mt19937_64 rng(3);
-  auto z = Tensor<float>::randn({c.window, c.motion_dim()}, rng, 0.1f);
-  auto X = Tensor<float>::randn({c.window, m.num_vertices(), 3}, rng);
-  auto J = Tensor<float>::randn({c.window, m.num_faces(), 9}, rng);
+  const TrainStepCase k = train_step_case(c, faces_target);  // bench_train_step's
+  const MeshInputs<float>& m = k.m;
   nn::Adam<float> adam(model.named_parameters());
   double loss_value = 0;
   const double t = bench::median_seconds([&] {
     model.zero_grad();
-    Var<float> loss = window_loss(model, m, z, X, J);
+    Var<float> loss = window_loss(model, m, k.z, k.X, k.J);
     loss_value = double(loss.value()[0]);
     backward(loss);
     adam.step();
@@ -198,21 +194,21 @@ int train_run(Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: peer_smf export|infer|train [--key value ...] (see the top of peer_smf.cpp)\n");
-    return 2;
-  }
-  Args a;
-  for (int i = 2; i + 1 < argc; i += 2) a[std::string(argv[i]).substr(2)] = argv[i + 1];
-  const std::string mode = argv[1];
+  std::string mode;
+  CLI::App app{"The C++ side of the PyTorch peer (see the head of peer_smf.cpp).", "peer_smf"};
+  app.add_option("MODE", mode, "export | infer | train")->required()->check(CLI::IsMember({"export", "infer", "train"}));
+  smf_examples::TextOptions text;
+  for (const char* key : {"out", "checkpoint", "preset", "noise", "train-mesh", "mesh", "annotation", "faces", "frames", "outputs",
+                          "train", "face-chunk", "reps"})
+    text.add(app, key, "see the head of peer_smf.cpp");
+  if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
+  Args a = text.given(app);
   try {
     if (mode == "export") return export_run(a);
     if (mode == "infer") return infer_run(a);
-    if (mode == "train") return train_run(a);
+    return train_run(a);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "peer_smf %s: %s\n", mode.c_str(), e.what());
     return 1;
   }
-  std::fprintf(stderr, "peer_smf: unknown mode '%s' (export, infer, train)\n", mode.c_str());
-  return 2;
 }

@@ -412,13 +412,14 @@ class StreamingTorch:
     """streaming_inference.hpp: f_D and the temporal module per face chunk, windows of W frames in
     two cross-faded chains (or one), one Poisson solve per window (or half window), placement."""
 
-    def __init__(self, model, inp, face_chunk=1024, cross_fade=True):
+    def __init__(self, model, inp, face_chunk=512, cross_fade=True):
         self.m, self.inp, self.c = model, inp, model.c
         self.cross_fade = cross_fade and model.temporal is not None and self.c["window"] >= 2 and self.c["window"] % 2 == 0
         F = inp.J0.shape[0]
-        C, mesh_part = model.mesh_features(inp)
+        C, _ = model.mesh_features(inp)
         self.chunks = [(b, min(b + face_chunk, F)) for b in range(0, F, face_chunk)]
-        self.fd_part = [mesh_part[b:e] for b, e in self.chunks]
+        self.C = [C[b:e] for b, e in self.chunks]  # f_D's per-face part is taken again per block, as smf does
+        self.fd_rows = (1 << 20) // max(self.c["fd_hidden"])  # InferenceOptions::fd_rows 0: 4 MB per activation
         self.J0 = [inp.J0[b:e] for b, e in self.chunks]
         self.F = F
 
@@ -429,8 +430,9 @@ class StreamingTorch:
         prior = self.inp.prior[start:start + w] if self.inp.prior is not None else None
         out = []
         for i, (b, e) in enumerate(self.chunks):
-            step = max(1, 8192 // (e - b))  # InferenceOptions::fd_rows: frames per f_D pass
-            out.append(torch.cat([self.m.deformation(self.fd_part[i], self.J0[i], z[start + t:start + min(t + step, w)],
+            step = max(1, self.fd_rows // (e - b))  # InferenceOptions::fd_rows: frames per f_D pass
+            part = self.m.deformation.mesh_part(self.J0[i], self.C[i])
+            out.append(torch.cat([self.m.deformation(part, self.J0[i], z[start + t:start + min(t + step, w)],
                                                      prior[t:t + step, b:e] if prior is not None else None)
                                   for t in range(0, w, step)], 0))
         return torch.cat(out, 1), prior

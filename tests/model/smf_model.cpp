@@ -146,7 +146,7 @@ TEST_CASE("temporal_frame_input and temporal_motion_input: f_C driven frame by f
   CHECK_THROWS_WITH_AS(tm.forward(J, J0, state), doctest::Contains("needs the window's keypoint displacements"), ShapeError);
 }
 
-TEST_CASE("mesh_parts: f_D's per-face part chunk by chunk equals mesh_features' rows, with and without the skinning prior") {
+TEST_CASE("chunk_features: PointNet's features chunk by chunk, and f_D's per-face part from them, equal mesh_features' rows, with and without the skinning prior") {
   for (const char* prior : {"rest", "skinning"}) {
     SmfConfig c = SmfConfig::preset("tiny");
     c.deformation_prior = prior;
@@ -159,7 +159,9 @@ TEST_CASE("mesh_parts: f_D's per-face part chunk by chunk equals mesh_features' 
     const int64_t F = m.num_faces();
     const Tensor<double> whole = model.mesh_features(m).fd_part.value();
     const std::vector<int64_t> chunks{0, 3, F / 2, F};
-    const auto parts = model.mesh_parts(m, chunks);
+    const auto features = model.chunk_features(m, chunks);
+    std::vector<Var<double>> parts;
+    for (size_t i = 0; i < features.size(); ++i) parts.push_back(model.deformation.mesh_part(slice(m.J0, 0, chunks[i], chunks[i + 1]), features[i]));
     REQUIRE(parts.size() == 3);
     const int64_t h0 = whole.shape()[1];
     double diff = 0;

@@ -106,7 +106,7 @@ TEST_CASE("streaming inference: two windows streamed in face chunks equal forwar
     opt.fd_rows = 15;    // f_D two frames at a time
     opt.cross_fade_windows = false;
     StreamingInference<double> chunked(model, mesh, a, opt);
-    REQUIRE(chunked.target().fd_part.size() == 12);
+    REQUIRE(chunked.target().features.size() == 12);
     Collect got;
     chunked.run(gamma, got.sink());
     const auto want = reference(model, chunked.target(), gamma, c.window);

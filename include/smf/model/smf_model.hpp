@@ -109,10 +109,11 @@ class SmfModel : public nn::Module<T> {
     return {C, deformation.mesh_part(m.J0, C)};
   }
 
-  // mesh_features(m).fd_part's rows [chunk_begin[i], chunk_begin[i + 1]) for each face chunk i,
-  // without gradients (inference): PointNet's global feature pooled chunk by chunk, then each
-  // chunk's head and f_D part, so that no [F, hidden] activation is ever whole.
-  std::vector<Var<T>> mesh_parts(const MeshInputs<T>& m, const std::vector<int64_t>& chunk_begin) const {
+  // mesh_features(m).C's rows [chunk_begin[i], chunk_begin[i + 1]) for each face chunk i, without
+  // gradients (inference): PointNet's global feature pooled chunk by chunk, then each chunk's
+  // head, so that no [F, hidden] activation is ever whole. f_D's per-face part of a chunk is
+  // deformation.mesh_part(J0 of the chunk, C of the chunk).
+  std::vector<Var<T>> chunk_features(const MeshInputs<T>& m, const std::vector<int64_t>& chunk_begin) const {
     check_face_inputs(m);
     NoGradGuard guard;
     const size_t n = chunk_begin.size() - 1;
@@ -125,8 +126,7 @@ class SmfModel : public nn::Module<T> {
       else glob.array() = glob.array().max(g.array());
     }
     for (size_t i = 0; i < n; ++i) {
-      const Var<T> C = features.head_from(loc[i], Var<T>::constant(glob));
-      parts.push_back(deformation.mesh_part(slice(m.J0, 0, chunk_begin[i], chunk_begin[i + 1]), C));
+      parts.push_back(features.head_from(loc[i], Var<T>::constant(glob)));
       loc[i] = Var<T>();
     }
     return parts;

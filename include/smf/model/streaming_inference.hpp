@@ -5,8 +5,8 @@
 // Once per target (InferenceTarget, prepare_inference_target):
 //   validate the mesh (degenerate faces dropped: the annotation is renumbered to match), scale it
 //   to config.character_height (Y extent) for the network, MeshInputs (WKS, Poisson factor, J0),
-//   PointNet features C and f_D's per-face first-layer part, chunk by chunk (SmfModel::mesh_parts), and the
-//   keypoint-face placement.
+//   PointNet features C chunk by chunk (SmfModel::chunk_features), and the keypoint-face placement.
+//   f_D's per-face first-layer part is taken from C again for each block of frames (not kept).
 // Once per motion: the Kinetic Codes of the whole motion ([T, K*D]: tiny).
 // Then window by window (W = config.window frames): the skinning prior's Jacobians of the window
 //   (keypoint skinning of the target, when the model has that prior); per face chunk, f_D on the window's codes
@@ -40,13 +40,16 @@
 namespace smf {
 
 struct InferenceOptions {
-  // Faces per f_D / temporal pass: bounds the activations ([W, chunk, 256] floats). 1024 against
-  // 2048 at 30k faces (bench_inference --face-chunk): default preset peak 478.7 vs 777.4 MB
-  // (1 thread), 8.56 vs 8.54 frames/s; fast 23.6 vs 20.7 frames/s (2 threads).
-  int64_t face_chunk = 1024;
+  // Faces per f_D / temporal pass: bounds the activations ([W, chunk, 256] floats). 512 against
+  // 1024 at 30k faces (bench_inference --face-chunk, 2026-12-21): peak 159.4 vs 165.0 MB (fast),
+  // 180.5 vs 200.3 (default; 1 thread, 100 frames), frames/s within 2% (2 threads, two rounds);
+  // 256 lost a third of the speed.
+  int64_t face_chunk = 512;
   // Rows (frames x faces of a chunk) per f_D pass: bounds f_D's [rows, hidden] activations within
-  // a chunk's frames (a window's 16 frames of 1024 faces would be 16 MB per activation by default).
-  int64_t fd_rows = 8192;
+  // a chunk's frames. 0: 2^20 floats (4 MB) per activation of f_D's widest layer, i.e. 8192 rows
+  // for `fast` (128 wide), 4096 for default (256): against 8192 for default, 186.4 -> 170.6 MB
+  // peak at 30k faces (2 threads) at the same frames/s; 4096 for `fast` cost it 3%.
+  int64_t fd_rows = 0;
   std::string wks_cache_dir;  // empty: WKS not cached
   std::string source = "target mesh";  // names the mesh in error messages
   Placement placement = Placement::absolute;  // placement.hpp
@@ -63,9 +66,9 @@ struct InferenceTarget {
   KeypointPlacement placement;   // in network units
   KeypointMatrix rest_keypoints;  // of the scaled rest mesh (its annotation), network units
   std::vector<int64_t> chunk_begin;     // [chunks + 1] face ranges
-  std::vector<Var<T>> fd_part, J0;      // per chunk: [chunk, h0], [chunk, 9]
+  std::vector<Var<T>> features, J0;     // per chunk: PointNet's per-face features [chunk, c], J0 [chunk, 9]
   bool cross_fade_windows = true;       // InferenceOptions
-  int64_t fd_rows = 8192;               // InferenceOptions
+  int64_t fd_rows = 8192;               // InferenceOptions' (0 resolved)
   int64_t num_faces() const { return rest.F.rows(); }
   int64_t num_vertices() const { return rest.V.rows(); }
 };
@@ -76,7 +79,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
                                             const InferenceOptions& opt = {}, const Eigen::MatrixXd* wks = nullptr) {
   const SmfConfig& c = model.config;
   if (opt.face_chunk <= 0) throw std::invalid_argument("StreamingInference: face_chunk must be positive");
-  if (opt.fd_rows <= 0) throw std::invalid_argument("StreamingInference: fd_rows must be positive");
+  if (opt.fd_rows < 0) throw std::invalid_argument("StreamingInference: fd_rows must be positive (or 0: from f_D's widths)");
   if (c.num_keypoints != kNumKeypoints)
     throw std::invalid_argument("StreamingInference: the model takes " + std::to_string(c.num_keypoints) + " keypoints, annotations have " +
                                 std::to_string(kNumKeypoints));
@@ -102,11 +105,11 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
   t.placement = KeypointPlacement(scaled, a, c.keypoint_dim, opt.placement);
   t.rest_keypoints = keypoint_positions(scaled, a);
   t.cross_fade_windows = opt.cross_fade_windows;
-  t.fd_rows = opt.fd_rows;
+  t.fd_rows = opt.fd_rows > 0 ? opt.fd_rows : (int64_t(1) << 20) / *std::max_element(c.fd_hidden.begin(), c.fd_hidden.end());
   NoGradGuard guard;
   for (int64_t b = 0; b < F; b += opt.face_chunk) t.chunk_begin.push_back(b);
   t.chunk_begin.push_back(F);
-  t.fd_part = model.mesh_parts(t.inputs, t.chunk_begin);
+  t.features = model.chunk_features(t.inputs, t.chunk_begin);
   for (size_t i = 0; i + 1 < t.chunk_begin.size(); ++i) t.J0.push_back(slice(t.inputs.J0, 0, t.chunk_begin[i], t.chunk_begin[i + 1]));
   // The preprocessing's blocks (the WKS, PointNet's activations) are of sizes the frames never ask
   // for: cached, they would stay resident for the whole motion.
@@ -170,16 +173,19 @@ class StreamingInference {
     const int64_t H = model_.config.window / 2, blocks = (n + H - 1) / H;
     std::vector<TemporalState<T>> state[2] = {initial_states(), initial_states()};
     Tensor<T> smoothed;  // as in run_codes
+    // The prior is not kept with its block but taken again when the block is emitted: two blocks
+    // live hold J and the correctives only (4 of [H, F, 9], not 6).
     struct Block {
       int64_t start = 0;
       Tensor<T> J, corr;  // [len, F, 9] f_D's Jacobians, weighted correctives
-      Var<T> prior;       // [len, F, P] the skinning prior (undefined: the rest prior)
       std::vector<T> weight;  // [len] sum of the weights
     };
     auto block = [&](int64_t b) {
       Block k;
       k.start = b * H;
-      k.J = deform(codes, g0, k.start, std::min(H, n - k.start), k.prior);
+      Var<T> prior;
+      k.J = deform(codes, g0, k.start, std::min(H, n - k.start), prior);
+      prior = Var<T>();
       k.corr = Tensor<T>(k.J.shape());
       k.weight.assign(size_t(k.J.size(0)), T(0));
       return k;
@@ -214,13 +220,17 @@ class StreamingInference {
       }
     };
     auto finish = [&](Block& k) {
-      const int64_t F9 = target_.num_faces() * 9;
-      for (int64_t v = 0; v < k.J.size(0); ++v)
+      const int64_t F9 = target_.num_faces() * 9, len = k.J.size(0);
+      for (int64_t v = 0; v < len; ++v)
         for (int64_t j = 0; j < F9; ++j) k.J[v * F9 + j] += k.corr[v * F9 + j] / k.weight[size_t(v)];
-      emit(k.J, k.prior, g0, k.start, sink, smoothed);
+      k.corr = Tensor<T>();
+      emit(k.J, prior_of(g0, k.start, len), g0, k.start, sink, smoothed);
     };
     Block prev = block(0);
     for (int64_t b = 1; b < blocks; ++b) {
+      // The last block is shorter than H, so none of its buffers is of a size the pool holds:
+      // let the cached ones go rather than keep both sizes resident.
+      if (n - b * H < H) BufferPool::local().release_cached();
       Block cur = block(b);
       window(prev, &cur);  // prev's last window: both its windows are in
       finish(prev);
@@ -231,7 +241,7 @@ class StreamingInference {
   }
 
   std::vector<TemporalState<T>> initial_states() const {
-    std::vector<TemporalState<T>> s(target_.fd_part.size());
+    std::vector<TemporalState<T>> s(target_.features.size());
     if (model_.temporal)
       for (size_t i = 0; i < s.size(); ++i) {
         s[i] = model_.temporal->initial_state(target_.chunk_begin[i + 1] - target_.chunk_begin[i]);
@@ -244,22 +254,31 @@ class StreamingInference {
   // frames' skinning prior (skinning_jacobians; undefined for the rest prior).
   Tensor<T> deform(const Var<T>& codes, const T* g0, int64_t start, int64_t w, Var<T>& prior) const {
     const SmfConfig& c = model_.config;
-    const int64_t F = target_.num_faces(), KD = c.motion_dim();
+    const int64_t F = target_.num_faces();
     const Var<T> zw = slice(codes, 0, start, start + w);  // [w, K*D]
-    prior = skinning_jacobians(target_.inputs, g0 + start * KD, w, int(c.keypoint_dim), c.local_corrective());  // [w, F, 9] or none
+    prior = prior_of(g0, start, w);
     Tensor<T> J = Tensor<T>::empty({w, F, 9});
-    for (size_t i = 0; i < target_.fd_part.size(); ++i) {
+    for (size_t i = 0; i < target_.features.size(); ++i) {
       const int64_t b = target_.chunk_begin[i], m = target_.chunk_begin[i + 1] - b;
+      // f_D's per-face part [m, h0], taken again for each block: kept, it would be [F, h0] resident
+      // (30 MB at 30k faces, default) for a [m, c] x [c, h0] product per chunk and block.
+      const Var<T> part = model_.deformation.mesh_part(target_.J0[i], target_.features[i]);
       const int64_t step = std::max<int64_t>(1, target_.fd_rows / m);  // frames per pass
       const Var<T> prior_chunk = prior.defined() ? slice(prior, 1, b, b + m) : Var<T>();  // [w, m, P]
       for (int64_t t0 = 0; t0 < w; t0 += step) {
         const int64_t n = std::min(step, w - t0);
         const Var<T> prior_part = prior_chunk.defined() && n < w ? slice(prior_chunk, 0, t0, t0 + n) : prior_chunk;
-        const Tensor<T> Jc = model_.deformation.forward(target_.fd_part[i], target_.J0[i], slice(zw, 0, t0, t0 + n), prior_part).value();  // [n, m, 9]
+        const Tensor<T> Jc = model_.deformation.forward(part, target_.J0[i], slice(zw, 0, t0, t0 + n), prior_part).value();  // [n, m, 9]
         for (int64_t t = 0; t < n; ++t) std::copy_n(Jc.data() + t * m * 9, m * 9, J.data() + ((t0 + t) * F + b) * 9);
       }
     }
     return J;
+  }
+
+  // The skinning prior [w, F, P] of frames [start, start + w) (skinning_jacobians; undefined for the rest prior).
+  Var<T> prior_of(const T* g0, int64_t start, int64_t w) const {
+    const SmfConfig& c = model_.config;
+    return skinning_jacobians(target_.inputs, g0 + start * c.motion_dim(), w, int(c.keypoint_dim), c.local_corrective());
   }
 
   // Face chunk i of J [w, F, 9] -> [w, chunk, 9].
