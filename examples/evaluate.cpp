@@ -87,6 +87,19 @@ void require_file(const std::string& path, const std::string& option) {
   if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(option + path + ": no such file");
 }
 
+// Option `key` (without "--") as a number, def where it was not given; throws naming it otherwise.
+double number_option(std::map<std::string, std::string>& a, const char* key, double def) {
+  if (!a.count(key)) return def;
+  try {
+    size_t used = 0;
+    const double v = std::stod(a[key], &used);
+    if (used != a[key].size()) throw std::invalid_argument("");
+    return v;
+  } catch (const std::exception&) {
+    throw std::invalid_argument(std::string("--") + key + " '" + a[key] + "' is not a number");
+  }
+}
+
 // evaluate --plot-drift a.csv[,b.csv] --png OUT.png [--y-max CM] [--title T]: several runs in one plot.
 int plot_drift_only(std::map<std::string, std::string>& a) {
   if (!a.count("png")) usage("--plot-drift needs --png OUT.png");
@@ -97,7 +110,8 @@ int plot_drift_only(std::map<std::string, std::string>& a) {
       if (files.size() > 1) s.name = std::filesystem::path(f).parent_path().filename().string() + ": " + s.name;
       all.push_back(std::move(s));
     }
-  const double y_max = a.count("y-max") ? std::stod(a["y-max"]) : NAN;
+  const double y_max = number_option(a, "y-max", NAN);
+  if (!std::isnan(y_max) && !(y_max > 0)) throw std::invalid_argument("--y-max must be > 0 (cm), got " + a["y-max"]);
   const double cap = smf::write_drift_plot_png(all, a["png"], a.count("title") ? a["title"] : "Per-frame L2-V", y_max);
   for (const smf::PlotSeries& s : all) {
     const size_t q = std::max<size_t>(1, s.y.size() / 4);
@@ -171,17 +185,7 @@ int main(int argc, char** argv) {
   try {
     const auto t_start = Clock::now();
     const std::string out = a["out"];
-    auto num = [&](const char* key, double def) {
-      if (!a.count(key)) return def;
-      try {
-        size_t used = 0;
-        const double v = std::stod(a[key], &used);
-        if (used != a[key].size()) throw std::invalid_argument("");
-        return v;
-      } catch (const std::exception&) {
-        throw std::invalid_argument(std::string("--") + key + " '" + a[key] + "' is not a number");
-      }
-    };
+    auto num = [&](const char* key, double def) { return number_option(a, key, def); };
     const int max_seq = int(num("max-sequences", 0));
     smf::InferenceOptions io;
     io.face_chunk = int64_t(num("face-chunk", double(io.face_chunk)));

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "support/test_models.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_assimp_scene_test {
@@ -65,10 +66,10 @@ TEST_CASE("assimp: a real skinned character (DirectX BCN_Epileptic) bakes a movi
 }
 
 TEST_CASE("assimp: unreadable files give clear errors") {
-  const std::string p = (std::filesystem::temp_directory_path() / "smf_test_bad.gltf").string();
+  const smf_test::TempDir scratch("assimp", true);
+  const std::string p = (scratch.path / "bad.gltf").string();
   std::ofstream(p) << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [";
-  CHECK_THROWS_WITH_AS(smf::RiggedAsset{p}, doctest::Contains("smf_test_bad.gltf: assimp cannot read it"), std::runtime_error);
-  std::remove(p.c_str());
+  CHECK_THROWS_WITH_AS(smf::RiggedAsset{p}, doctest::Contains("bad.gltf: assimp cannot read it"), std::runtime_error);
   CHECK_THROWS_WITH_AS(smf::RiggedAsset("/nonexistent.fbx"), doctest::Contains("/nonexistent.fbx"), std::runtime_error);
 }
 #endif

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "support/test_models.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_bvh_test {
@@ -24,7 +25,8 @@ std::string slurp(const std::string& path) {
 }
 
 std::string temp_bvh(const std::string& text) {
-  const std::string p = (std::filesystem::temp_directory_path() / "smf_test_damaged.bvh").string();
+  static const smf_test::TempDir dir("bvh", true);  // removed when the tests end
+  const std::string p = (dir.path / "damaged.bvh").string();
   std::ofstream(p) << text;
   return p;
 }
@@ -133,7 +135,7 @@ TEST_CASE("BVH tolerates a wrong frame count and a cut last row, with warnings")
 TEST_CASE("damaged BVH files give clear errors naming file and line") {
   const std::string good = slurp(kThree);
   std::string e = error_of(replaced(good, "Xrotation Zrotation", "Wrotation Zrotation"));
-  CHECK(e.find("smf_test_damaged.bvh:13: unknown channel 'Wrotation'") != std::string::npos);
+  CHECK(e.find("damaged.bvh:13: unknown channel 'Wrotation'") != std::string::npos);
   e = error_of(good.substr(0, good.find("End Site")));
   CHECK(e.find("unexpected end of hierarchy") != std::string::npos);
   e = error_of(replaced(good, "0 0 0 0 0 0 0 90 0 90 0 0", "0 0 0 0 0 0 0 9x0 0 90 0 0"));

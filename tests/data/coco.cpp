@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_coco_test {
@@ -85,10 +86,10 @@ TEST_CASE("damaged COCO files give clear errors") {
   bad = r;
   bad["keypoints"][2] = 0;  // nose never visible
   CHECK(error_of(nlohmann::json::array({bad})).find("'nose' is missing in every frame") != std::string::npos);
-  const std::string p = (std::filesystem::temp_directory_path() / "smf_test_coco.json").string();
+  const smf_test::TempDir scratch("coco", true);
+  const std::string p = (scratch.path / "coco.json").string();
   std::ofstream(p) << "[{\"image_id\": 1,";
   CHECK_THROWS_WITH_AS(smf::read_coco_keypoints(p), doctest::Contains("COCO keypoint file is not valid JSON"), std::runtime_error);
-  std::remove(p.c_str());
 }
 
 TEST_CASE("OpenPose BODY_25 frames remap to COCO-17; empty frames are filled in time") {
@@ -98,13 +99,14 @@ TEST_CASE("OpenPose BODY_25 frames remap to COCO-17; empty frames are filled in 
     for (int i = 0; i < n; ++i) v.insert(v.end(), {1000.0 * t + i, 2.0 * i, conf});
     return nlohmann::json{{"pose_keypoints_2d", v}};
   };
-  const auto dir = std::filesystem::temp_directory_path();
+  const smf_test::TempDir scratch("openpose", true);
+  const auto dir = scratch.path;
   std::vector<std::string> files;
   const nlohmann::json frames[3] = {{{"people", {person(0, 0.9, 25)}}},
                                     {{"people", nlohmann::json::array()}},
                                     {{"people", {person(5, 0.2, 25), person(2, 0.9, 18)}}}};
   for (int t = 0; t < 3; ++t) {
-    files.push_back((dir / ("smf_test_openpose_" + std::to_string(t) + ".json")).string());
+    files.push_back((dir / ("openpose_" + std::to_string(t) + ".json")).string());
     std::ofstream(files.back()) << frames[t].dump();
   }
   smf::WarningCapture quiet([](const std::string&) {});
@@ -121,7 +123,6 @@ TEST_CASE("OpenPose BODY_25 frames remap to COCO-17; empty frames are filled in 
                        std::runtime_error);
   std::ofstream(files[1]) << "{\"version\": 1.3}";
   CHECK_THROWS_WITH_AS(smf::read_openpose_keypoints(files), doctest::Contains("\"people\" list"), std::runtime_error);
-  for (const auto& f : files) std::remove(f.c_str());
 }
 
 }  // namespace data_coco_test

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "support/test_models.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_keypoint_annotation_test {
@@ -34,7 +35,8 @@ smf::Mesh strip(int n) {
 }
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("smf_test_ann_" + name)).string();
+  static const smf_test::TempDir dir("keypoint_annotation", true);  // removed when the tests end
+  return (dir.path / name).string();
 }
 
 std::string read_error(const std::string& json, int num_faces) {

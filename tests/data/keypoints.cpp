@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_keypoints_test {
@@ -24,7 +25,8 @@ TEST_CASE("the 22 keypoints are in SMPL order with a consistent tree") {
 
 TEST_CASE("keypoint sequences round-trip through keypoints.npy as T x K x D") {
   Eigen::MatrixXd S = Eigen::MatrixXd::Random(4, 44);
-  const std::string p = (std::filesystem::temp_directory_path() / "smf_test_keypoints.npy").string();
+  const smf_test::TempDir scratch("keypoints", true);
+  const std::string p = (scratch.path / "keypoints.npy").string();
   smf::write_keypoints_npy(p, S, 2);
   const smf::NpyArray a = smf::read_npy(p);
   CHECK(a.shape == std::vector<int64_t>{4, 22, 2});
@@ -37,7 +39,6 @@ TEST_CASE("keypoint sequences round-trip through keypoints.npy as T x K x D") {
   CHECK(K(5, 1) == S(3, 11));
   CHECK_THROWS_AS(smf::keypoint_frame(S, 4, 2), std::invalid_argument);
   CHECK_THROWS_AS(smf::write_keypoints_npy(p, S, 3), std::invalid_argument);
-  std::remove(p.c_str());
 }
 
 TEST_CASE("missing keypoints are interpolated along their chain, with a warning each") {

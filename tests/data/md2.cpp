@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "support/test_models.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_md2_test {
@@ -49,7 +50,8 @@ std::string tiny_md2() {
 }
 
 std::string temp_md2(const std::string& bytes) {
-  const std::string p = (std::filesystem::temp_directory_path() / "smf_test.md2").string();
+  static const smf_test::TempDir dir("md2", true);  // removed when the tests end
+  const std::string p = (dir.path / "test.md2").string();
   std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
   return p;
 }

@@ -70,7 +70,8 @@ Decoded decode(const std::string& path) {
 }  // namespace
 
 TEST_CASE("png_plot: a valid palette PNG with the series drawn in their colours") {
-  const std::string path = (std::filesystem::temp_directory_path() / "smf_png_plot_test.png").string();
+  const smf_test::TempDir scratch("png_plot", true);
+  const std::string path = (scratch.path / "test.png").string();
   PlotSeries up{"up", {}, {}}, flat{"flat", {}, {}};
   for (int i = 0; i <= 100; ++i) up.x.push_back(i), up.y.push_back(0.5 * i), flat.x.push_back(i), flat.y.push_back(20);
   PlotOptions o;
@@ -92,18 +93,18 @@ TEST_CASE("png_plot: a valid palette PNG with the series drawn in their colours"
   CHECK(count[png_plot_detail::kFirstSeries + 1] > 300);  // "flat" too
   CHECK(count[png_plot_detail::kFirstSeries + 2] == 0);
   CHECK_FALSE(smf_test::has_temporary(path));
-  std::filesystem::remove(path);
 }
 
 TEST_CASE("png_plot: y_max clips, and bad input is refused naming the file") {
-  const std::string path = (std::filesystem::temp_directory_path() / "smf_png_plot_clip.png").string();
+  const smf_test::TempDir scratch("png_plot_clip", true);
+  const std::string path = (scratch.path / "clip.png").string();
   PlotSeries s{"huge", {0, 1, 2}, {1, 2, 1e300}};
   PlotOptions o;
   o.y_max = 5;
   write_line_plot_png(path, {s}, o);
   CHECK(decode(path).width == 960);
   std::filesystem::remove(path);
-  CHECK_THROWS_WITH_AS(write_line_plot_png(path, {}, o), doctest::Contains("smf_png_plot_clip.png: nothing to plot"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(write_line_plot_png(path, {}, o), doctest::Contains("clip.png: nothing to plot"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(write_line_plot_png(path, {PlotSeries{"bad", {0, 1}, {1}}}, o), doctest::Contains("'bad'"), std::invalid_argument);
   CHECK_THROWS_AS(write_line_plot_png(path, {PlotSeries{"nan", {0}, {NAN}}}, o), std::invalid_argument);
   o.width = 10;

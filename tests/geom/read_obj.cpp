@@ -15,7 +15,8 @@ namespace geom_read_obj_test {
 
 namespace {
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("smf_geom_" + std::to_string(::getpid()) + "_" + name)).string();
+  static const smf_test::TempDir dir("read_obj", true);  // removed when the tests end
+  return (dir.path / name).string();
 }
 std::string write_text(const std::string& name, const std::string& text) {
   std::string p = temp_path(name);

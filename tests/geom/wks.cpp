@@ -30,8 +30,8 @@ TEST_CASE("face_wks: invariant under rotation, translation and uniform scale") {
 }
 
 TEST_CASE("face_wks: cached on disk under the mesh hash, damaged caches recomputed") {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("smf_wks_" + std::to_string(::getpid()))).string();
-  std::filesystem::remove_all(dir);
+  const smf_test::TempDir scratch("wks");
+  const std::string dir = scratch.path.string();
   smf::Mesh m = smf::torus(2.0, 0.7, 24, 12);
   smf::WksOptions opt;
   opt.k = 20;
@@ -50,7 +50,6 @@ TEST_CASE("face_wks: cached on disk under the mesh hash, damaged caches recomput
   std::filesystem::resize_file(path, 100);
   CHECK((smf::face_wks(m, opt) - W).cwiseAbs().maxCoeff() < 1e-12);
   CHECK(std::filesystem::file_size(path) > 100);
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("wks: rejects degenerate options") {

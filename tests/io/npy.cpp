@@ -15,7 +15,8 @@ namespace io_npy_test {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("smf_test_npy_" + name)).string();
+  static const smf_test::TempDir dir("npy", true);  // removed when the tests end
+  return (dir.path / name).string();
 }
 
 void write_bytes(const std::string& path, const std::string& bytes) {

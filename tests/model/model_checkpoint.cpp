@@ -8,6 +8,7 @@
 #include "smf/model/model_checkpoint.hpp"
 
 #include "ablations.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace model_model_checkpoint_test {
@@ -17,9 +18,8 @@ using namespace smf;
 namespace {
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("smf_model_ckpt_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  static const smf_test::TempDir dir("model_checkpoint", true);  // removed when the tests end
+  return (dir.path / name).string();
 }
 
 // Every parameter made nonzero (f_D's and W_p's last layers start at zero), so outputs depend on all.

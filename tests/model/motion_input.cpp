@@ -5,6 +5,7 @@
 
 #include "smf/model/motion_input.hpp"
 #include "support/test_models.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace model_motion_input_test {
@@ -13,8 +14,8 @@ using namespace smf;
 namespace fs = std::filesystem;
 
 TEST_CASE("motion input: keypoints.npy as is, first frames kept, as a [T, K, D] tensor") {
-  const fs::path dir = fs::temp_directory_path() / "smf_test_motion_input";
-  fs::create_directories(dir);
+  const smf_test::TempDir scratch("motion_input", true);
+  const fs::path dir = scratch.path;
   const std::string path = (dir / "keypoints.npy").string();
   Eigen::MatrixXd S = Eigen::MatrixXd::Random(7, kNumKeypoints * 2);
   write_keypoints_npy(path, S, 2);
@@ -40,7 +41,6 @@ TEST_CASE("motion input: keypoints.npy as is, first frames kept, as a [T, K, D] 
   bad(1, 4) = std::nan("");
   write_keypoints_npy(path, bad, 3);
   CHECK_THROWS_WITH(read_keypoint_motion(path), doctest::Contains("NaN"));
-  fs::remove_all(dir);
 }
 
 TEST_CASE("motion input: a CMU BVH becomes 3D keypoints of a figure `height` tall, resampled") {
@@ -59,7 +59,8 @@ TEST_CASE("motion input: a CMU BVH becomes 3D keypoints of a figure `height` tal
 }
 
 TEST_CASE("motion input: COCO-17 pixels become Y-up 2D keypoints scaled to the figure") {
-  const fs::path path = fs::temp_directory_path() / "smf_test_motion_coco.json";
+  const smf_test::TempDir scratch("motion_coco", true);
+  const fs::path path = scratch.path / "coco.json";
   // Two frames of one person standing, image y down: nose, eyes and ears at 100 px, ankles at 500 px.
   auto person = [](int image, double dx) {
     std::vector<double> k;
@@ -79,7 +80,6 @@ TEST_CASE("motion input: COCO-17 pixels become Y-up 2D keypoints scaled to the f
   CHECK(hi - lo == doctest::Approx(0.89 * 1.7));
   // 10 px to the right in frame 1 = 10 px at the same scale.
   CHECK(m.keypoints(1, 0) - m.keypoints(0, 0) == doctest::Approx(10.0 * 0.89 * 1.7 / 400.0));
-  fs::remove(path);
 }
 
 }  // namespace model_motion_input_test

@@ -9,6 +9,7 @@
 #include "support/random_tensor.hpp"
 
 #include "ablations.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace model_smf_model_test {
@@ -304,8 +305,8 @@ TEST_CASE("a crafted config is refused before anything is built: every field bou
 TEST_CASE("prepare_mesh_inputs computes the WKS features, cached on disk") {
   SmfConfig c = SmfConfig::preset("tiny");
   Mesh mesh = icosphere(2);
-  const std::string dir = std::filesystem::temp_directory_path() / "smf_test_wks_cache";
-  std::filesystem::remove_all(dir);
+  const smf_test::TempDir scratch("wks_cache");
+  const std::string dir = scratch.path.string();
   auto a = prepare_mesh_inputs<double>(mesh, c, dir);
   CHECK(a.face_inputs.shape() == Shape{mesh.F.rows(), c.face_input_dim()});
   CHECK(!std::filesystem::is_empty(dir));
@@ -314,7 +315,6 @@ TEST_CASE("prepare_mesh_inputs computes the WKS features, cached on disk") {
   // The WKS part is not constant over faces.
   auto in = a.face_inputs.value().matrix();
   CHECK(in.col(6).maxCoeff() > in.col(6).minCoeff());
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("window_state reset starts every window's ODE state from zero; carry runs it on") {

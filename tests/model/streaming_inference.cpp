@@ -415,7 +415,8 @@ TEST_CASE("streaming inference: an OBJ's annotation means the file's faces, dege
   mesh.F.conservativeResize(mesh.F.rows() + 1, 3);
   mesh.F.bottomRows(mesh.F.rows() - 1) = mesh.F.topRows(mesh.F.rows() - 1).eval();
   mesh.F.row(0) << 0, 0, 1;  // a repeated index
-  const fs::path path = fs::temp_directory_path() / "smf_test_degenerate_face.obj";
+  const smf_test::TempDir scratch("degenerate_face", true);
+  const fs::path path = scratch.path / "degenerate_face.obj";
   {
     std::ofstream out(path);
     for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) out << "v " << mesh.V(v, 0) << " " << mesh.V(v, 1) << " " << mesh.V(v, 2) << "\n";
@@ -430,13 +431,11 @@ TEST_CASE("streaming inference: an OBJ's annotation means the file's faces, dege
   CHECK(t.num_faces() == mesh.F.rows() - 1);
   const Eigen::MatrixXd want = keypoint_positions(file, a) * t.scale;
   CHECK((t.rest_keypoints - want).cwiseAbs().maxCoeff() < 1e-4);  // float precision of the OBJ text
-  fs::remove(path);
 }
 
 TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when complete; OBJ per frame") {
-  const fs::path dir = fs::temp_directory_path() / "smf_test_frame_sinks";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const smf_test::TempDir scratch("frame_sinks", true);
+  const fs::path dir = scratch.path;
   const std::string path = (dir / "frames.npy").string();
   Mesh m = icosphere(0);
   {
@@ -485,7 +484,6 @@ TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when com
   }
   CHECK_FALSE(fs::exists(dir / "partial.npy"));
   CHECK_FALSE(smf_test::has_temporary(dir / "partial.npy"));
-  fs::remove_all(dir);
 }
 
 }  // namespace model_streaming_inference_test

@@ -5,6 +5,7 @@
 
 #include "smf/geom/primitives.hpp"
 #include "smf/model/trainer.hpp"
+#include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace model_trainer_test {
@@ -13,8 +14,10 @@ using namespace smf;
 
 namespace {
 
+// An empty folder `name` in the file's scratch folder (removed when the tests end).
 std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("smf_trainer_" + std::to_string(::getpid())) / name;
+  static const smf_test::TempDir root("trainer", true);
+  const auto dir = root.path / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

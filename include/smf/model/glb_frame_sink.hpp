@@ -10,7 +10,7 @@
 // one mesh with a target per frame needs T x T animated weights (400 MB at 10,000 frames); one
 // mesh per frame needs T objects in Blender. Groups need T x 64 weights and T / 64 objects.
 //
-// Streaming: each frame's 2 x V x 3 floats go to a temporary sibling as they come (only the
+// Streaming: each frame's 2 x V x 3 floats go to a temporary sibling ("<path>.frames.tmp.<pid>") as they come (only the
 // per-frame min/max stays in memory); finish() checks all T frames came, writes the header, the
 // JSON and the binary chunk atomically (io/atomic_file.hpp). An unfinished sink removes its
 // temporary. Times are t / fps seconds; Y up, the target's own units (as frames.npy).
@@ -19,6 +19,8 @@
 // count, parents}}: the driving keypoints of every frame (T x count VEC3 floats, frame-major) in the
 // mesh's units, for viewer/index.html. No node or mesh uses that accessor, so Blender, three.js and
 // other glTF clients show the mesh alone (the validator notes it as an unused object, an info).
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -43,7 +45,7 @@ class GlbFrameSink {
  public:
   // F  #F by 3 faces (of every frame); frames T >= 1; vertices V; fps > 0; group >= 1 frames per mesh
   GlbFrameSink(std::string path, Eigen::MatrixXi F, int64_t frames, int64_t vertices, double fps, int64_t group = 64)
-      : path_(std::move(path)), data_tmp_(path_ + ".frames.tmp"), F_(std::move(F)), frames_(frames), vertices_(vertices), fps_(fps),
+      : path_(std::move(path)), data_tmp_(path_ + ".frames.tmp." + std::to_string(::getpid())), F_(std::move(F)), frames_(frames), vertices_(vertices), fps_(fps),
         group_(group) {
     if (frames < 1 || vertices < 1) throw std::invalid_argument(path_ + ": a .glb animation needs frames >= 1 and vertices >= 1");
     if (!(fps > 0) || !std::isfinite(fps)) throw std::invalid_argument(path_ + ": fps must be positive, got " + std::to_string(fps));
