@@ -113,6 +113,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   dir = "/tmp/smf_fuzz_" + std::to_string(::getpid());
   path = dir + "/" + reader.file;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::atexit([] {  // libFuzzer ends a timed run with exit(); a crash leaves the folder to look at
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  });
   return 0;
 }
 
