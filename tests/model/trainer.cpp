@@ -250,6 +250,9 @@ TEST_CASE("cross-fitted skinning priors: each training character's from a net th
   resumed.run();
   for (int ch = 0; ch < 2; ++ch) CHECK((resumed.data().character(ch).inputs.skinning->weights() - prior[size_t(ch)]).cwiseAbs().maxCoeff() == 0.0);
   CHECK((own(resumed, 0) - own(t, 0)).cwiseAbs().maxCoeff() == 0.0);
+  SmfConfig no_weights = c;  // nothing to cross-fit
+  no_weights.skinning_weights = "keypoint";
+  CHECK_THROWS_WITH_AS(Trainer(no_weights, o), doctest::Contains("sw_folds cross-fits learned skinning weights"), std::invalid_argument);
   o.sw_folds = 3;  // not the run's folds
   CHECK_THROWS_WITH_AS(Trainer(c, o).run(), doctest::Contains("began with sw_folds 2, resumed with 3"), std::runtime_error);
 }

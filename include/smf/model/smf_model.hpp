@@ -62,15 +62,10 @@ class SmfModel : public nn::Module<T> {
   // With learned skinning weights, m's skinning prior takes them (and PointNet's per-face weights
   // follow); idempotent: the net always starts from the keypoint skinning's own weights.
   void apply_skinning_weights(MeshInputs<T>& m) const {
-    if (skin_weights) apply_skinning_weights(*skin_weights, m);
+    if (skin_weights && m.skinning) set_skinning_weights(skin_weights->weights(m.rest, KeypointSkinning(m.rest, m.skinning->rest_keypoints())), m);
   }
-  // The same with another net's weights (the trainer's cross-fitted folds).
-  static void apply_skinning_weights(const SkinningWeightNet<T>& net, MeshInputs<T>& m) {
-    if (!m.skinning) return;
-    const KeypointSkinning ks(m.rest, m.skinning->rest_keypoints());
-    set_skinning_weights(net.weights(m.rest, ks), m);
-  }
-  // m's skinning prior and PointNet's per-face weights take W (#V by 22 vertex weights, rows summing to 1).
+  // m's skinning prior and PointNet's per-face weights take W (#V by 22 vertex weights, rows summing
+  // to 1; also the trainer's cross-fitted folds).
   static void set_skinning_weights(const Eigen::MatrixXd& W, MeshInputs<T>& m) {
     if (!m.skinning) return;
     auto ks = std::make_shared<KeypointSkinning>(m.rest, m.skinning->rest_keypoints());

@@ -185,7 +185,7 @@ class StreamingInference {
       k.start = b * H;
       Var<T> prior;
       k.J = deform(codes, g0, k.start, std::min(H, n - k.start), prior);
-      prior = Var<T>();
+      prior = Var<T>();  // freed before corr is made, so that corr takes its pool block
       k.corr = Tensor<T>(k.J.shape());
       k.weight.assign(size_t(k.J.size(0)), T(0));
       return k;

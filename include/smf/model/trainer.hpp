@@ -166,6 +166,9 @@ class Trainer {
       : options_(std::move(options)), model_(std::make_unique<SmfModel<float>>(config)), loader_(options_.dataset) {
     if (options_.out.empty()) throw std::invalid_argument("Trainer: no output folder");
     if (options_.window_count < 1) throw std::invalid_argument("Trainer: window_count must be >= 1");
+    if (options_.sw_folds < 0) throw std::invalid_argument("Trainer: sw_folds must be >= 0");
+    if (options_.sw_folds >= 2 && !model_->skin_weights)
+      throw std::invalid_argument("Trainer: sw_folds cross-fits learned skinning weights; this config has none (skinning_weights \"learned\")");
     if (!model_->codes) options_.kc_steps = 0;
     std::filesystem::create_directories(options_.out);
     auto names = [&](const char* split, const char* by) { return loader_.sequences(split, by); };
@@ -392,9 +395,9 @@ class Trainer {
         if (resuming && std::filesystem::exists(file(c))) {
           const NpyArray a = read_npy(file(c));
           const int64_t V = data_->character(c).inputs.rest.num_vertices();
-          if (a.shape != std::vector<int64_t>{V, kNumKeypoints} || a.dtype != NpyDtype::Float64)
-            throw std::runtime_error(file(c) + ": not the " + std::to_string(V) + " by 22 float64 weights of " + data_->character(c).name);
-          W[c] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(a.data<double>(), V, kNumKeypoints);
+          if (a.shape != std::vector<int64_t>{V, kNumKeypoints})
+            throw std::runtime_error(file(c) + ": not the " + std::to_string(V) + " by 22 weights of " + data_->character(c).name);
+          W[c] = npy_to_matrix(a);
         }
       if (W.size() < fold.size()) {
         std::vector<int> set;  // the other folds' training sequences
@@ -411,7 +414,13 @@ class Trainer {
           write_npy(file(c), W[c]);
         }
       }
-      for (int c : fold) data_->set_skinning_weights(c, W[c]);
+      for (int c : fold) {
+        try {
+          data_->set_skinning_weights(c, W[c]);
+        } catch (const std::invalid_argument& e) {  // a damaged cache: weights that are not weights
+          throw std::runtime_error(file(c) + ": " + e.what());
+        }
+      }
     }
   }
 
