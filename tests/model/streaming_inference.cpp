@@ -219,14 +219,14 @@ TEST_CASE("streaming inference: skinning prior with the rest gate equals forward
   }
 }
 
-TEST_CASE("streaming inference: corrective_smoothing filters the gated correction over frames, never the prior; rest keypoints give the rest mesh") {
+TEST_CASE("streaming inference: corrective_scale and corrective_smoothing scale and filter the gated correction over frames, never the prior; rest keypoints give the rest mesh") {
   SmfConfig c = SmfConfig::preset("tiny");
   c.deformation_prior = "skinning";
   c.rest_gate = 0.05;
   auto model_ptr = random_model(c);
   const SmfModel<double>& model = *model_ptr;
-  const double smoothing = 0.8;
-  c.corrective_smoothing = smoothing;
+  const double smoothing = 0.8, scale = 0.6;
+  c.corrective_smoothing = smoothing, c.corrective_scale = scale;
   SmfModel<double> smooth(c);
   smooth.set_parameters(model.parameters());
   Mesh mesh = target_mesh();
@@ -242,7 +242,7 @@ TEST_CASE("streaming inference: corrective_smoothing filters the gated correctio
   Collect got, unfiltered;
   inf.run(gamma, got.sink());
   plain.run(gamma, unfiltered.sink());
-  // The reference: the unsmoothed model's gated Jacobians window by window, c = J - J^S filtered
+  // The reference: the plain model's gated Jacobians window by window, c = scale (J - J^S) filtered
   // from c_s(0) = c(0), then the Poisson solve and the placement.
   NoGradGuard guard;
   Var<double> z = Var<double>::constant(model.motion_codes(gamma, &t.rest_keypoints));
@@ -257,7 +257,7 @@ TEST_CASE("streaming inference: corrective_smoothing filters the gated correctio
     for (int64_t f = 0; f < w; ++f) {
       Tensor<double> Jf = Tensor<double>::empty({1, F, 3, 3});
       for (int64_t j = 0; j < F * 9; ++j) {
-        const double js = prior.value()[f * F * 9 + j], corr = J[f * F * 9 + j] - js;
+        const double js = prior.value()[f * F * 9 + j], corr = scale * (J[f * F * 9 + j] - js);
         if (cs.size() < size_t(F * 9)) cs.push_back(corr);
         cs[size_t(j)] = smoothing * cs[size_t(j)] + (1 - smoothing) * corr;
         Jf[j] = js + cs[size_t(j)];
@@ -268,8 +268,7 @@ TEST_CASE("streaming inference: corrective_smoothing filters the gated correctio
     }
   }
   CHECK(max_diff(got.frames, want) < 1e-9);
-  CHECK(max_diff(got.frames, unfiltered.frames) > 1e-4);  // the filter did something
-  CHECK((got.frames[0] - unfiltered.frames[0]).cwiseAbs().maxCoeff() < 1e-9);  // from c_s(0) = c(0)
+  CHECK(max_diff(got.frames, unfiltered.frames) > 1e-4);  // the filter and the scale did something
   Tensor<double> still = Tensor<double>::empty({n, kNumKeypoints, 3});
   for (int64_t i = 0; i < still.numel(); ++i) still[i] = t.rest_keypoints(i / 3 % kNumKeypoints, i % 3);
   Collect rest;
@@ -277,6 +276,10 @@ TEST_CASE("streaming inference: corrective_smoothing filters the gated correctio
   for (const Eigen::MatrixXd& X : rest.frames) CHECK((X - mesh.V).cwiseAbs().maxCoeff() < 1e-9 * 100.0);
   c.deformation_prior = "rest", c.rest_gate = 0;
   CHECK_THROWS_WITH_AS(SmfModel<double>{c}, doctest::Contains("corrective_smoothing needs the skinning prior"), std::invalid_argument);
+  c.corrective_smoothing = 0;
+  CHECK_THROWS_WITH_AS(SmfModel<double>{c}, doctest::Contains("corrective_scale needs the skinning prior"), std::invalid_argument);
+  c.corrective_scale = -0.5;
+  CHECK_THROWS_WITH_AS(SmfModel<double>{c}, doctest::Contains("corrective_scale must be finite and >= 0"), std::invalid_argument);
 }
 
 TEST_CASE("streaming inference: without the temporal module, streaming equals one forward_window on the whole motion") {

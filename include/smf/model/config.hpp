@@ -52,6 +52,10 @@ struct SmfConfig {
   // from c_s(0) = c(0). The per-frame correction carries the motion codes' frame-to-frame noise
   // (eval/probes/README.md); the prior itself is never delayed. 0: none (training never applies it).
   double corrective_smoothing = 0;
+  // corrective_scale s >= 0 (skinning prior): at inference the correction is s c (before the
+  // filter): 1 is the trained model, 0 the prior alone (its learned weights), in between a
+  // correction trusted only in part on meshes unlike the training data's (eval/probes/README.md).
+  double corrective_scale = 1;
 
   // Kinetic Codes autoencoder.
   int kc_dim = 128, kc_layers = 2, kc_heads = 4, kc_ff = 256;
@@ -164,6 +168,8 @@ struct SmfConfig {
     if (!(corrective_smoothing >= 0 && corrective_smoothing < 1))
       throw std::invalid_argument("SmfConfig: corrective_smoothing must be in [0, 1), got " + std::to_string(corrective_smoothing));
     if (corrective_smoothing > 0 && !skinning_prior()) throw std::invalid_argument("SmfConfig: corrective_smoothing needs the skinning prior");
+    finite(corrective_scale, 0, false, "corrective_scale");
+    if (corrective_scale != 1 && !skinning_prior()) throw std::invalid_argument("SmfConfig: corrective_scale needs the skinning prior");
     if (displacement_origin != "first_frame" && displacement_origin != "rest")
       throw std::invalid_argument("SmfConfig: displacement_origin must be first_frame or rest, got '" + displacement_origin + "'");
     if (window_state != "carry" && window_state != "reset")
@@ -197,7 +203,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, rest_gate, corrective_smoothing, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, rest_gate, corrective_smoothing, corrective_scale, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state, temporal_frame_input, temporal_motion_input,

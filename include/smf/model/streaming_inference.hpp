@@ -317,18 +317,18 @@ class StreamingInference {
   }
 
   // J [w, F, 9] -> J^S + c in place, with J^S the prior's Jacobians [w, F, 9 of P] and c the
-  // correction J - J^S: times the rest gate g (SmfModel::gate_correction's, config.rest_gate), then
-  // filtered over frames (config.corrective_smoothing a: c_s(t) = a c_s(t-1) + (1 - a) c(t) from
+  // correction J - J^S: times the rest gate g (SmfModel::gate_correction's, config.rest_gate) and
+  // config.corrective_scale, then filtered over frames (config.corrective_smoothing a: c_s(t) = a c_s(t-1) + (1 - a) c(t) from
   // c_s(0) = c(0); `smoothed` [F, 9] carries c_s from window to window).
   void correct_in_place(Tensor<T>& J, const Var<T>& prior, Tensor<T>& smoothed) const {
     const SmfConfig& c = model_.config;
-    const bool gate = c.rest_gate > 0, smooth = c.corrective_smoothing > 0;
-    if (!gate && !smooth) return;
+    const bool gate = c.rest_gate > 0, smooth = c.corrective_smoothing > 0, scale = c.corrective_scale != 1;
+    if (!gate && !smooth && !scale) return;
     const int64_t w = J.size(0), F = J.size(1), F9 = F * 9, P = prior.shape()[2];
     const Tensor<T> sliced = P == 9 ? Tensor<T>() : slice(prior, 2, 0, 9).value();  // the local corrective's J^S part
     const Tensor<T>& JS = P == 9 ? prior.value() : sliced;
     const Tensor<T> g = gate ? model_.rest_gate(JS, target_.inputs.J0.value()).value() : Tensor<T>();  // [w, F, 1]
-    const T a = T(c.corrective_smoothing);
+    const T a = T(c.corrective_smoothing), s = T(c.corrective_scale);
     const bool first = smooth && smoothed.numel() != F9;  // the motion's first frame
     if (first) smoothed = Tensor<T>::empty({F, 9});
     for (int64_t t = 0; t < w; ++t)
@@ -336,6 +336,7 @@ class StreamingInference {
         const int64_t i = t * F9 + j;
         T corr = J[i] - JS[i];
         if (gate) corr *= g[t * F + j / 9];
+        if (scale) corr *= s;
         if (smooth) corr = smoothed[j] = (first && t == 0 ? corr : a * smoothed[j] + (T(1) - a) * corr);
         J[i] = JS[i] + corr;
       }
