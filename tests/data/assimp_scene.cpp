@@ -66,7 +66,7 @@ TEST_CASE("assimp: a real skinned character (DirectX BCN_Epileptic) bakes a movi
 }
 
 TEST_CASE("assimp: unreadable files give clear errors") {
-  const smf_test::TempDir scratch("assimp", true);
+  const smf::test::TempDir scratch("assimp", true);
   const std::string p = (scratch.path / "bad.gltf").string();
   std::ofstream(p) << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [";
   CHECK_THROWS_WITH_AS(smf::RiggedAsset{p}, doctest::Contains("bad.gltf: assimp cannot read it"), std::runtime_error);

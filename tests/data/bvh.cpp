@@ -25,7 +25,7 @@ std::string slurp(const std::string& path) {
 }
 
 std::string temp_bvh(const std::string& text) {
-  static const smf_test::TempDir dir("bvh", true);  // removed when the tests end
+  static const smf::test::TempDir dir("bvh", true);  // removed when the tests end
   const std::string p = (dir.path / "damaged.bvh").string();
   std::ofstream(p) << text;
   return p;

@@ -2,7 +2,7 @@
 
 #include <doctest/doctest.h>
 
-#include "mesh_checks.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_character_test {
@@ -12,7 +12,7 @@ using namespace smf;
 namespace {
 void check_character(const Character& ch, int target, int genus) {
   INFO(ch.name << " target " << target << " faces " << ch.rest.num_faces());
-  const auto r = smf_test::check_mesh(ch.rest);
+  const auto r = smf::test::check_mesh(ch.rest);
   CHECK(r.problem == "");
   CHECK(r.edges_ok);
   CHECK(r.vertices_ok);

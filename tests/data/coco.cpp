@@ -86,7 +86,7 @@ TEST_CASE("damaged COCO files give clear errors") {
   bad = r;
   bad["keypoints"][2] = 0;  // nose never visible
   CHECK(error_of(nlohmann::json::array({bad})).find("'nose' is missing in every frame") != std::string::npos);
-  const smf_test::TempDir scratch("coco", true);
+  const smf::test::TempDir scratch("coco", true);
   const std::string p = (scratch.path / "coco.json").string();
   std::ofstream(p) << "[{\"image_id\": 1,";
   CHECK_THROWS_WITH_AS(smf::read_coco_keypoints(p), doctest::Contains("COCO keypoint file is not valid JSON"), std::runtime_error);
@@ -99,7 +99,7 @@ TEST_CASE("OpenPose BODY_25 frames remap to COCO-17; empty frames are filled in 
     for (int i = 0; i < n; ++i) v.insert(v.end(), {1000.0 * t + i, 2.0 * i, conf});
     return nlohmann::json{{"pose_keypoints_2d", v}};
   };
-  const smf_test::TempDir scratch("openpose", true);
+  const smf::test::TempDir scratch("openpose", true);
   const auto dir = scratch.path;
   std::vector<std::string> files;
   const nlohmann::json frames[3] = {{{"people", {person(0, 0.9, 25)}}},

@@ -20,7 +20,7 @@ using namespace smf;
 namespace fs = std::filesystem;
 
 namespace {
-using smf_test::TempDir;
+using smf::test::TempDir;
 DatasetOptions small_options(uint64_t seed) {
   DatasetOptions o;
   o.seed = seed;

@@ -35,7 +35,7 @@ smf::Mesh strip(int n) {
 }
 
 std::string temp_path(const std::string& name) {
-  static const smf_test::TempDir dir("keypoint_annotation", true);  // removed when the tests end
+  static const smf::test::TempDir dir("keypoint_annotation", true);  // removed when the tests end
   return (dir.path / name).string();
 }
 

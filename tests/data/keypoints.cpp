@@ -25,7 +25,7 @@ TEST_CASE("the 22 keypoints are in SMPL order with a consistent tree") {
 
 TEST_CASE("keypoint sequences round-trip through keypoints.npy as T x K x D") {
   Eigen::MatrixXd S = Eigen::MatrixXd::Random(4, 44);
-  const smf_test::TempDir scratch("keypoints", true);
+  const smf::test::TempDir scratch("keypoints", true);
   const std::string p = (scratch.path / "keypoints.npy").string();
   smf::write_keypoints_npy(p, S, 2);
   const smf::NpyArray a = smf::read_npy(p);

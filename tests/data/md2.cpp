@@ -50,7 +50,7 @@ std::string tiny_md2() {
 }
 
 std::string temp_md2(const std::string& bytes) {
-  static const smf_test::TempDir dir("md2", true);  // removed when the tests end
+  static const smf::test::TempDir dir("md2", true);  // removed when the tests end
   const std::string p = (dir.path / "test.md2").string();
   std::ofstream(p, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
   return p;

@@ -70,7 +70,7 @@ Decoded decode(const std::string& path) {
 }  // namespace
 
 TEST_CASE("png_plot: a valid palette PNG with the series drawn in their colours") {
-  const smf_test::TempDir scratch("png_plot", true);
+  const smf::test::TempDir scratch("png_plot", true);
   const std::string path = (scratch.path / "test.png").string();
   PlotSeries up{"up", {}, {}}, flat{"flat", {}, {}};
   for (int i = 0; i <= 100; ++i) up.x.push_back(i), up.y.push_back(0.5 * i), flat.x.push_back(i), flat.y.push_back(20);
@@ -92,11 +92,11 @@ TEST_CASE("png_plot: a valid palette PNG with the series drawn in their colours"
   CHECK(count[png_plot_detail::kFirstSeries] > 300);      // "up" spans the plot's width
   CHECK(count[png_plot_detail::kFirstSeries + 1] > 300);  // "flat" too
   CHECK(count[png_plot_detail::kFirstSeries + 2] == 0);
-  CHECK_FALSE(smf_test::has_temporary(path));
+  CHECK_FALSE(smf::test::has_temporary(path));
 }
 
 TEST_CASE("png_plot: y_max clips, and bad input is refused naming the file") {
-  const smf_test::TempDir scratch("png_plot_clip", true);
+  const smf::test::TempDir scratch("png_plot_clip", true);
   const std::string path = (scratch.path / "clip.png").string();
   PlotSeries s{"huge", {0, 1, 2}, {1, 2, 1e300}};
   PlotOptions o;

@@ -43,7 +43,7 @@ TEST_CASE("preview: each frame is drawn in its own column, where the body is") {
 }
 
 TEST_CASE("preview: written as a PNG; bad input is refused") {
-  smf_test::TempDir dir("preview", true);
+  smf::test::TempDir dir("preview", true);
   const Mesh m = icosphere(1);
   const std::string path = (dir.path / "p.png").string();
   write_preview_png(path, m.F, {m.V}, {0}, {m.V.topRows(3)});

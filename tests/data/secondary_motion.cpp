@@ -98,7 +98,7 @@ TEST_CASE("secondary motion: flesh weights, animate and a data set made with it"
   CHECK(soft.extra["secondary_motion"]["amplitude"] == 1.0);
   CHECK(!plain.extra.contains("secondary_motion"));
 
-  smf_test::TempDir dir("secondary_motion");
+  smf::test::TempDir dir("secondary_motion");
   DatasetOptions d;
   d.characters = 1, d.holed = 0, d.quadrupeds = 0, d.min_faces = d.max_faces = 400, d.frames = 4, d.motions = {"walk"};
   d.secondary_motion = o;

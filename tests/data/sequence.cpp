@@ -15,7 +15,7 @@ using namespace smf;
 namespace fs = std::filesystem;
 
 namespace {
-using smf_test::TempDir;
+using smf::test::TempDir;
 const Character& test_character() {
   static const Character ch = make_character(sample_body_shape(BodyKind::Human, 21), {1200, 21, true}, "human_21");
   return ch;
@@ -60,7 +60,7 @@ TEST_CASE("a sequence round-trips through disk") {
   for (int t = 0; t < 12; ++t) CHECK((r.frames[size_t(t)] - s.frames[size_t(t)]).cwiseAbs().maxCoeff() < 1e-5);
   CHECK((r.keypoints - s.keypoints).cwiseAbs().maxCoeff() < 1e-5);
   for (int k = 0; k < kNumKeypoints; ++k) CHECK(r.annotation.faces[size_t(k)] == s.annotation.faces[size_t(k)]);
-  CHECK_FALSE(smf_test::has_temporary(dir.path / "seq" / "frames.npy"));
+  CHECK_FALSE(smf::test::has_temporary(dir.path / "seq" / "frames.npy"));
 }
 
 TEST_CASE("damaged sequence files give clear errors") {

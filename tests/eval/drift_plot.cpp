@@ -15,7 +15,7 @@ TEST_CASE("drift plot: first-quarter median of the finite values") {
 }
 
 TEST_CASE("drift plot: drift.csv read back per model; a bad file names its line") {
-  smf_test::TempDir dir("drift_plot", true);
+  smf::test::TempDir dir("drift_plot", true);
   const std::string good = (dir.path / "drift.csv").string();
   std::ofstream(good) << "frame,model,l2_v_cm\n1,\"SMF, 3D\",0.5\n2,\"SMF, 3D\",0.75\n1,\"rest pose\",nan\n";
   const auto s = read_drift_csv(good);
@@ -35,7 +35,7 @@ TEST_CASE("drift plot: drift.csv read back per model; a bad file names its line"
 }
 
 TEST_CASE("drift plot: the y axis stops at 4x the smallest first-quarter median when a curve diverges") {
-  smf_test::TempDir dir("drift_cap", true);
+  smf::test::TempDir dir("drift_cap", true);
   std::vector<double> x, flat, diverging;
   for (int t = 0; t < 40; ++t) x.push_back(t), flat.push_back(1.0), diverging.push_back(t < 10 ? 2.0 : 50.0 * t);
   diverging.back() = INFINITY;

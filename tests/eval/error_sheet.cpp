@@ -9,7 +9,7 @@
 using namespace smf;
 
 TEST_CASE("error sheet: truth and each method per shown frame; mismatched inputs refused") {
-  smf_test::TempDir dir("error_sheet", true);
+  smf::test::TempDir dir("error_sheet", true);
   const Mesh m = icosphere(2);
   Eigen::MatrixXd off = m.V;
   off.col(0).array() += 0.01;

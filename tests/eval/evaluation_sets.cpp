@@ -40,7 +40,7 @@ TEST_CASE("evaluation sets: at most n names, evenly spread from the first") {
 }
 
 TEST_CASE("evaluation sets: a generated data set's sequences, each in the split it was written to") {
-  smf_test::TempDir dir("eval_sets");
+  smf::test::TempDir dir("eval_sets");
   DatasetOptions o;
   o.seed = 5, o.characters = 3, o.holed = 1, o.quadrupeds = 1, o.min_faces = 400, o.max_faces = 500, o.frames = 4;
   o.motions = {"walk", "squat", "kicks"};
@@ -51,7 +51,9 @@ TEST_CASE("evaluation sets: a generated data set's sequences, each in the split 
   REQUIRE(!info.empty());
   const auto test_motions = loader.split().value("test_motions", std::vector<std::string>());
   int trained = 0, evaluated = 0;
-  for (const auto& [name, i] : info) {
+  for (const auto& entry : info) {
+    const std::string& name = entry.first;  // not a structured binding: CAPTURE's lambda takes it (C++20 in clang)
+    const auto& i = entry.second;
     CAPTURE(name);
     CHECK(name.rfind(i.character + "-", 0) == 0);
     CHECK(i.unseen_motion == (std::count(test_motions.begin(), test_motions.end(), i.motion) > 0));

@@ -6,7 +6,7 @@
 #include "smf/geom/jacobians.hpp"
 #include "smf/geom/face_bases.hpp"
 #include "smf/geom/primitives.hpp"
-#include "test_util.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace geom_gradient_operator_test {

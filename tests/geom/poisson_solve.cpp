@@ -7,7 +7,7 @@
 #include "smf/geom/jacobians.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/tensor/gradcheck.hpp"
-#include "test_util.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace geom_poisson_solve_test {
@@ -16,7 +16,7 @@ namespace {
 smf::Mesh two_tori() {
   smf::Mesh a = smf::torus(1.0, 0.4, 8, 6), b = smf::torus(0.5, 0.2, 6, 4);
   b.V.col(0).array() += 2.0;
-  return smf_test::join_meshes(a, b);
+  return smf::test::join_meshes(a, b);
 }
 }  // namespace
 
@@ -39,13 +39,13 @@ TEST_CASE("poisson_solve: one factorization however many forward and backward pa
   smf::Mesh m = smf::icosphere(2);
   const long before = smf::PoissonSolver::total_factorizations();
   auto solver = std::make_shared<const smf::PoissonSolver>(m);
-  Eigen::MatrixXd X = smf_test::smooth_pose(m.V), J = smf::jacobians(solver->gradient(), X);
+  Eigen::MatrixXd X = smf::test::smooth_pose(m.V), J = smf::jacobians(solver->gradient(), X);
   const int64_t T = 3, nf = m.F.rows(), nv = m.V.rows();
   smf::Tensor<float> Jt(smf::Shape{T, nf, 3, 3});
   for (int64_t t = 0; t < T; ++t)
     for (int64_t f = 0; f < nf; ++f)
       for (int k = 0; k < 9; ++k) Jt[(t * nf + f) * 9 + k] = float(J(f, k));
-  Eigen::MatrixXd expected = smf_test::centred(X);
+  Eigen::MatrixXd expected = smf::test::centred(X);
   for (int step = 0; step < 4; ++step) {
     smf::Var<float> Jv = smf::Var<float>::param(Jt);
     smf::Var<float> Xv = smf::poisson_solve(solver, Jv);

@@ -7,13 +7,13 @@
 #include "smf/geom/jacobians.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/geom/validate_mesh.hpp"
-#include "test_util.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace geom_poisson_solver_test {
 
 namespace {
-using smf_test::centred;
+using smf::test::centred;
 
 double solve_error(const smf::Mesh& rest, const Eigen::MatrixXd& X, smf::PoissonBackend b = smf::PoissonBackend::Auto) {
   smf::PoissonSolver solver(rest, {b});
@@ -37,14 +37,14 @@ smf::Mesh open_cap() {  // a sphere with a hole: boundary loop around z = 0.6
 smf::Mesh body_and_piece() {
   smf::Mesh a = smf::icosphere(3), b = smf::icosphere(1);
   b.V = (b.V * 0.25).rowwise() + Eigen::RowVector3d(1.4, 0.2, 0.1);
-  return smf_test::join_meshes(a, b);
+  return smf::test::join_meshes(a, b);
 }
 }  // namespace
 
 TEST_CASE("PoissonSolver: a posed copy's Jacobians give back the pose (closed, open, genus 2)") {
   for (const smf::Mesh& m : {smf::icosphere(3), open_cap(), smf::genus2(2)}) {
-    CHECK(solve_error(m, smf_test::smooth_pose(m.V)) < 1e-9);
-    CHECK(solve_error(m, smf_test::rigid_pose(m.V)) < 1e-9);
+    CHECK(solve_error(m, smf::test::smooth_pose(m.V)) < 1e-9);
+    CHECK(solve_error(m, smf::test::rigid_pose(m.V)) < 1e-9);
   }
 }
 
@@ -54,13 +54,13 @@ TEST_CASE("PoissonSolver: two components move as one") {
   REQUIRE(solver.num_components() == 2);
   REQUIRE(solver.joins().size() == 1);
   CHECK(solver.joins()[0].j >= 642);  // the piece joins the body (the larger component)
-  CHECK(solve_error(m, smf_test::rigid_pose(m.V)) < 1e-9);
+  CHECK(solve_error(m, smf::test::rigid_pose(m.V)) < 1e-9);
   Eigen::Matrix3d A;
   A << 1.1, 0.2, 0.0, -0.1, 0.9, 0.3, 0.05, 0.0, 1.3;
   CHECK(solve_error(m, (m.V * A.transpose()).rowwise() + Eigen::RowVector3d(3, 2, 1)) < 1e-9);
   // Smooth non-rigid pose: the body is exact up to the shift of the common mean; the piece keeps
   // its own shape exactly and is placed by the pair's Jacobian prediction.
-  Eigen::MatrixXd X = smf_test::smooth_pose(m.V), Y = solver.solve(smf::jacobians(solver.gradient(), X));
+  Eigen::MatrixXd X = smf::test::smooth_pose(m.V), Y = solver.solve(smf::jacobians(solver.gradient(), X));
   Eigen::MatrixXd E = Y - centred(X);
   const double diag = (X.colwise().maxCoeff() - X.colwise().minCoeff()).norm();
   Eigen::MatrixXd Ep = E.bottomRows(42), Eb = E.topRows(642);
@@ -119,7 +119,7 @@ TEST_CASE("PoissonSolver: batches, float, adjoint and one factorization") {
 
 TEST_CASE("PoissonSolver: every available backend gives the same solution") {
   smf::Mesh m = body_and_piece();
-  Eigen::MatrixXd X = smf_test::smooth_pose(m.V);
+  Eigen::MatrixXd X = smf::test::smooth_pose(m.V);
   smf::PoissonSolver ref(m, {smf::PoissonBackend::Eigen});
   Eigen::MatrixXd Y = ref.solve(smf::jacobians(ref.gradient(), X));
   for (auto b : {smf::PoissonBackend::CholmodSimplicial, smf::PoissonBackend::CholmodSupernodal}) {

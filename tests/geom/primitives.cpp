@@ -4,14 +4,14 @@
 
 #include "smf/geom/connected_components.hpp"
 #include "smf/geom/orient_outward.hpp"
-#include "test_util.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace geom_primitives_test {
 
 namespace {
 void check_closed_outward(const smf::Mesh& m, int euler) {
-  CHECK(smf_test::euler_characteristic(m) == euler);
+  CHECK(smf::test::euler_characteristic(m) == euler);
   smf::Components c = smf::connected_components(m.F, m.V.rows());
   REQUIRE(c.count == 1);
   auto o = smf::orientation(m.V, m.F, c);

@@ -15,7 +15,7 @@ namespace geom_read_obj_test {
 
 namespace {
 std::string temp_path(const std::string& name) {
-  static const smf_test::TempDir dir("read_obj", true);  // removed when the tests end
+  static const smf::test::TempDir dir("read_obj", true);  // removed when the tests end
   return (dir.path / name).string();
 }
 std::string write_text(const std::string& name, const std::string& text) {
@@ -34,7 +34,7 @@ TEST_CASE("write_obj then read_obj round-trips (float precision)") {
   smf::Mesh m = smf::torus(2.0, 0.5, 16, 8);
   std::string p = temp_path("torus.obj");
   smf::write_obj(p, m);
-  CHECK_FALSE(smf_test::has_temporary(p));
+  CHECK_FALSE(smf::test::has_temporary(p));
   smf::Mesh r = smf::read_obj(p, nullptr, quiet());
   CHECK(r.F == m.F);
   CHECK((r.V - m.V).cwiseAbs().maxCoeff() < 1e-6);

@@ -30,7 +30,7 @@ TEST_CASE("face_wks: invariant under rotation, translation and uniform scale") {
 }
 
 TEST_CASE("face_wks: cached on disk under the mesh hash, damaged caches recomputed") {
-  const smf_test::TempDir scratch("wks");
+  const smf::test::TempDir scratch("wks");
   const std::string dir = scratch.path.string();
   smf::Mesh m = smf::torus(2.0, 0.7, 24, 12);
   smf::WksOptions opt;
@@ -40,7 +40,7 @@ TEST_CASE("face_wks: cached on disk under the mesh hash, damaged caches recomput
   Eigen::MatrixXd W = smf::face_wks(m, opt);
   const std::string path = smf::wks_cache_path(m, opt);
   REQUIRE(std::filesystem::exists(path));
-  CHECK_FALSE(smf_test::has_temporary(path));
+  CHECK_FALSE(smf::test::has_temporary(path));
   CHECK(smf::face_wks(m, opt) == W);
   // A different mesh has a different key.
   smf::Mesh other = m;

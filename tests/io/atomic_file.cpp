@@ -20,11 +20,11 @@ std::string read_all(const std::filesystem::path& p) {
 }  // namespace
 
 TEST_CASE("write_file_atomic: the file appears whole; a failing writer leaves the old one and no temporary") {
-  smf_test::TempDir dir("atomic_file", true);
+  smf::test::TempDir dir("atomic_file", true);
   const auto path = dir.path / "out.txt";
   smf::write_file_atomic(path.string(), [](std::ostream& o) { o << "first"; });
   CHECK(read_all(path) == "first");
-  CHECK_FALSE(smf_test::has_temporary(path));
+  CHECK_FALSE(smf::test::has_temporary(path));
   CHECK_THROWS_WITH_AS(smf::write_file_atomic(path.string(),
                                               [](std::ostream& o) {
                                                 o << "half of the sec";
@@ -32,19 +32,19 @@ TEST_CASE("write_file_atomic: the file appears whole; a failing writer leaves th
                                               }),
                        "writer gave up", std::runtime_error);
   CHECK(read_all(path) == "first");
-  CHECK_FALSE(smf_test::has_temporary(path));
+  CHECK_FALSE(smf::test::has_temporary(path));
   CHECK_THROWS_WITH_AS(smf::write_file_atomic((dir.path / "no" / "such" / "dir.txt").string(), [](std::ostream&) {}),
                        doctest::Contains("dir.txt: cannot open the temporary file"), std::runtime_error);
 }
 
 TEST_CASE("AtomicFile: nothing under the final name before commit; destroyed uncommitted, the temporary goes") {
-  smf_test::TempDir dir("atomic_stream", true);
+  smf::test::TempDir dir("atomic_stream", true);
   const auto path = dir.path / "frames.bin";
   {
     smf::AtomicFile f(path.string());
     f.stream() << "frame 0 ";
     CHECK_FALSE(std::filesystem::exists(path));
-    CHECK(smf_test::has_temporary(path));
+    CHECK(smf::test::has_temporary(path));
     f.stream() << "frame 1";
     f.commit();
     CHECK(f.committed());
@@ -56,11 +56,11 @@ TEST_CASE("AtomicFile: nothing under the final name before commit; destroyed unc
     unfinished.stream() << "never";
   }
   CHECK(read_all(path) == "frame 0 frame 1");
-  CHECK_FALSE(smf_test::has_temporary(path));
+  CHECK_FALSE(smf::test::has_temporary(path));
 }
 
 TEST_CASE("a writer killed (SIGKILL) at any of 20 moments leaves the old file or the new one, whole") {
-  smf_test::TempDir dir("atomic_kill", true);
+  smf::test::TempDir dir("atomic_kill", true);
   const auto path = dir.path / "big.bin";
   const size_t n = size_t(4) << 20;  // 4 MB per generation: a write takes milliseconds
   auto generation = [&](char g) { return std::string(n, g); };
@@ -93,5 +93,5 @@ TEST_CASE("a writer killed (SIGKILL) at any of 20 moments leaves the old file or
     std::filesystem::remove(path.string() + ".tmp." + std::to_string(child));  // what the killed writer left
   }
   CHECK(replaced > 0);  // some kills came after a rename
-  CHECK_FALSE(smf_test::has_temporary(path));
+  CHECK_FALSE(smf::test::has_temporary(path));
 }

@@ -15,7 +15,7 @@ namespace io_npy_test {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  static const smf_test::TempDir dir("npy", true);  // removed when the tests end
+  static const smf::test::TempDir dir("npy", true);  // removed when the tests end
   return (dir.path / name).string();
 }
 
@@ -81,7 +81,7 @@ TEST_CASE("npy round-trips float32, float64 and int32 with shape") {
 
   // Data starts on a 64-byte boundary and no temporary is left behind.
   CHECK((std::filesystem::file_size(pi) - 16) % 64 == 0);
-  CHECK_FALSE(smf_test::has_temporary(pi));
+  CHECK_FALSE(smf::test::has_temporary(pi));
 
   // Empty arrays and scalars.
   smf::write_npy<float>(pf, nullptr, {0, 3});

@@ -5,7 +5,7 @@
 #include "support/temp_dir.hpp"
 
 TEST_CASE("read_json_file: the document, or one wording naming the file and what it should hold") {
-  smf_test::TempDir dir("read_json", true);
+  smf::test::TempDir dir("read_json", true);
   const std::string good = (dir.path / "good.json").string(), bad = (dir.path / "bad.json").string();
   std::ofstream(good) << R"({"a": [1, 2]})";
   std::ofstream(bad) << R"({"a": [1, 2)";

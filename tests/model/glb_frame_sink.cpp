@@ -85,7 +85,7 @@ Eigen::MatrixXd moving(const Mesh& m, int t) {
 }  // namespace
 
 TEST_CASE("glb frame sink: every frame comes back from its group's base and morph target; STEP weights and visibility") {
-  smf_test::TempDir dir("glb", true);
+  smf::test::TempDir dir("glb", true);
   const Mesh m = icosphere(1);
   const int64_t T = 11, G = 4;  // groups of frames 0-3, 4-7, 8-10
   const std::string path = (dir.path / "motion.glb").string();
@@ -96,7 +96,7 @@ TEST_CASE("glb frame sink: every frame comes back from its group's base and morp
     glb.finish();
   }
   REQUIRE(fs::exists(path));
-  CHECK_FALSE(smf_test::has_temporary(path));
+  CHECK_FALSE(smf::test::has_temporary(path));
   const Glb g = read_glb(path);
   REQUIRE(g.json["meshes"].size() == 3);
   CHECK(g.json["meshes"][2]["primitives"][0]["targets"].size() == 2);
@@ -133,7 +133,7 @@ TEST_CASE("glb frame sink: every frame comes back from its group's base and morp
 }
 
 TEST_CASE("glb frame sink: bad input is refused naming the file; an unfinished sink leaves nothing") {
-  smf_test::TempDir dir("glb_bad", true);
+  smf::test::TempDir dir("glb_bad", true);
   const Mesh m = icosphere(1);
   const std::string path = (dir.path / "motion.glb").string();
   CHECK_THROWS_WITH_AS(GlbFrameSink(path, m.F, 0, m.V.rows(), 30), doctest::Contains("frames >= 1"), std::invalid_argument);
@@ -154,7 +154,7 @@ TEST_CASE("glb frame sink: bad input is refused naming the file; an unfinished s
 }
 
 TEST_CASE("glb frame sink: keypoints and fps in the root's extras, in an accessor no node uses") {
-  smf_test::TempDir dir("glb_keypoints", true);
+  smf::test::TempDir dir("glb_keypoints", true);
   const Mesh m = icosphere(1);
   const int64_t T = 5;
   const std::string path = (dir.path / "motion.glb").string();

@@ -7,7 +7,7 @@
 #include "smf/geom/primitives.hpp"
 #include "smf/model/model_checkpoint.hpp"
 
-#include "ablations.hpp"
+#include "support/ablations.hpp"
 #include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
@@ -18,7 +18,7 @@ using namespace smf;
 namespace {
 
 std::string temp_path(const std::string& name) {
-  static const smf_test::TempDir dir("model_checkpoint", true);  // removed when the tests end
+  static const smf::test::TempDir dir("model_checkpoint", true);  // removed when the tests end
   return (dir.path / name).string();
 }
 
@@ -76,7 +76,7 @@ TEST_CASE("a model checkpoint round-trips: same config, bit-identical outputs, t
 }
 
 TEST_CASE("the ablation configs round-trip too") {
-  const std::vector<SmfConfig> ablations = smf_test::tiny_ablations();
+  const std::vector<SmfConfig> ablations = smf::test::tiny_ablations();
   for (int variant = 0; variant < int(ablations.size()); ++variant) {
     const SmfConfig& c = ablations[size_t(variant)];
     SmfModel<float> model(c);

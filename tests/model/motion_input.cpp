@@ -14,7 +14,7 @@ using namespace smf;
 namespace fs = std::filesystem;
 
 TEST_CASE("motion input: keypoints.npy as is, first frames kept, as a [T, K, D] tensor") {
-  const smf_test::TempDir scratch("motion_input", true);
+  const smf::test::TempDir scratch("motion_input", true);
   const fs::path dir = scratch.path;
   const std::string path = (dir / "keypoints.npy").string();
   Eigen::MatrixXd S = Eigen::MatrixXd::Random(7, kNumKeypoints * 2);
@@ -59,7 +59,7 @@ TEST_CASE("motion input: a CMU BVH becomes 3D keypoints of a figure `height` tal
 }
 
 TEST_CASE("motion input: COCO-17 pixels become Y-up 2D keypoints scaled to the figure") {
-  const smf_test::TempDir scratch("motion_coco", true);
+  const smf::test::TempDir scratch("motion_coco", true);
   const fs::path path = scratch.path / "coco.json";
   // Two frames of one person standing, image y down: nose, eyes and ears at 100 px, ankles at 500 px.
   auto person = [](int image, double dx) {

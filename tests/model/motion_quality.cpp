@@ -154,7 +154,7 @@ TEST_CASE("motion quality: on an unseen character's held-out motions the bundled
 }
 
 TEST_CASE("motion quality: a small model overfits one sequence below 1 cm") {
-  smf_test::TempDir dir("overfit", true);
+  smf::test::TempDir dir("overfit", true);
   Character ch = make_character(sample_body_shape(BodyKind::Human, 31), {700, 31, true}, "human");
   const Sequence s = animate(ch, procedural_motion("kicks", ch.skeleton, 64, 30, 5), character_annotation(ch));
   const std::string root = dir.path.string();

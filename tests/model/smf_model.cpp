@@ -8,7 +8,7 @@
 #include "support/annotations.hpp"
 #include "support/random_tensor.hpp"
 
-#include "ablations.hpp"
+#include "support/ablations.hpp"
 #include "support/temp_dir.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
@@ -94,6 +94,9 @@ TEST_CASE("the whole pipeline passes gradcheck w.r.t. the parameters of every mo
   };
   GradcheckOptions opt;
   opt.max_points_per_input = 6;
+  // Some sixty ops and two Poisson solves deep: analytic and central differences agree to ~2e-6
+  // at the worst of ~470 points (a wrong gradient is off by O(1)), above the default 1e-6.
+  opt.rtol = 1e-5;
   auto r = gradcheck(f, params, opt);
   CHECK_MESSAGE(r.ok, r.report);
   CHECK_MESSAGE(r.checked > 400, r.report);  // most points are away from ReLU and max kinks
@@ -215,7 +218,7 @@ TEST_CASE("at initialization f_D and W_p are zero: the pipeline reproduces the r
 }
 
 TEST_CASE("ablations build and run; shape errors are named") {
-  const std::vector<SmfConfig> ablations = smf_test::tiny_ablations();
+  const std::vector<SmfConfig> ablations = smf::test::tiny_ablations();
   for (int variant = 0; variant < int(ablations.size()); ++variant) {
     const SmfConfig& c = ablations[size_t(variant)];
     SmfModel<float> model(c);
@@ -295,7 +298,9 @@ TEST_CASE("a crafted config is refused before anything is built: every field bou
       {{{"ode_method", "rk45"}}, "ode_method must be euler, midpoint or rk4"},
       {{{"seed", -3}}, "field 'seed' must be number"},
   };
-  for (const auto& [j, message] : bad) {
+  for (const auto& entry : bad) {
+    const auto& j = entry.first;  // not a structured binding: CAPTURE's lambda takes it (C++20 in clang)
+    const auto& message = entry.second;
     CAPTURE(j.dump());
     CHECK_THROWS_WITH_AS(config_from_json(j), doctest::Contains(message.c_str()), std::invalid_argument);
   }
@@ -305,7 +310,7 @@ TEST_CASE("a crafted config is refused before anything is built: every field bou
 TEST_CASE("prepare_mesh_inputs computes the WKS features, cached on disk") {
   SmfConfig c = SmfConfig::preset("tiny");
   Mesh mesh = icosphere(2);
-  const smf_test::TempDir scratch("wks_cache");
+  const smf::test::TempDir scratch("wks_cache");
   const std::string dir = scratch.path.string();
   auto a = prepare_mesh_inputs<double>(mesh, c, dir);
   CHECK(a.face_inputs.shape() == Shape{mesh.F.rows(), c.face_input_dim()});

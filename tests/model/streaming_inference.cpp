@@ -418,7 +418,7 @@ TEST_CASE("streaming inference: an OBJ's annotation means the file's faces, dege
   mesh.F.conservativeResize(mesh.F.rows() + 1, 3);
   mesh.F.bottomRows(mesh.F.rows() - 1) = mesh.F.topRows(mesh.F.rows() - 1).eval();
   mesh.F.row(0) << 0, 0, 1;  // a repeated index
-  const smf_test::TempDir scratch("degenerate_face", true);
+  const smf::test::TempDir scratch("degenerate_face", true);
   const fs::path path = scratch.path / "degenerate_face.obj";
   {
     std::ofstream out(path);
@@ -437,7 +437,7 @@ TEST_CASE("streaming inference: an OBJ's annotation means the file's faces, dege
 }
 
 TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when complete; OBJ per frame") {
-  const smf_test::TempDir scratch("frame_sinks", true);
+  const smf::test::TempDir scratch("frame_sinks", true);
   const fs::path dir = scratch.path;
   const std::string path = (dir / "frames.npy").string();
   Mesh m = icosphere(0);
@@ -486,7 +486,7 @@ TEST_CASE("frame sinks: frames.npy written frame by frame, renamed only when com
     CHECK_THROWS_AS(unfinished.finish(), std::logic_error);
   }
   CHECK_FALSE(fs::exists(dir / "partial.npy"));
-  CHECK_FALSE(smf_test::has_temporary(dir / "partial.npy"));
+  CHECK_FALSE(smf::test::has_temporary(dir / "partial.npy"));
 }
 
 }  // namespace model_streaming_inference_test

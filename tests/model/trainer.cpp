@@ -16,7 +16,7 @@ namespace {
 
 // An empty folder `name` in the file's scratch folder (removed when the tests end).
 std::string temp_dir(const std::string& name) {
-  static const smf_test::TempDir root("trainer", true);
+  static const smf::test::TempDir root("trainer", true);
   const auto dir = root.path / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);

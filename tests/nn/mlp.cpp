@@ -46,7 +46,9 @@ std::pair<std::vector<float>, float> fit(uint64_t seed, int steps, float* untrai
   Adam<float> opt(mlp, AdamOptions().with_lr(1e-2));
   Rng data(99);
   auto [xt, yt] = samples(256, data);
-  auto [xh, yh] = samples(256, data);
+  const auto held = samples(256, data);  // no structured binding: the lambda takes it (C++20 in clang)
+  const Tensor<float>& xh = held.first;
+  const Tensor<float>& yh = held.second;
   auto held_out = [&] {
     NoGradGuard g;
     return mse(mlp(Var<float>::constant(xh)), Var<float>::constant(yh)).item();

@@ -99,7 +99,9 @@ TEST_CASE("a small transformer learns a toy sequence task (held-out loss)") {
   Rng rng(17), data(18), held(19);
   Toy model(rng);
   Adam<float> opt(model, AdamOptions().with_lr(3e-3));
-  auto [xh, yh] = batch(64, 8, held);
+  const auto held_batch = batch(64, 8, held);  // no structured binding: the lambda takes it (C++20 in clang)
+  const Tensor<float>& xh = held_batch.first;
+  const Tensor<float>& yh = held_batch.second;
   auto held_out = [&] {
     NoGradGuard g;
     return mse(model.forward(Var<float>::constant(xh)), Var<float>::constant(yh)).item();

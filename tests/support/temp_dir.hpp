@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-namespace smf_test {
+namespace smf::test {
 
 struct TempDir {
   std::filesystem::path path;
@@ -33,4 +33,4 @@ inline bool has_temporary(const std::filesystem::path& file) {
   return false;
 }
 
-}  // namespace smf_test
+}  // namespace smf::test

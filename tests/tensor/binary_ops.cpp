@@ -20,7 +20,8 @@ TEST_CASE("binary ops: forward values and broadcast shapes") {
 TEST_CASE("binary ops pass gradcheck, same shape and broadcast") {
   const std::vector<std::pair<Shape, Shape>> cases = {
       {{3, 4}, {3, 4}}, {{3, 4}, {4}}, {{2, 1, 4}, {3, 1}}, {{5}, {}}, {{2, 3, 2, 2}, {1, 3, 1, 2}}};
-  for (const auto& [sa, sb] : cases) {
+  for (const auto& shapes : cases) {
+    const Shape &sa = shapes.first, &sb = shapes.second;  // not a structured binding: CAPTURE's lambda takes it (C++20 in clang)
     CAPTURE(sa.str());
     CAPTURE(sb.str());
     SMF_CHECK_GRAD([](const V& v) { return v[0] + v[1]; }, {randn(sa), randn(sb)});

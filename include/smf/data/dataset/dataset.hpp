@@ -133,7 +133,9 @@ inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions&
     Rng crng(cseed);
     const std::string name = "c" + dataset_detail::two_digits(i, opt.characters) + "_" + body_kind_name(kind);
     const int faces = opt.min_faces + crng.below(opt.max_faces - opt.min_faces + 1);
-    const Character ch = make_character(sample_body_shape(kind, crng.next()), {faces, crng.next(), true}, name);
+    // One draw per statement (a call's argument order is unspecified; gcc's kept, as in character.hpp).
+    const uint64_t tessellation_seed = crng.next(), shape_seed = crng.next();
+    const Character ch = make_character(sample_body_shape(kind, shape_seed), {faces, tessellation_seed, true}, name);
     const KeypointAnnotation ann = character_annotation(ch);
     names.push_back(name);
     split["characters"][name] = body_kind_name(kind);

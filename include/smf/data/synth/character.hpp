@@ -107,14 +107,18 @@ inline Character make_character(const BodyShape& shape, const CharacterOptions& 
   const double H = shape.height;
   const Eigen::AlignedBox3d box = body.bounds(0.05 * H);
   // A random grid orientation and offset: a different triangulation per character.
-  const Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+  // One draw per statement: the order of a call's arguments is unspecified (gcc's, right to left,
+  // kept: the same seed gives the same character with every compiler).
+  const double qz = rng.normal(), qy = rng.normal(), qx = rng.normal(), qw = rng.normal();
+  const Eigen::Quaterniond q(qw, qx, qy, qz);
   const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
   // The largest component; a grid too coarse for a thin part (a wrist) splits it off, so refine
   // until (almost) nothing is dropped.
   auto mesh_at = [&](double h) {
     for (int attempt = 0;; ++attempt, h *= 0.8) {
       SampleGrid g = grid_covering(box, h, R);
-      g.origin -= R * (h * Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform()));
+      const double oz = rng.uniform(), oy = rng.uniform(), ox = rng.uniform();  // (as q's)
+      g.origin -= R * (h * Eigen::Vector3d(ox, oy, oz));
       g.n[0] += 1, g.n[1] += 1, g.n[2] += 1;
       const Mesh all = marching_tetrahedra(body, g);
       Mesh one = largest_component(all);

@@ -4,7 +4,7 @@
 
 #include "smf/model/config.hpp"
 
-namespace smf_test {
+namespace smf::test {
 
 inline std::vector<smf::SmfConfig> tiny_ablations() {
   std::vector<smf::SmfConfig> v(3, smf::SmfConfig::preset("tiny"));
@@ -14,4 +14,4 @@ inline std::vector<smf::SmfConfig> tiny_ablations() {
   return v;
 }
 
-}  // namespace smf_test
+}  // namespace smf::test
