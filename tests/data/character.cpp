@@ -58,6 +58,16 @@ TEST_CASE("make_character: tessellation differs across seeds, geometry is determ
   CHECK((a.rest.num_vertices() != b.rest.num_vertices() || a.rest.V != b.rest.V));
 }
 
+TEST_CASE("make_character: the same seed gives the same character with every compiler") {
+  // Recorded from `make_character OUT --seed 3 --faces 1500` (gcc). Random draws in one call's
+  // arguments, whose order is unspecified, made clang's characters others.
+  const Character ch = make_character(sample_body_shape(BodyKind::Human, 3), {1500, 3, true});
+  REQUIRE(ch.rest.num_vertices() == 752);
+  const std::pair<double, double> sums = smf::test::vertex_sums(ch.rest.V);
+  CHECK(sums.first == doctest::Approx(692.534570898).epsilon(1e-10));
+  CHECK(sums.second == doctest::Approx(260594.681707030).epsilon(1e-10));
+}
+
 TEST_CASE("skinning weights follow the bones") {
   const Character ch = make_character(sample_body_shape(BodyKind::Human, 5), {2000, 5, true});
   // The vertex nearest the middle of the left forearm is driven by the left elbow; the one nearest

@@ -10,6 +10,8 @@
 
 #include "smf/data/dataset/dataset_loader.hpp"
 
+#include "smf/geom/read_obj.hpp"
+#include "support/meshes.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_models.hpp"
 
@@ -56,6 +58,14 @@ TEST_CASE("make_dataset: splits, byte-identical per seed, streamed back by the l
   // 2 humans x (3 procedural + mocap) + quadruped x its 4 categories
   CHECK(calls == 2 * (3 + 1) + int(motion_categories(BodyKind::Quadruped).size()));
   CHECK(split["characters"].size() == 3);
+
+  // The same seed, the same characters with every compiler (recorded from this data set built by
+  // gcc): each character's shape and tessellation seeds are drawn in a fixed order.
+  const Mesh first = read_obj((a.path / "c0_human-kicks" / "rest.obj").string());
+  REQUIRE(first.num_vertices() == 395);
+  const std::pair<double, double> sums = smf::test::vertex_sums(first.V);
+  CHECK(sums.first == doctest::Approx(339.359244379).epsilon(1e-10));
+  CHECK(sums.second == doctest::Approx(68052.763580853).epsilon(1e-10));
 
   DatasetLoader loader(a.path.string());
   for (const std::string by : {"motion", "character"}) {

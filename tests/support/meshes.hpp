@@ -56,6 +56,14 @@ inline Eigen::MatrixXd rigid_pose(const Eigen::MatrixXd& V) {
 
 inline Eigen::MatrixXd centred(const Eigen::MatrixXd& X) { return X.rowwise() - X.colwise().mean(); }
 
+// Sums of V's coordinates, plain and weighted by the vertex index: equal for the same mesh in the
+// same vertex order, to rounding, whatever compiler built it (a golden value for a generator).
+inline std::pair<double, double> vertex_sums(const Eigen::MatrixXd& V) {
+  double plain = 0, indexed = 0;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) plain += V.row(i).sum(), indexed += double(i) * V.row(i).sum();
+  return {plain, indexed};
+}
+
 // Topological checks of a closed triangle mesh.
 struct TopologyReport {
   bool edges_ok = true;       // every directed edge once, each with its reverse: closed, consistently wound
