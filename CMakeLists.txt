@@ -37,7 +37,7 @@ smf_link_dependencies(smf)
 
 if(SMF_BUILD_TESTS OR SMF_BUILD_EXAMPLES OR SMF_BUILD_BENCHMARKS)
   add_library(smf_project_options INTERFACE)
-  target_compile_options(smf_project_options INTERFACE -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
+  target_compile_options(smf_project_options INTERFACE -Wall -Wextra -Wno-unused-parameter $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   if(SMF_NATIVE)
     target_compile_options(smf_project_options INTERFACE -march=native)
   endif()

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages smf needs, only those missing. Idempotent; needs root or sudo.
 #   scripts/install_deps.sh [--tests] [--output-checks]
-# --tests also installs clang, whose libFuzzer the suite's fuzz_readers test builds with
-# (scripts/test.sh passes it; without clang that test is skipped).
+# --tests also installs clang, whose libFuzzer the suite's fuzz_readers test builds with and which
+# builds the sanitized suites (scripts/test.sh passes it; without clang that test is skipped).
 # --output-checks also installs the real clients the output tests use where present (Blender with
 # NumPy for its glTF importer, node with the Khronos glTF validator from npm into .tools/, Chromium
 # with three.js from npm for viewer/index.html).
@@ -13,7 +13,7 @@ packages=(build-essential cmake libeigen3-dev doctest-dev libtinyobjloader-dev n
           ocl-icd-opencl-dev)  # libdnnl-dev's CMake config requires OpenCL (only recommended by the package)
 checks=false
 if [ "${1:-}" = "--tests" ]; then
-  packages+=(clang libclang-rt-14-dev)  # the runtime (libFuzzer, ASan) is only recommended by clang
+  packages+=(clang libclang-rt-14-dev libomp-dev)  # the runtimes (libFuzzer, ASan; OpenMP) are only recommended by clang
   shift
 fi
 if [ "${1:-}" = "--output-checks" ]; then

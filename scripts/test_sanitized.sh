@@ -1,16 +1,24 @@
 #!/usr/bin/env bash
-# Layer test suites built with AddressSanitizer + UBSan (-O1 -g, into build-asan/) and run; any
-# sanitizer report fails the run.
-#   scripts/test_sanitized.sh [LAYER ...]     (default: io tensor nn geom ode data model eval)
-# Not part of scripts/test.sh (CI): its build would about double CI's time (README, "Fuzzing the
-# readers"); data and model take about 40 more minutes so on 2 cores.
+# Layer test suites built with AddressSanitizer + UBSan (-O1, line tables; into build-asan/) and
+# run; any sanitizer report fails the run.
+#   scripts/test_sanitized.sh [LAYER ...]     (default: every layer: io tensor nn geom ode eval data model)
+# Built with clang where it is installed (install_deps.sh --tests; the fuzzers' compiler, and a
+# second compiler beside the Release build's gcc: a result that depends on the compiler fails
+# here), else with the default compiler. scripts/test.sh (CI) runs io tensor nn geom ode eval (5
+# minutes with the build); all eight take 9 minutes to build and 11 to run on 2 cores (README).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 layers=("$@")
-[ ${#layers[@]} -gt 0 ] || layers=(io tensor nn geom ode data model eval)
+[ ${#layers[@]} -gt 0 ] || layers=(io tensor nn geom ode eval data model)
+compiler=()
+debug="-g1"
+if command -v clang++ > /dev/null; then
+  compiler=(-DCMAKE_CXX_COMPILER=clang++)
+  debug="-gline-tables-only"
+fi
 mkdir -p build-asan
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSMF_SANITIZE=ON \
-  -DSMF_BUILD_EXAMPLES=OFF -DSMF_BUILD_BENCHMARKS=OFF > build-asan/build.log 2>&1 || { cat build-asan/build.log; exit 1; }
+cmake -S . -B build-asan "${compiler[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 $debug" \
+  -DSMF_SANITIZE=ON -DSMF_BUILD_EXAMPLES=OFF -DSMF_BUILD_BENCHMARKS=OFF > build-asan/build.log 2>&1 || { cat build-asan/build.log; exit 1; }
 targets=()
 for l in "${layers[@]}"; do targets+=(--target "smf_test_$l"); done
 cmake --build build-asan -j"$(nproc)" "${targets[@]}" >> build-asan/build.log 2>&1 || { tail -60 build-asan/build.log; exit 1; }
