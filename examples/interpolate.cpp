@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::map<std::string, std::string> a = text.given(app);
   try {
-    const smf::SmfConfig config = smf::read_model_checkpoint_config(a["checkpoint"]);
+    auto model = smf::load_model_checkpoint(a["checkpoint"]);
+    const smf::SmfConfig& config = model->config;
     if (!config.use_kinetic_codes) throw std::invalid_argument(a["checkpoint"] + ": this model has no Kinetic Codes to interpolate");
     smf::MotionOptions mo;
     mo.fps = fps;
@@ -70,7 +71,6 @@ int main(int argc, char** argv) {
     const int64_t N = frames > 0 ? frames : std::max(ma.num_frames(), mb.num_frames());
     const smf::Mesh mesh = smf::read_mesh(a["mesh"]);
     const smf::KeypointAnnotation annotation = smf::read_keypoint_annotation(a["annotation"], int(mesh.F.rows()));
-    auto model = smf::load_model_checkpoint(a["checkpoint"]);
     smf::NoGradGuard guard;
 
     smf::KeypointMotion ra = ma, rb = mb;

@@ -65,8 +65,9 @@ int main(int argc, char** argv) {
   const bool write_objs = !no_obj, fit = !no_fit;
   try {
     const auto t0 = std::chrono::steady_clock::now();
-    // 1. Cheap checks first: the checkpoint's config, the motion against it, the mesh and annotation.
-    const smf::SmfConfig config = smf::read_model_checkpoint_config(a["checkpoint"]);
+    // 1. The model (its file read once), the motion against it, the mesh and its annotation.
+    auto model = smf::load_model_checkpoint(a["checkpoint"]);
+    const smf::SmfConfig& config = model->config;
     smf::MotionOptions mo;
     mo.joint_map = a.count("joint-map") ? a["joint-map"] : "";
     mo.fps = fps;
@@ -81,12 +82,8 @@ int main(int argc, char** argv) {
       throw std::invalid_argument(a["motion"] + ": " + std::to_string(motion.keypoints.cols() / motion.dim) + " keypoints, the model takes " +
                                   std::to_string(config.num_keypoints));
     const smf::Mesh mesh = smf::read_mesh(a["mesh"]);
-    smf::ValidateOptions quiet;
-    quiet.quiet = true;
-    (void)smf::validate_mesh(mesh, a["mesh"], nullptr, quiet);  // throws now, before the model is loaded
     const smf::KeypointAnnotation annotation = smf::read_keypoint_annotation(a["annotation"], int(mesh.F.rows()));
-    // 2. The model and the one-time preprocessing of the target.
-    auto model = smf::load_model_checkpoint(a["checkpoint"]);
+    // 2. The one-time preprocessing of the target (the mesh validated there, once).
     smf::InferenceOptions io;
     io.source = a["mesh"];
     io.placement = placement;

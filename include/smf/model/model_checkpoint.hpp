@@ -10,7 +10,8 @@
 //                                                          required), returns the training state
 //   read_model_checkpoint_config(path)                  -> the SmfConfig alone
 // A file of another config, or not an SMF model, throws nn::CheckpointError naming the file and
-// the differing fields; tensors of another shape name the tensor (nn::load_checkpoint).
+// the differing fields; tensors of another shape name the tensor (nn::apply_checkpoint). A load
+// reads the file once.
 #include <memory>
 #include <string>
 
@@ -42,6 +43,23 @@ inline SmfConfig config_of(const std::string& path, const nlohmann::json& cfg) {
     throw nn::CheckpointError("checkpoint '" + path + "': bad model config: " + e.what());
   }
 }
+
+// Puts c (read from path) into model, whose config must equal the file's, and (if given) the
+// optimizer's state; nothing changes when anything does not match. Returns the training state.
+inline nlohmann::json load_into(const nn::Checkpoint<float>& c, const std::string& path, SmfModel<float>& model,
+                                nn::Adam<float>* optimizer) {
+  const nlohmann::json want = config_to_json(model.config), have = config_to_json(config_of(path, c.config));
+  if (want != have) {
+    std::string diff;
+    for (auto it = want.begin(); it != want.end(); ++it)
+      if (have[it.key()] != it.value())
+        diff += (diff.empty() ? "" : ", ") + it.key() + " = " + have[it.key()].dump() + " in the file, " + it.value().dump() +
+                " in the model";
+    throw nn::CheckpointError("checkpoint '" + path + "': written by a model of another config (" + diff + ")");
+  }
+  nn::apply_checkpoint(c, path, model, optimizer);
+  return c.config.contains("training") ? c.config["training"] : nlohmann::json();
+}
 }  // namespace model_checkpoint_detail
 
 inline SmfConfig read_model_checkpoint_config(const std::string& path) {
@@ -52,29 +70,19 @@ inline SmfConfig read_model_checkpoint_config(const std::string& path) {
 // Nothing changes when anything does not match. Returns the training state (null if none).
 inline nlohmann::json load_model_checkpoint_into(const std::string& path, SmfModel<float>& model,
                                                  nn::Adam<float>* optimizer = nullptr) {
-  const SmfConfig file_config = read_model_checkpoint_config(path);
-  const nlohmann::json want = config_to_json(model.config), have = config_to_json(file_config);
-  if (want != have) {
-    std::string diff;
-    for (auto it = want.begin(); it != want.end(); ++it)
-      if (have[it.key()] != it.value())
-        diff += (diff.empty() ? "" : ", ") + it.key() + " = " + have[it.key()].dump() + " in the file, " + it.value().dump() +
-                " in the model";
-    throw nn::CheckpointError("checkpoint '" + path + "': written by a model of another config (" + diff + ")");
-  }
-  const nlohmann::json cfg = nn::load_checkpoint(path, model, optimizer);
-  return cfg.contains("training") ? cfg["training"] : nlohmann::json();
+  return model_checkpoint_detail::load_into(nn::read_checkpoint<float>(path), path, model, optimizer);
 }
 
-// A model built from the file's config, with the file's parameters.
+// A model built from the file's config, with the file's parameters (the file read once).
 inline std::unique_ptr<SmfModel<float>> load_model_checkpoint(const std::string& path,
                                                               nlohmann::json* training_state = nullptr) {
+  const nn::Checkpoint<float> c = nn::read_checkpoint<float>(path);
   std::unique_ptr<SmfModel<float>> model;
   {
     nn::SkipInitGuard every_parameter_comes_from_the_file;
-    model = std::make_unique<SmfModel<float>>(read_model_checkpoint_config(path));
+    model = std::make_unique<SmfModel<float>>(model_checkpoint_detail::config_of(path, c.config));
   }
-  nlohmann::json state = load_model_checkpoint_into(path, *model);
+  nlohmann::json state = model_checkpoint_detail::load_into(c, path, *model, nullptr);
   if (training_state) *training_state = std::move(state);
   return model;
 }

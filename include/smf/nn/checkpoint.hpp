@@ -276,11 +276,10 @@ void save_checkpoint(const std::string& path, const Module<T>& m, const nlohmann
   write_checkpoint(path, c);
 }
 
-// Loads into m (same names and shapes required, checked before anything changes) and, if given,
-// the optimizer. Returns the config.
+// Puts c, read from path (named in messages), into m (same names and shapes required, checked
+// before anything changes) and, if given, the optimizer.
 template <class T>
-nlohmann::json load_checkpoint(const std::string& path, Module<T>& m, Adam<T>* optimizer = nullptr) {
-  Checkpoint<T> c = read_checkpoint<T>(path);
+void apply_checkpoint(const Checkpoint<T>& c, const std::string& path, Module<T>& m, Adam<T>* optimizer = nullptr) {
   auto params = m.named_parameters();
   std::vector<const Tensor<T>*> src(params.size(), nullptr);
   for (std::size_t i = 0; i < params.size(); ++i) {
@@ -307,6 +306,13 @@ nlohmann::json load_checkpoint(const std::string& path, Module<T>& m, Adam<T>* o
     }
   }
   for (std::size_t i = 0; i < params.size(); ++i) params[i].second.mutable_value() = *src[i];
+}
+
+// Reads path and puts it into m and, if given, the optimizer (apply_checkpoint). Returns the config.
+template <class T>
+nlohmann::json load_checkpoint(const std::string& path, Module<T>& m, Adam<T>* optimizer = nullptr) {
+  const Checkpoint<T> c = read_checkpoint<T>(path);
+  apply_checkpoint(c, path, m, optimizer);
   return c.config;
 }
 
