@@ -60,7 +60,7 @@ TEST_CASE("assimp: a real skinned character (DirectX BCN_Epileptic) bakes a movi
   CHECK(A.allFinite());
   CHECK((A - B).rowwise().norm().maxCoeff() > 0.01);  // it moves
   // Skinning keeps the figure's size: the extent stays within a factor of 1.5 of the rest.
-  const double h = A.col(1).maxCoeff() - A.col(1).minCoeff();
+  const double h = smf::mesh_height(A);
   CHECK(h > 1.7 / 1.5);
   CHECK(h < 1.7 * 1.5);
 }

@@ -28,7 +28,7 @@ Character human(uint64_t seed, int faces, BodyKind kind = BodyKind::Human) {
 // Keypoint errors (cm, the mesh scaled to 1.7 m) of the automatic annotation against the
 // generator's own (character_annotation: what the model is trained with).
 Eigen::ArrayXd keypoint_errors_cm(const Mesh& m, const KeypointAnnotation& exact, const KeypointAnnotation& found) {
-  const double height = m.V.col(1).maxCoeff() - m.V.col(1).minCoeff();
+  const double height = mesh_height(m.V);
   return (keypoint_positions(m, found) - keypoint_positions(m, exact)).rowwise().norm().array() * 100 * 1.7 / height;
 }
 

@@ -28,7 +28,7 @@ TEST_CASE("predictor: both baselines, held at the rest keypoints, return the res
     CHECK(p.name == baseline_name(b));
     CHECK(!p.model);
     const PreparedPredictor r = prepare_predictor(p, t, InferenceOptions{});
-    CHECK(r.scale == doctest::Approx(1.7 / (t.rest.V.col(1).maxCoeff() - t.rest.V.col(1).minCoeff())));
+    CHECK(r.scale == doctest::Approx(1.7 / mesh_height(t.rest.V)));
     int frames = 0;
     double worst = 0;
     run_predictor(r, held_rest_keypoints(t, 3), [&](int64_t, const Eigen::MatrixXd& V) {

@@ -58,7 +58,9 @@ TEST_CASE("metrics: a rotation by theta gives L2-N = theta and L2-J = 2 sin(thet
 TEST_CASE("metrics: centimetre scale and size errors") {
   smf::Mesh m = smf::icosphere(1);  // height 2 along y
   CHECK(smf::centimetre_scale(m) == doctest::Approx(85.0));
-  CHECK_THROWS_AS(smf::centimetre_scale(m, 3), std::invalid_argument);
+  smf::Mesh flat = m;
+  flat.V.col(1).setZero();
+  CHECK_THROWS_WITH_AS(smf::centimetre_scale(flat), doctest::Contains("no height"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(smf::sequence_metrics(m, {m.V}, {m.V, m.V}), doctest::Contains("1 predicted and 2 ground-truth"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(smf::sequence_metrics(m, {m.V}, {m.V.topRows(5)}), doctest::Contains("frame 0 is 5 by 3"), std::invalid_argument);
 }

@@ -108,7 +108,7 @@ const std::vector<HeldOutErrors>& held_out_errors() {
     Character ch = make_character(sample_body_shape(BodyKind::Human, 4242), {1400, 4242, true}, "human");
     const KeypointAnnotation a = character_annotation(ch);
     const KeypointSkinning ks(ch.rest, a);
-    const double cm = centimetre_scale(ch.rest), scale = 1.7 / (ch.rest.V.col(1).maxCoeff() - ch.rest.V.col(1).minCoeff());
+    const double cm = centimetre_scale(ch.rest), scale = 1.7 / mesh_height(ch.rest.V);
     std::vector<HeldOutErrors> out;
     for (const char* category : {"punches", "arm_raises"}) {  // held out of the bundled model's training
       const Sequence s = animate(ch, procedural_motion(category, ch.skeleton, 64, 30, 9), a);

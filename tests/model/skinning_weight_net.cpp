@@ -195,7 +195,7 @@ TEST_CASE("SkinningWeightNet untrained is keypoint skinning; trained on one char
   SkinningResidualGram gram(ks);
   add_frames(gram, h.s);
   const int64_t nv = h.ch.rest.num_vertices();
-  const double cm = 100 * 1.7 / (h.ch.rest.V.col(1).maxCoeff() - h.ch.rest.V.col(1).minCoeff());
+  const double cm = 100 * 1.7 / mesh_height(h.ch.rest.V);
   const Var<float> features = Var<float>::constant(to_tensor<float>(skinning_weight_features(h.ch.rest, ks), {nv, 88}));
   const Var<float> base = Var<float>::constant(to_tensor<float>(skinning_base_logits(ks.weights()), {nv, 22}));
   const Var<float> G = Var<float>::constant(gram.tensor<float>(cm * cm));

@@ -306,7 +306,7 @@ TEST_CASE("streaming inference: an untrained model keeps the rest shape, scaled 
     c.keypoint_dim = D;
     SmfModel<double> model(c);
     Mesh mesh = target_mesh();
-    const double height = mesh.V.col(1).maxCoeff() - mesh.V.col(1).minCoeff();
+    const double height = mesh_height(mesh.V);
     Tensor<double> gamma = random_motion(5, D);
     const Eigen::RowVector3d step(0.1, -0.05, 0.2);
     for (int64_t t = 0; t < 5; ++t)

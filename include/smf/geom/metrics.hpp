@@ -8,8 +8,8 @@
 //   l2_n(F, A, B)               mean angle between corresponding face normals, degrees
 //   sequence_metrics(rest, pred, gt, scale) -> per-frame vectors and their means; distances
 //                               (L2-V, L2-dV) are multiplied by `scale`; L2-J, L2-N have no unit.
-//   centimetre_scale(rest, up)  the scale that reports distances in cm for a character scaled
-//                               to 1.7 m along axis `up` (0 x, 1 y, 2 z)
+//   centimetre_scale(rest)      the scale that reports distances in cm for a character scaled
+//                               to 1.7 m (its Y extent, mesh_height)
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
@@ -47,10 +47,9 @@ inline double l2_n(const Eigen::MatrixXi& F, const Eigen::MatrixXd& A, const Eig
   return sum / double(F.rows()) * 180.0 / 3.14159265358979323846;
 }
 
-inline double centimetre_scale(const Mesh& rest, int up = 1) {
-  if (up < 0 || up > 2) throw std::invalid_argument("centimetre_scale: up axis must be 0, 1 or 2, got " + std::to_string(up));
-  const double h = rest.V.col(up).maxCoeff() - rest.V.col(up).minCoeff();
-  if (!(h > 0)) throw std::invalid_argument("centimetre_scale: the mesh has no extent along axis " + std::to_string(up));
+inline double centimetre_scale(const Mesh& rest) {
+  const double h = mesh_height(rest.V);
+  if (!(h > 0)) throw std::invalid_argument("centimetre_scale: the mesh has no height (Y extent 0); Y is up");
   return 170.0 / h;
 }
 
