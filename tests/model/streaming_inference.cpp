@@ -269,6 +269,16 @@ TEST_CASE("streaming inference: corrective_scale and corrective_smoothing scale 
   }
   CHECK(max_diff(got.frames, want) < 1e-9);
   CHECK(max_diff(got.frames, unfiltered.frames) > 1e-4);  // the filter and the scale did something
+  {  // the filter alone starts from c_s(0) = c(0): its frame 0 is the unfiltered model's
+    SmfConfig filter_only = c;
+    filter_only.corrective_scale = 1;
+    SmfModel<double> filtered(filter_only);
+    filtered.set_parameters(model.parameters());
+    Collect first;
+    StreamingInference<double>(filtered, mesh, a, opt).run(gamma, first.sink());
+    CHECK((first.frames[0] - unfiltered.frames[0]).cwiseAbs().maxCoeff() < 1e-9);  // from c_s(0) = c(0)
+    CHECK(max_diff(first.frames, unfiltered.frames) > 1e-4);  // the filter did something
+  }
   Tensor<double> still = Tensor<double>::empty({n, kNumKeypoints, 3});
   for (int64_t i = 0; i < still.numel(); ++i) still[i] = t.rest_keypoints(i / 3 % kNumKeypoints, i % 3);
   Collect rest;

@@ -112,7 +112,7 @@ class SmfModel : public nn::Module<T> {
     check_face_inputs(m);
     NoGradGuard guard;
     const size_t n = chunk_begin.size() - 1;
-    std::vector<Var<T>> loc(n), parts;
+    std::vector<Var<T>> loc(n), C;
     Tensor<T> glob;  // [1, ng]
     for (size_t i = 0; i < n; ++i) {
       loc[i] = features.local(slice(m.face_inputs, 0, chunk_begin[i], chunk_begin[i + 1]));
@@ -121,10 +121,10 @@ class SmfModel : public nn::Module<T> {
       else glob.array() = glob.array().max(g.array());
     }
     for (size_t i = 0; i < n; ++i) {
-      parts.push_back(features.head_from(loc[i], Var<T>::constant(glob)));
+      C.push_back(features.head_from(loc[i], Var<T>::constant(glob)));
       loc[i] = Var<T>();
     }
-    return parts;
+    return C;
   }
 
   TemporalState<T> initial_state(const MeshInputs<T>& m) const {
