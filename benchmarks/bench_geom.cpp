@@ -101,6 +101,23 @@ static void run(const char* name, const Mesh& m) {
   WksOptions wo;
   const double tw = median_seconds([&] { face_wks(m, wo); }, 3, 0);
   std::printf("WKS (k = %d, E = %d, no cache) %8.1f ms\n", wo.k, wo.energies, ms(tw));
+  // Winding numbers at 1000 points just inside the surface (the keypoint skinning's visibility
+  // samples lie there), the tree against the exact sum over every face (its peer), checked to agree.
+  const Eigen::MatrixXd N = vertex_normals(m.V, m.F);
+  std::vector<Eigen::Vector3d> q;
+  for (Eigen::Index i = 0; i < 1000; ++i) {
+    const Eigen::Index v = i * nv / 1000;
+    q.push_back(m.V.row(v).transpose() - 0.02 * N.row(v).transpose());
+  }
+  const WindingNumber fast(m.V, m.F), exact(m.V, m.F, 1e30);
+  double worst = 0, sink = 0;
+  for (const Eigen::Vector3d& p : q) worst = std::max(worst, std::abs(fast(p) - exact(p)));
+  bench::require(worst < 0.02, "WindingNumber", "tree and exact sum differ by " + std::to_string(worst));
+  const double tbuild = median_seconds([&] { WindingNumber w(m.V, m.F); }, 3, 0);
+  const double tq = median_seconds([&] { for (const Eigen::Vector3d& p : q) sink += fast(p); }, 3, 0);
+  const double te = median_seconds([&] { for (int i = 0; i < 100; ++i) sink += exact(q[size_t(i)]); }, 3, 0) * 10;
+  std::printf("winding number: tree %.1f ms to build, %.3f ms per 1000 points; exact sum %.1f ms per 1000 (%.0fx; worst difference %.4f)\n",
+              ms(tbuild), ms(tq), ms(te), te / tq, worst + 0 * sink);
 }
 
 // The machine is shared: the load average says how far to trust absolute times (ratios between

@@ -155,10 +155,11 @@ int main(int argc, char** argv) {
            {"title", "the --plot-drift title"}})
     text.add(app, name, help);
   std::vector<std::string> model_args;
-  bool rest_pose = false, skinning = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false;
+  bool rest_pose = false, skinning = false, skinning_seen = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false;
   app.add_option("--model", model_args, "NAME=checkpoint (repeatable)")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--rest-pose", rest_pose, "the rest-pose baseline");
   app.add_flag("--keypoint-skinning", skinning, "the keypoint-skinning baseline");
+  app.add_flag("--keypoint-skinning-seen", skinning_seen, "the keypoint-skinning baseline with bones seen through the body");
   app.add_flag("--no-sets", no_sets, "no evaluation sets (drift only)");
   app.add_flag("--no-codes", no_codes, "no Kinetic Codes table");
   app.add_flag("--centred", centred, "frames centred before comparing (placement left out)");
@@ -180,7 +181,8 @@ int main(int argc, char** argv) {
   }
   for (const char* req : {"dataset", "out"})
     if (!a.count(req)) usage(std::string("--") + req + " is required");
-  if (model_args.empty() && !rest_pose && !skinning) usage("give at least one --model NAME=checkpoint (or --rest-pose, --keypoint-skinning)");
+  if (model_args.empty() && !rest_pose && !skinning && !skinning_seen)
+    usage("give at least one --model NAME=checkpoint (or --rest-pose, --keypoint-skinning, --keypoint-skinning-seen)");
   if (a.count("md2") != a.count("md2-annotation")) usage("--md2 and --md2-annotation go together");
   try {
     const auto t_start = Clock::now();
@@ -213,7 +215,8 @@ int main(int argc, char** argv) {
     if (a.count("drift-models"))
       for (const std::string& n : split_list(a["drift-models"])) {
         bool found = (n == smf::baseline_name(smf::Baseline::rest_pose) && rest_pose) ||
-                     (n == smf::baseline_name(smf::Baseline::keypoint_skinning) && skinning);
+                     (n == smf::baseline_name(smf::Baseline::keypoint_skinning) && skinning) ||
+                     (n == smf::baseline_name(smf::Baseline::keypoint_skinning_seen) && skinning_seen);
         for (const smf::Predictor& p : preds) found |= p.name == n;
         if (!found) throw std::invalid_argument("--drift-models: no model called '" + n + "'");
       }
@@ -231,7 +234,8 @@ int main(int argc, char** argv) {
     const smf::DatasetLoader loader(a["dataset"]);
     std::filesystem::create_directories(out);
     for (smf::Predictor& p : preds) p.model = smf::load_model_checkpoint(p.path);
-    for (auto [wanted, b] : {std::pair{skinning, smf::Baseline::keypoint_skinning}, std::pair{rest_pose, smf::Baseline::rest_pose}})
+    for (auto [wanted, b] : {std::pair{skinning, smf::Baseline::keypoint_skinning}, std::pair{skinning_seen, smf::Baseline::keypoint_skinning_seen},
+                             std::pair{rest_pose, smf::Baseline::rest_pose}})
       if (wanted) preds.push_back(smf::Predictor::of_baseline(b));
     const size_t P = preds.size();
 

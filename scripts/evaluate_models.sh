@@ -3,7 +3,8 @@
 # scripts/train_models.sh:
 #   scripts/evaluate_models.sh [DATA_DIR] [RUNS_DIR] [OUT_DIR]   (defaults /work/data/smf_v2, runs/, eval/default_model)
 # OUT_DIR/metrics.{md,csv}     L2-V, L2-dV, L2-J, L2-N per set and per motion category: SMF 3D and 2D,
-#                              no Kinetic Codes, per-frame, learned weights alone, keypoint skinning, rest pose
+#                              no Kinetic Codes, per-frame, learned weights alone, keypoint skinning (all bones
+#                              and bones seen), rest pose
 # OUT_DIR/kinetic_codes.{md,csv}  Kinetic Codes reconstruction error, seen vs unseen motions
 # OUT_DIR/render/*.png         the first sequence of each set: truth | each method coloured by vertex error
 # OUT_DIR/drift.{md,csv,png}   per-frame L2-V over all 4511 frames of CMU 01_03 (120 fps, as recorded)
@@ -22,7 +23,7 @@ for ablation in "no Kinetic Codes=$runs/nokc.smfc" "per-frame (no temporal)=$run
   "learned weights alone (no corrective)=$runs/weights_only.smfc"; do
   if [ -f "${ablation#*=}" ]; then models+=(--model "$ablation"); else echo "evaluate_models: ${ablation#*=} missing, its row left out" >&2; fi
 done
-models+=(--keypoint-skinning --rest-pose)
+models+=(--keypoint-skinning --keypoint-skinning-seen --rest-pose)
 bvh=/usr/share/assimp/models/BVH/01_03.bvh
 OMP_NUM_THREADS=1 ./build/examples/evaluate --dataset "$data" "${models[@]}" --md2 /usr/share/assimp/models/MD2/sydney.md2 \
   --md2-annotation data/annotations/sydney.json --max-sequences 8 --drift-bvh "$bvh" --render --out "$out" &

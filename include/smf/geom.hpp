@@ -26,5 +26,7 @@
 #include "smf/geom/read_obj.hpp"
 #include "smf/geom/sparse_ldlt.hpp"
 #include "smf/geom/validate_mesh.hpp"
+#include "smf/geom/vertex_normals.hpp"
+#include "smf/geom/winding_number.hpp"
 #include "smf/geom/wks.hpp"
 #include "smf/geom/write_obj.hpp"

@@ -5,6 +5,7 @@
 #include "smf/data/synth/character.hpp"
 #include "smf/data/synth/motion.hpp"
 #include "smf/data/dataset/sequence.hpp"
+#include "smf/geom/primitives.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_keypoint_skinning_test {
@@ -35,6 +36,52 @@ TEST_CASE("keypoint skinning: weights are a partition of unity; the rest keypoin
   CHECK((f.ks.weights().rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-12);
   CHECK(f.ks.face_weights().rows() == f.ch.rest.num_faces());
   CHECK((f.ks.deform(f.rest) - f.ch.rest.V).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("keypoint skinning, bones seen: with the mesh's winding number as the solid it finds the generator's weights") {
+  // The generator skins with its solid's visibility; the mesh alone, at the skeleton's joints, has
+  // to find the same bones through its winding number.
+  Fixture f = human(5);
+  const KeypointSkinning all(f.ch.rest, KeypointMatrix(f.ch.skeleton.joints)), seen(f.ch.rest, KeypointMatrix(f.ch.skeleton.joints), true);
+  CHECK(seen.bones_seen());
+  CHECK(!all.bones_seen());
+  const double d_all = (all.weights() - f.ch.weights).cwiseAbs().rowwise().sum().mean();
+  const double d_seen = (seen.weights() - f.ch.weights).cwiseAbs().rowwise().sum().mean();
+  MESSAGE("mean L1 distance to the generator's weights: all bones " << d_all << ", bones seen " << d_seen);
+  // On a generated body the 2.5 x nearest-distance cut already leaves out most unseen bones; where
+  // the two differ is where parts touch (below).
+  CHECK(d_seen < 0.05);
+  CHECK((seen.weights().rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-12);
+  CHECK((seen.deform(KeypointMatrix(f.ch.skeleton.joints)) - f.ch.rest.V).cwiseAbs().maxCoeff() < 1e-12);
+  // set_weights replaces them; with_own_weights brings back its own (and keeps bones_seen)
+  KeypointSkinning changed = seen;
+  changed.set_weights(all.weights());
+  CHECK((changed.weights() - all.weights()).cwiseAbs().maxCoeff() == 0);
+  const KeypointSkinning back = changed.with_own_weights();
+  CHECK((back.weights() - seen.weights()).cwiseAbs().maxCoeff() == 0);
+  CHECK(back.bones_seen());
+}
+
+TEST_CASE("keypoint skinning, bones seen: a thigh does not follow the other thigh it touches") {
+  // Two balls, one about the middle of each thigh bone, a fifth of their distance apart: all bones near, the inner
+  // side of each follows the other leg; bones seen, not at all (the segment leaves its ball).
+  Fixture f = human(5);
+  const KeypointMatrix& r = f.rest;
+  const Eigen::RowVector3d a = 0.5 * (r.row(1) + r.row(4)), b = 0.5 * (r.row(2) + r.row(5));
+  const double radius = 0.4 * (a - b).norm();
+  const Mesh ball = icosphere(3);
+  Mesh two;
+  two.V.resize(2 * ball.V.rows(), 3), two.F.resize(2 * ball.F.rows(), 3);
+  two.V << (ball.V * radius).rowwise() + a, (ball.V * radius).rowwise() + b;
+  two.F << ball.F, ball.F.array() + int(ball.V.rows());
+  const KeypointSkinning all(two, r), seen(two, r, true);
+  const Eigen::Index n = ball.V.rows();
+  // joint 2 (right hip) drives the right thigh bone, joint 1 the left one
+  const double all_cross = std::max(all.weights().col(2).head(n).maxCoeff(), all.weights().col(1).tail(n).maxCoeff());
+  const double seen_cross = std::max(seen.weights().col(2).head(n).maxCoeff(), seen.weights().col(1).tail(n).maxCoeff());
+  MESSAGE("the most a vertex follows the other thigh: all bones " << all_cross << ", bones seen " << seen_cross);
+  CHECK(all_cross > 0.1);
+  CHECK(seen_cross == 0);
 }
 
 TEST_CASE("keypoint skinning: a rigid motion of the keypoints moves the mesh rigidly") {

@@ -8,6 +8,7 @@
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/primitives.hpp"
 #include "smf/model/skinning_weight_net.hpp"
+#include "smf/model/smf_model.hpp"
 #include "smf/nn/adam.hpp"
 #include "smf/tensor/gradcheck.hpp"
 #include "support/annotations.hpp"
@@ -227,6 +228,27 @@ TEST_CASE("SkinningWeightNet untrained is keypoint skinning; trained on one char
   Eigen::MatrixXd bad = W;
   bad(3, 0) += 0.5;
   CHECK_THROWS_WITH_AS(learned.set_weights(bad), doctest::Contains("row 3"), std::invalid_argument);
+}
+
+TEST_CASE("a model's prior with bones seen (config skinning_bones): its skinning sees through the body, and learned weights start from it") {
+  const Animated h = animated_human("kicks", 8, 43);
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.deformation_prior = "skinning", c.skinning_weights = "learned", c.skinning_bones = "seen";
+  const SmfModel<float> model(c);
+  MeshInputs<float> m = prepare_mesh_inputs<float>(h.ch.rest, c, "", &h.a);
+  REQUIRE(m.skinning);
+  CHECK(m.skinning->bones_seen());
+  const KeypointSkinning seen(h.ch.rest, h.a, true), all(h.ch.rest, h.a);
+  CHECK((m.skinning->weights() - seen.weights()).cwiseAbs().maxCoeff() == 0);
+  CHECK((seen.weights() - all.weights()).cwiseAbs().maxCoeff() > 0.01);  // the two differ on this body
+  model.apply_skinning_weights(m);  // untrained: the seen weights, to within the logits' floor
+  CHECK(m.skinning->bones_seen());
+  CHECK((m.skinning->weights() - seen.weights()).cwiseAbs().maxCoeff() < 1e-4);
+  const Eigen::MatrixXd once = m.skinning->weights();
+  model.apply_skinning_weights(m);  // idempotent: the net starts from the skinning's own weights again
+  CHECK((m.skinning->weights() - once).cwiseAbs().maxCoeff() == 0);
+  CHECK_THROWS_WITH_AS(config_from_json({{"skinning_bones", "visible"}}), doctest::Contains("skinning_bones must be all or seen"), std::invalid_argument);
+  CHECK(config_from_json(nlohmann::json::object()).skinning_bones == "all");  // a checkpoint from before the field
 }
 
 }  // namespace model_skinning_weight_net_test

@@ -37,13 +37,16 @@ struct Predictor {
   // One line for a report: the checkpoint and its configuration, or how the baseline works.
   std::string describe() const {
     if (!model && baseline == Baseline::rest_pose) return "the rest mesh, placed by the keypoints, never deformed";
-    if (!model) return "linear blend skinning driven by the 3D keypoints: bones along the keypoint tree, per-joint rotation from the "
+    if (!model) return std::string("linear blend skinning driven by the 3D keypoints: bones along the keypoint tree, per-joint rotation from the ") +
                        "keypoints (Kabsch at pelvis and chest, minimal rotation along the limbs), weights by inverse distance to the "
-                       "rest bones (data/keypoints/keypoint_skinning.hpp)";
+                       "rest bones (data/keypoints/keypoint_skinning.hpp)" +
+                       std::string(baseline == Baseline::keypoint_skinning_seen ? ", each vertex's bones only those it sees through the body "
+                                                                                  "(the mesh's winding number as the solid)" : "");
     const SmfConfig& c = model->config;
     return path + " (" + std::to_string(c.keypoint_dim) + "D keypoints, Kinetic Codes " + (c.use_kinetic_codes ? "on" : "off") +
            ", temporal module " + (c.use_temporal ? "on" : "off") + ", deformation prior " + c.deformation_prior +
-           (c.local_corrective() ? ", corrective in each face's frame" : "") + (c.learned_skinning_weights() ? ", learned skinning weights" : "") + ")";
+           (c.local_corrective() ? ", corrective in each face's frame" : "") + (c.learned_skinning_weights() ? ", learned skinning weights" : "") +
+           (c.bones_seen() ? ", bones seen through the body" : "") + ")";
   }
 };
 

@@ -40,6 +40,10 @@ struct SmfConfig {
   // or "learned" (SkinningWeightNet, per vertex from the geometry around the bones; its own
   // training stage), with sw_hidden the net's hidden widths and sw_smoothing its smoothing steps.
   std::string skinning_weights = "keypoint";
+  // The bones the skinning prior's vertices follow (keypoint_skinning.hpp): "all" near it, or
+  // "seen", only those seen through the body (the mesh's winding number as the solid). Learned
+  // weights start from, and take features of, these.
+  std::string skinning_bones = "all";
   std::vector<int> sw_hidden{128, 128};
   int sw_smoothing = 4;
   // rest_gate > 0 (skinning prior): the correction (f_D's and the temporal module's) is scaled per
@@ -109,6 +113,7 @@ struct SmfConfig {
   bool skinning_prior() const { return deformation_prior == "skinning"; }
   bool local_corrective() const { return corrective_frame == "local"; }
   bool learned_skinning_weights() const { return skinning_weights == "learned"; }
+  bool bones_seen() const { return skinning_bones == "seen"; }
   // Per frame and face values of the prior (skinning_jacobians): 0 (rest prior), 9 or 90 (local).
   int prior_width() const { return !skinning_prior() ? 0 : local_corrective() ? 90 : 9; }
   // [centroid 3, normal 3, WKS E] and, with the skinning prior, the face's 22 skinning weights.
@@ -162,6 +167,8 @@ struct SmfConfig {
       throw std::invalid_argument("SmfConfig: skinning_weights must be keypoint or learned, got '" + skinning_weights + "'");
     if (learned_skinning_weights() && !skinning_prior())
       throw std::invalid_argument("SmfConfig: skinning_weights learned needs the skinning prior");
+    if (skinning_bones != "all" && skinning_bones != "seen")
+      throw std::invalid_argument("SmfConfig: skinning_bones must be all or seen, got '" + skinning_bones + "'");
     widths(sw_hidden, "sw_hidden"), in_range(sw_smoothing, 0, 100, "sw_smoothing");
     finite(rest_gate, 0, false, "rest_gate");
     if (rest_gate > 0 && !skinning_prior()) throw std::invalid_argument("SmfConfig: rest_gate needs the skinning prior");
@@ -203,7 +210,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, sw_hidden, sw_smoothing, rest_gate, corrective_smoothing, corrective_scale, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, skinning_bones, sw_hidden, sw_smoothing, rest_gate, corrective_smoothing, corrective_scale, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state, temporal_frame_input, temporal_motion_input,

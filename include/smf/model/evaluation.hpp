@@ -104,9 +104,12 @@ inline Eigen::MatrixXd model_keypoints(const Eigen::MatrixXd& S, double scale, i
 //                      never deforms it;
 //   keypoint_skinning  linear blend skinning driven by the keypoints (data/keypoints/keypoint_skinning.hpp;
 //                      2D keypoints lifted with the rest bone lengths).
-enum class Baseline { rest_pose, keypoint_skinning };
+// keypoint_skinning_seen: its vertices follow only the bones they see through the body (keypoint_skinning.hpp).
+enum class Baseline { rest_pose, keypoint_skinning, keypoint_skinning_seen };
 
-inline const char* baseline_name(Baseline b) { return b == Baseline::rest_pose ? "rest pose (no motion)" : "keypoint skinning"; }
+inline const char* baseline_name(Baseline b) {
+  return b == Baseline::rest_pose ? "rest pose (no motion)" : b == Baseline::keypoint_skinning ? "keypoint skinning" : "keypoint skinning, bones seen";
+}
 
 class BaselineMotion {
  public:
@@ -114,7 +117,8 @@ class BaselineMotion {
   BaselineMotion(const Mesh& rest, const KeypointAnnotation& a, double scale, int D, Placement mode = Placement::absolute,
                  Baseline kind = Baseline::rest_pose)
       : rest_(rest), scale_(scale), placement_(Mesh{rest.V * scale, rest.F}, a, D, mode) {
-    if (kind == Baseline::keypoint_skinning) skinning_ = std::make_unique<KeypointSkinning>(Mesh{rest.V * scale, rest.F}, a);
+    if (kind != Baseline::rest_pose)
+      skinning_ = std::make_unique<KeypointSkinning>(Mesh{rest.V * scale, rest.F}, a, kind == Baseline::keypoint_skinning_seen);
   }
 
   // gamma  T by K*D keypoints in network units

@@ -46,10 +46,10 @@ struct MeshInputs {
 };
 
 // wks: #F by E per-face Wave Kernel Signature of `rest`; annotation: its keypoint faces, for the
-// skinning prior (null: none).
+// skinning prior (null: none), whose vertices follow only the bones they see when bones_seen.
 template <class T>
-MeshInputs<T> make_mesh_inputs(const Mesh& rest, const Eigen::MatrixXd& wks,
-                               std::shared_ptr<const PoissonSolver> solver = nullptr, const KeypointAnnotation* annotation = nullptr) {
+MeshInputs<T> make_mesh_inputs(const Mesh& rest, const Eigen::MatrixXd& wks, std::shared_ptr<const PoissonSolver> solver = nullptr,
+                               const KeypointAnnotation* annotation = nullptr, bool bones_seen = false) {
   const int64_t F = rest.F.rows();
   if (wks.rows() != F)
     throw std::invalid_argument("make_mesh_inputs: WKS has " + std::to_string(wks.rows()) + " rows for " +
@@ -73,7 +73,7 @@ MeshInputs<T> make_mesh_inputs(const Mesh& rest, const Eigen::MatrixXd& wks,
   const Eigen::MatrixXd centroids = (face_centroids(rest.V, rest.F).rowwise() - 0.5 * (lo + hi)) / height;
   Eigen::MatrixXd skin_weights(F, 0);
   if (annotation) {
-    m.skinning = std::make_shared<const KeypointSkinning>(rest, *annotation);
+    m.skinning = std::make_shared<const KeypointSkinning>(rest, *annotation, bones_seen);
     skin_weights = m.skinning->face_weights();
   }
   Eigen::MatrixXd in(F, 6 + wks.cols() + skin_weights.cols());
@@ -94,7 +94,7 @@ MeshInputs<T> prepare_mesh_inputs(const Mesh& rest, const SmfConfig& config, con
   opt.cache_dir = wks_cache_dir;
   if (config.skinning_prior() && !annotation)
     throw std::invalid_argument("prepare_mesh_inputs: the skinning prior needs the mesh's keypoint annotation");
-  return make_mesh_inputs<T>(rest, face_wks(rest, opt), nullptr, config.skinning_prior() ? annotation : nullptr);
+  return make_mesh_inputs<T>(rest, face_wks(rest, opt), nullptr, config.skinning_prior() ? annotation : nullptr, config.bones_seen());
 }
 
 // The prior of n frames: keypoint skinning of m.rest driven by gamma (n frames of K*D values,

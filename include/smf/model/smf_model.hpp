@@ -62,13 +62,13 @@ class SmfModel : public nn::Module<T> {
   // With learned skinning weights, m's skinning prior takes them (and PointNet's per-face weights
   // follow); idempotent: the net always starts from the keypoint skinning's own weights.
   void apply_skinning_weights(MeshInputs<T>& m) const {
-    if (skin_weights && m.skinning) set_skinning_weights(skin_weights->weights(m.rest, KeypointSkinning(m.rest, m.skinning->rest_keypoints())), m);
+    if (skin_weights && m.skinning) set_skinning_weights(skin_weights->weights(m.rest, m.skinning->with_own_weights()), m);
   }
   // m's skinning prior and PointNet's per-face weights take W (#V by 22 vertex weights, rows summing
   // to 1; also the trainer's cross-fitted folds).
   static void set_skinning_weights(const Eigen::MatrixXd& W, MeshInputs<T>& m) {
     if (!m.skinning) return;
-    auto ks = std::make_shared<KeypointSkinning>(m.rest, m.skinning->rest_keypoints());
+    auto ks = std::make_shared<KeypointSkinning>(*m.skinning);
     ks->set_weights(W);
     const Eigen::MatrixXd Wf = ks->face_weights();
     Tensor<T>& in = m.face_inputs.mutable_value();

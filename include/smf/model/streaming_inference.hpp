@@ -97,7 +97,7 @@ InferenceTarget<T> prepare_inference_target(const SmfModel<T>& model, const Mesh
     if (wks->rows() != F || wks->cols() != c.wks_energies)
       throw std::invalid_argument("StreamingInference: WKS is " + std::to_string(wks->rows()) + " by " + std::to_string(wks->cols()) +
                                   ", expected " + std::to_string(F) + " by " + std::to_string(c.wks_energies));
-    t.inputs = make_mesh_inputs<T>(scaled, *wks, nullptr, c.skinning_prior() ? &a : nullptr);
+    t.inputs = make_mesh_inputs<T>(scaled, *wks, nullptr, c.skinning_prior() ? &a : nullptr, c.bones_seen());
   } else {
     t.inputs = prepare_mesh_inputs<T>(scaled, c, opt.wks_cache_dir, &a);
   }

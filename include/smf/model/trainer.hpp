@@ -313,7 +313,7 @@ class Trainer {
       const MeshInputs<float>& m = data_->inputs(i);
       auto it = skinning.find(s.character);
       if (it == skinning.end()) {
-        it = skinning.emplace(s.character, KeypointSkinning(m.rest, m.skinning->rest_keypoints())).first;
+        it = skinning.emplace(s.character, m.skinning->with_own_weights()).first;
         grams[s.character] = std::make_unique<SkinningResidualGram>(it->second, with_edges ? m.rest.F : Eigen::MatrixXi());
       }
       // 3D keypoints also for a 2D model: the weights belong to the mesh, and a lifted pose's
@@ -410,7 +410,7 @@ class Trainer {
         train_skinning_net(net, set, nullptr);
         for (int c : fold) {
           const Mesh& rest = data_->character(c).inputs.rest;
-          W[c] = net.weights(rest, KeypointSkinning(rest, data_->character(c).inputs.skinning->rest_keypoints()));
+          W[c] = net.weights(rest, data_->character(c).inputs.skinning->with_own_weights());
           write_npy(file(c), W[c]);
         }
       }

@@ -194,7 +194,7 @@ class TrainingData {
     wo.energies = config_.wks_energies;
     wo.cache_dir = cache_dir;
     if (!cache_dir.empty()) std::filesystem::create_directories(cache_dir);
-    ch.inputs = make_mesh_inputs<float>(rest, face_wks(rest, wo), nullptr, config_.skinning_prior() ? &a : nullptr);
+    ch.inputs = make_mesh_inputs<float>(rest, face_wks(rest, wo), nullptr, config_.skinning_prior() ? &a : nullptr, config_.bones_seen());
     return ch;
   }
 

@@ -6,7 +6,7 @@
 // The skeleton is the keypoint tree (keypoint_parents) at the rest keypoints, which come from the
 // annotation on the rest mesh. Joint j drives the bones to its children (a leaf: a stub continuing
 // its parent bone), with data/synth/skinning.hpp's weights (inverse distance^4 to the bones, smoothed
-// over the mesh, 4 largest). Per frame, from the keypoints g alone:
+// over the mesh, 4 largest; with bones_seen only the bones a vertex sees through the body). Per frame, from the keypoints g alone:
 //   a joint with 2+ children (pelvis, spine3): the rotation that best aligns its rest child
 //     directions with the current ones (Kabsch): this carries the body's heading and lean;
 //   a joint with 1 child: the minimal rotation taking R_parent * (rest bone) onto the current bone,
@@ -23,7 +23,7 @@
 //   ks.deform(g)          #V by 3, g = 66 values (22 x 3, keypoints.hpp layout)
 //   ks.lift(g2)           22 by 3 from 44 values (2D)
 //   ks.face_weights()     #F by 22, the mean of each face's vertex weights
-//   ks.set_weights(W)     other weights (#V by 22), e.g. learned ones
+//   ks.set_weights(W)     other weights (#V by 22), e.g. learned ones; ks.with_own_weights() undoes it
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -35,6 +35,7 @@
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/keypoints/keypoints.hpp"
 #include "smf/data/synth/skinning.hpp"
+#include "smf/geom/winding_number.hpp"
 #include "smf/geom/rotation_between.hpp"
 
 namespace smf {
@@ -74,13 +75,30 @@ inline std::array<Eigen::Matrix3d, kNumKeypoints> keypoint_rotations(const Keypo
 class KeypointSkinning {
  public:
   KeypointSkinning() = default;
-  // rest  the mesh in its rest pose; a  its keypoint annotation (faces of rest)
-  KeypointSkinning(const Mesh& rest, const KeypointAnnotation& a) : KeypointSkinning(rest, KeypointMatrix(keypoint_positions(rest, a))) {}
-  // rest_keypoints  22 by 3, in the mesh's frame
-  KeypointSkinning(const Mesh& rest, const KeypointMatrix& rest_keypoints) : rest_V_(rest.V), F_(rest.F) {
+  // rest  the mesh in its rest pose; a  its keypoint annotation (faces of rest); bones_seen: see below
+  KeypointSkinning(const Mesh& rest, const KeypointAnnotation& a, bool bones_seen = false)
+      : KeypointSkinning(rest, KeypointMatrix(keypoint_positions(rest, a)), bones_seen) {}
+  // rest_keypoints  22 by 3, in the mesh's frame. bones_seen: a vertex weights only the bones it
+  // sees through the body, as the generator's skinning does with its solid (an inner thigh does not
+  // follow the other leg); the mesh's generalized winding number (geom/winding_number.hpp) is the
+  // solid, so that open seams and overlapping parts are inside too. Otherwise every bone near it.
+  KeypointSkinning(const Mesh& rest, const KeypointMatrix& rest_keypoints, bool bones_seen = false)
+      : rest_V_(rest.V), F_(rest.F), bones_seen_(bones_seen) {
     skeleton_.joints = rest_keypoints;
     if (!rest_keypoints.allFinite()) throw std::invalid_argument("KeypointSkinning: rest keypoints hold NaN or Inf");
-    W_ = skinning_weights(rest, skeleton_);
+    if (bones_seen) {
+      const WindingNumber wn(rest.V, rest.F);
+      own_W_ = skinning_weights(rest, skeleton_, [&wn](const Eigen::Vector3d& p) { return 0.5 - wn(p); });
+    } else {
+      own_W_ = skinning_weights(rest, skeleton_);
+    }
+    W_ = own_W_;
+  }
+  // The same skinning with the weights it computed itself (after set_weights: before it).
+  KeypointSkinning with_own_weights() const {
+    KeypointSkinning ks = *this;
+    ks.W_ = own_W_;
+    return ks;
   }
 
   // g  66 values (22 keypoints x 3) of one frame -> #V by 3
@@ -142,6 +160,7 @@ class KeypointSkinning {
   }
 
   const Eigen::MatrixXd& weights() const { return W_; }  // #V by 22
+  bool bones_seen() const { return bones_seen_; }
   const KeypointMatrix& rest_keypoints() const { return skeleton_.joints; }
   const Skeleton& skeleton() const { return skeleton_; }  // the keypoint tree at the rest keypoints
   const Eigen::MatrixXd& rest_vertices() const { return rest_V_; }
@@ -155,7 +174,8 @@ class KeypointSkinning {
   Eigen::MatrixXd rest_V_;
   Eigen::MatrixXi F_;
   Skeleton skeleton_;
-  Eigen::MatrixXd W_;
+  bool bones_seen_ = false;
+  Eigen::MatrixXd own_W_, W_;
 };
 
 }  // namespace smf
