@@ -4,6 +4,7 @@
 // factors (through Eigen's CholmodSupport) on the same right-hand sides, and with re-factorizing
 // at every call (what the solver exists to avoid). The differentiable op is gradient-checked first.
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <string>
@@ -112,7 +113,10 @@ static void run(const char* name, const Mesh& m) {
   const WindingNumber fast(m.V, m.F), exact(m.V, m.F, 1e30);
   double worst = 0, sink = 0;
   for (const Eigen::Vector3d& p : q) worst = std::max(worst, std::abs(fast(p) - exact(p)));
-  bench::require(worst < 0.02, "WindingNumber", "tree and exact sum differ by " + std::to_string(worst));
+  if (!(worst < 0.02)) {
+    std::fprintf(stderr, "WindingNumber: the tree and the exact sum differ by %g\n", worst);
+    std::exit(1);
+  }
   const double tbuild = median_seconds([&] { WindingNumber w(m.V, m.F); }, 3, 0);
   const double tq = median_seconds([&] { for (const Eigen::Vector3d& p : q) sink += fast(p); }, 3, 0);
   const double te = median_seconds([&] { for (int i = 0; i < 100; ++i) sink += exact(q[size_t(i)]); }, 3, 0) * 10;
