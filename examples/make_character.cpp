@@ -1,7 +1,7 @@
 // Writes one procedural character: its rest mesh (OBJ) and its keypoint annotation (JSON), ready
 // for `transfer`. The build can be pushed away from what the bundled model was trained on.
 //   make_character OUT_DIR [--kind human|holed|quadruped] [--seed N] [--faces N]
-//                  [--height M] [--girth X] [--belly X] [--legs X] [--arms X]
+//                  [--height M] [--girth X] [--belly X] [--legs X] [--arms X] [--rest-pose SEED]
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -9,6 +9,7 @@
 #include "command_line.hpp"
 
 #include "smf/data/synth/character.hpp"
+#include "smf/data/synth/rest_pose.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/write_obj.hpp"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   int faces = 1500;
   double height = -1, girth = -1, belly = -1, legs = -1, arms = -1;
+  int64_t rest_pose = -1;
   CLI::App app{"Writes a procedural character's rest mesh (OUT_DIR/rest.obj) and keypoint annotation (OUT_DIR/annotation.json).",
                "make_character"};
   app.add_option("OUT_DIR", out, "output folder")->required();
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--belly", belly, "belly size");
   app.add_option("--legs", legs, "leg length factor");
   app.add_option("--arms", arms, "arm length factor");
+  app.add_option("--rest-pose", rest_pose, "stand in an idle pose drawn from this seed (arms down, elbows and knees bent) rather than the T-pose")
+      ->check(CLI::NonNegativeNumber);
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   const BodyKind kind = kind_name == "human" ? BodyKind::Human : kind_name == "holed" ? BodyKind::HumanWithHole : BodyKind::Quadruped;
   try {
@@ -43,6 +47,7 @@ int main(int argc, char** argv) {
     opt.target_faces = faces;
     opt.seed = seed;
     Character ch = make_character(shape, opt, "character");
+    if (rest_pose >= 0) ch = posed_at_rest(std::move(ch), sample_rest_pose(kind, uint64_t(rest_pose)));
     std::filesystem::create_directories(out);
     write_obj((std::filesystem::path(out) / "rest.obj").string(), ch.rest);
     write_keypoint_annotation((std::filesystem::path(out) / "annotation.json").string(), character_annotation(ch));

@@ -2,7 +2,7 @@
 //   make_dataset OUT_DIR [--seed N] [--characters N] [--holed N] [--quadrupeds N]
 //                [--faces MIN:MAX] [--frames N] [--fps F] [--motions walk,squat,...]
 //                [--bvh a.bvh,b.bvh] [--test-motions FRACTION] [--test-characters FRACTION]
-//                [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]] [--md2 FILE.md2:ANNOTATION.json,...]
+//                [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]] [--rest-poses FRACTION] [--md2 FILE.md2:ANNOTATION.json,...]
 //                                                                   (--help says more)
 // The same options give byte-identical files. Progress goes to stderr.
 #include <chrono>
@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
   app.add_option("--secondary-motion", secondary,
                  "soft tissue lagging the skinning, AMPLITUDE[:HZ[:DAMPING]] (default off; 1 = up to ~3 cm on a jump at the "
                  "fleshiest vertex, 3 Hz, damping 0.3)");
+  app.add_option("--rest-poses", o.rest_poses,
+                 "fraction of the characters whose rest mesh stands in an idle pose (arms down, elbows and knees bent) "
+                 "rather than the T-pose, as artist meshes do (default 0)");
   app.add_option("--md2", md2,
                  "artist-animated characters for training, FILE.md2:ANNOTATION.json each (every animation one sequence, "
                  "in the training side of both splits)")

@@ -178,6 +178,26 @@ TEST_CASE("make_dataset --md2: an artist-animated character joins training, the 
   CHECK(!fs::exists("/tmp/never"));
 }
 
+TEST_CASE("make_dataset --rest-poses: the rest meshes stand in idle poses, every other draw unchanged") {
+  TempDir a("dataset_rest_a"), b("dataset_rest_b");
+  DatasetOptions o = small_options(42);
+  o.bvh.clear();
+  const nlohmann::json plain = make_dataset(a.path.string(), o);
+  o.rest_poses = 1;
+  const nlohmann::json posed = make_dataset(b.path.string(), o);
+  CHECK(posed == plain);
+  for (const char* seq : {"c0_human-walk", "c1_human_hole-squat", "c2_quadruped-trot"}) {
+    INFO(seq);
+    REQUIRE(fs::exists(b.path / seq));
+    CHECK(bytes(a.path / seq / "frames.npy") == bytes(b.path / seq / "frames.npy"));  // motions skin the same bind surface
+    CHECK(bytes(a.path / seq / "rest.obj") != bytes(b.path / seq / "rest.obj"));
+    const Sequence s = read_sequence((b.path / seq).string());
+    CHECK(s.extra["rest_pose"] == "idle");
+    CHECK((s.keypoints.row(0) - keypoint_sequence({s.frames[0]}, s.rest.F, s.annotation)).cwiseAbs().maxCoeff() < 1e-6);
+  }
+  CHECK(!read_sequence((a.path / "c0_human-walk").string()).extra.contains("rest_pose"));
+}
+
 TEST_CASE("make_dataset rejects bad options") {
   DatasetOptions o;
   o.characters = 2;
@@ -194,6 +214,9 @@ TEST_CASE("make_dataset rejects bad options") {
   o = DatasetOptions{};
   o.bvh = {"/nonexistent.bvh"};
   CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("not found"), std::invalid_argument);
+  o = DatasetOptions{};
+  o.rest_poses = 1.5;
+  CHECK_THROWS_WITH_AS(make_dataset("/tmp/never", o), doctest::Contains("rest_poses must be in [0, 1]"), std::invalid_argument);
   CHECK(!fs::exists("/tmp/never"));
 }
 

@@ -22,6 +22,7 @@
 #include "smf/io/atomic_file.hpp"
 #include "smf/data/synth/character.hpp"
 #include "smf/data/synth/motion.hpp"
+#include "smf/data/synth/rest_pose.hpp"
 #include "smf/data/keypoints/retarget.hpp"
 #include "smf/io/rng.hpp"
 #include "smf/data/dataset/md2_sequences.hpp"
@@ -43,6 +44,7 @@ struct DatasetOptions {
   double test_motion_fraction = 0.2;  // of the categories (at least one when there are two)
   double test_character_fraction = 0.25;
   SecondaryMotionOptions secondary_motion;  // soft tissue lagging the skinned path (off by default)
+  double rest_poses = 0;        // fraction of the characters whose rest mesh stands in an idle pose (rest_pose.hpp)
   std::vector<std::pair<std::string, std::string>> md2;  // (MD2 file, its keypoint annotation): training only
 };
 
@@ -62,6 +64,7 @@ inline void check_dataset_options(const DatasetOptions& o) {
   if (!(o.test_motion_fraction >= 0 && o.test_motion_fraction < 1) || !(o.test_character_fraction >= 0 && o.test_character_fraction < 1))
     bad("test fractions must be in [0, 1)");
   check_secondary_motion(o.secondary_motion, o.fps);
+  if (!(o.rest_poses >= 0 && o.rest_poses <= 1)) bad("rest_poses must be in [0, 1]");
   const auto human = motion_categories(BodyKind::Human);
   for (const auto& m : o.motions)
     if (std::find(human.begin(), human.end(), m) == human.end()) bad("unknown motion category '" + m + "'");
@@ -135,7 +138,11 @@ inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions&
     const int faces = opt.min_faces + crng.below(opt.max_faces - opt.min_faces + 1);
     // One draw per statement (a call's argument order is unspecified; gcc's kept, as in character.hpp).
     const uint64_t tessellation_seed = crng.next(), shape_seed = crng.next();
-    const Character ch = make_character(sample_body_shape(kind, shape_seed), {faces, tessellation_seed, true}, name);
+    Character ch = make_character(sample_body_shape(kind, shape_seed), {faces, tessellation_seed, true}, name);
+    // Its own stream, so that without rest poses every other draw stays what it was.
+    Rng pose_rng(Rng::derive(cseed, 0x7e57));
+    const bool posed = opt.rest_poses > 0 && pose_rng.uniform() < opt.rest_poses;
+    if (posed) ch = posed_at_rest(std::move(ch), sample_rest_pose(kind, pose_rng.next()));
     const KeypointAnnotation ann = character_annotation(ch);
     names.push_back(name);
     split["characters"][name] = body_kind_name(kind);
@@ -153,6 +160,7 @@ inline nlohmann::json make_dataset(const std::string& dir, const DatasetOptions&
     for (const Motion& m : motions) {
       Sequence s = animate(ch, m, ann, opt.secondary_motion);
       s.extra["character_seed"] = cseed;
+      if (posed) s.extra["rest_pose"] = "idle";
       const std::string seq = name + "-" + m.category;
       write_sequence(dir + "/" + seq, s);
       seqs.emplace_back(seq, name);

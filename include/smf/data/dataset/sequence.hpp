@@ -38,12 +38,12 @@ struct Sequence {
   int num_frames() const { return int(frames.size()); }
 };
 
-// The annotation of a procedural character, built once from its rest skeleton: each keypoint
+// The annotation of a procedural character, built once from its rest joints: each keypoint
 // takes the faces around its joint within 1.35x the joint's distance to the surface (a ring
 // whose mean centroid stays near the joint), using the readers' annotation_from_joints.
 inline KeypointAnnotation character_annotation(const Character& ch) {
   const Mesh& m = ch.rest;
-  Eigen::MatrixXd joints = ch.skeleton.joints;
+  Eigen::MatrixXd joints = ch.rest_joints;
   KeypointAnnotation a;
   for (int k = 0; k < kNumKeypoints; ++k) {
     const double depth = std::sqrt((m.V.rowwise() - joints.row(k)).rowwise().squaredNorm().minCoeff());
@@ -53,8 +53,9 @@ inline KeypointAnnotation character_annotation(const Character& ch) {
   return a;
 }
 
-// Deform a character by a motion (linear blend skinning, then the soft tissue's secondary motion
-// when its amplitude is above 0) and extract its keypoints from the deformed surface.
+// Deform a character by a motion (linear blend skinning of its bind surface, then the soft
+// tissue's secondary motion when its amplitude is above 0) and extract its keypoints from the
+// deformed surface.
 inline Sequence animate(const Character& ch, const Motion& motion, const KeypointAnnotation& annotation,
                         const SecondaryMotionOptions& secondary = {}) {
   validate_keypoint_annotation(annotation, ch.rest.num_faces(), ch.name);
@@ -66,9 +67,9 @@ inline Sequence animate(const Character& ch, const Motion& motion, const Keypoin
   s.rest = ch.rest;
   s.annotation = annotation;
   s.frames.reserve(size_t(motion.num_frames()));
-  for (const Pose& p : motion.poses) s.frames.push_back(linear_blend_skinning(ch.rest.V, ch.weights, ch.skeleton, forward_kinematics(ch.skeleton, p)));
+  for (const Pose& p : motion.poses) s.frames.push_back(linear_blend_skinning(ch.bind.V, ch.weights, ch.skeleton, forward_kinematics(ch.skeleton, p)));
   if (secondary.amplitude > 0) {
-    add_secondary_motion(s.frames, flesh_weights(ch.rest, ch.skeleton), motion.fps, secondary);
+    add_secondary_motion(s.frames, flesh_weights(ch.bind, ch.skeleton), motion.fps, secondary);
     s.extra["secondary_motion"] = {{"amplitude", secondary.amplitude}, {"frequency", secondary.frequency}, {"damping", secondary.damping}};
   }
   s.keypoints = keypoint_sequence(s.frames, ch.rest.F, annotation);

@@ -27,10 +27,12 @@ namespace smf {
 
 struct Character {
   std::string name;
-  Skeleton skeleton;
-  Mesh rest;                  // rest-pose surface
-  Eigen::MatrixXd weights;    // #V by 22 skinning weights, rows summing to 1
-  ImplicitBody body;          // the solid the surface samples
+  Skeleton skeleton;          // in its bind pose (the T-pose), which motions pose
+  Mesh rest;                  // rest-pose surface: what a user gets (bind, unless posed_at_rest)
+  Mesh bind;                  // the surface in the skeleton's bind pose, which motions skin
+  Eigen::MatrixXd weights;    // #V by 22 skinning weights of bind's vertices, rows summing to 1
+  Eigen::Matrix<double, kSkeletonJoints, 3> rest_joints;  // 22 by 3: the joints where rest stands
+  ImplicitBody body;          // the solid the bind surface samples
 };
 
 // The solid of a body: tapered capsules along the limbs and neck, ellipsoids for trunk and head,
@@ -154,7 +156,8 @@ inline Character make_character(const BodyShape& shape, const CharacterOptions& 
     }
     m = s;
   }
-  ch.rest = m;
+  ch.rest = ch.bind = m;
+  ch.rest_joints = ch.skeleton.joints;
   ch.weights = skinning_weights(ch.rest, ch.skeleton, [&](const Eigen::Vector3d& p) { return body(p); });
   return ch;
 }
