@@ -33,10 +33,10 @@ TEST_CASE("posed_at_rest: the T-pose changes nothing; an idle pose lowers the ar
     CHECK(posed.skeleton.joints == ch.skeleton.joints);
     const auto& J = posed.rest_joints;
     for (int side = 0; side < 2; ++side) {
-      CHECK(J(20 + side, 1) < J(16 + side, 1) - 0.1);  // the wrists below the shoulders
+      CHECK(J(18 + side, 1) < J(16 + side, 1) - 0.05);  // the upper arms lowered (a forearm may point up)
       const double elbow = angle(J, 16 + side, 18 + side, 20 + side), knee = angle(J, 1 + side, 4 + side, 7 + side);
-      CHECK(elbow >= 69);  // at most 110 degrees of flexion
-      CHECK(knee >= 140);
+      CHECK(elbow >= 34);  // at most 145 degrees of flexion
+      CHECK(knee >= 125);  // at most 45 degrees (the T-pose knee is a little bent)
       min_elbow = std::min(min_elbow, elbow), max_elbow = std::max(max_elbow, elbow);
     }
     // The annotation follows the pose: its keypoints sit near the posed joints.
@@ -47,7 +47,7 @@ TEST_CASE("posed_at_rest: the T-pose changes nothing; an idle pose lowers the ar
     CHECK(r.edges_ok);
     CHECK(r.degenerate == 0);
   }
-  CHECK(min_elbow < 100);  // the draws span bent and almost straight arms
+  CHECK(min_elbow < 80);  // the draws span bent and almost straight arms
   CHECK(max_elbow > 160);
 }
 

@@ -76,6 +76,55 @@ Tensor<double> tensor_of(const Eigen::MatrixXd& m) { return to_tensor<double>(m,
 
 }  // namespace
 
+TEST_CASE("SkinningWeightNet with mirror: gradcheck, and a mirrored body gets mirrored weights") {
+  const Character ch = make_character(sample_body_shape(BodyKind::Human, 6), {500, 6, true}, "human");
+  const KeypointAnnotation a = character_annotation(ch);
+  Mesh mirrored = ch.rest;  // x -> -x, faces turned so that they still face out
+  mirrored.V.col(0) *= -1;
+  mirrored.F.col(1).swap(mirrored.F.col(2));
+  KeypointAnnotation am;
+  for (int j = 0; j < kNumKeypoints; ++j) am.faces[size_t(j)] = a.faces[size_t(keypoint_mirror()[size_t(j)])];
+  for (bool bones_seen : {false, true}) {
+    const KeypointSkinning ks(ch.rest, a, bones_seen), ksm(mirrored, am, bones_seen);
+    for (bool mirror : {false, true}) {
+      INFO("bones seen " << bones_seen << ", mirror " << mirror);
+      nn::Rng rng(5);
+      SkinningWeightNet<double> net({16}, 2, rng, mirror);
+      std::mt19937_64 g(6);
+      std::vector<Var<double>> params;  // random: the zero last layer would make any net symmetric
+      for (auto& np : net.named_parameters()) params.push_back(Var<double>::constant(Tensor<double>::randn(np.second.shape(), g, 0.5)));
+      net.set_parameters(params);
+      const Eigen::MatrixXd W = net.weights(ch.rest, ks), Wm = net.weights(mirrored, ksm);
+      double worst = 0;
+      for (int j = 0; j < kNumKeypoints; ++j) worst = std::max(worst, (Wm.col(j) - W.col(keypoint_mirror()[size_t(j)])).cwiseAbs().maxCoeff());
+      if (mirror) CHECK(worst < 1e-9);
+      else CHECK(worst > 0.01);  // without it the two sides are learned apart
+    }
+  }
+  // The gradient through both passes.
+  Mesh mesh = icosphere(1);
+  mesh.V.col(1) *= 1.7;
+  const KeypointSkinning ks(mesh, test::spread_annotation(int(mesh.F.rows())));
+  nn::Rng rng(3);
+  SkinningWeightNet<double> net({12, 8}, 2, rng, true);
+  const VertexSmoothing<double> graph(mesh.F, mesh.num_vertices());
+  const Var<double> features = Var<double>::constant(tensor_of(skinning_weight_features(mesh, ks)));
+  const Var<double> base = Var<double>::constant(tensor_of(skinning_base_logits(ks.weights())));
+  std::mt19937_64 g(4);
+  const Tensor<double> target = Tensor<double>::randn({mesh.num_vertices(), kNumKeypoints}, g, 1.0);
+  std::vector<Tensor<double>> params;
+  for (auto& np : net.named_parameters()) params.push_back(Tensor<double>::randn(np.second.shape(), g, 0.3));
+  auto f = [&](const V& p) {
+    net.set_parameters(p);
+    return sum(mul(net.forward(features, base, graph), Var<double>::constant(target)));
+  };
+  GradcheckOptions opt;
+  opt.max_points_per_input = 12;
+  const GradcheckResult r = gradcheck(f, params, opt);
+  CHECK_MESSAGE(r.ok, r.report);
+  CHECK_MESSAGE(r.checked > 40, r.report);
+}
+
 TEST_CASE("SkinningWeightNet: gradcheck through the MLP, the smoothing of its logits, the softmax and the loss") {
   Mesh mesh = icosphere(1);
   mesh.V.col(1) *= 1.7;

@@ -46,6 +46,9 @@ struct SmfConfig {
   std::string skinning_bones = "all";
   std::vector<int> sw_hidden{128, 128};
   int sw_smoothing = 4;
+  // sw_mirror: the weight net is left-right symmetric (its offsets averaged with those it gives the
+  // features with left and right joints swapped), so a mirrored body gets mirrored weights.
+  bool sw_mirror = false;
   // rest_gate > 0 (skinning prior): the correction (f_D's and the temporal module's) is scaled per
   // frame and face by g = d^2 / (d^2 + rest_gate^2), d = |J^S - J0| (Frobenius), so that it is zero
   // where the prior leaves a face as at rest: held at its rest keypoints a target is its rest mesh
@@ -210,7 +213,7 @@ struct SmfConfig {
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SmfConfig, num_keypoints, keypoint_dim, use_kinetic_codes,
-                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, skinning_bones, sw_hidden, sw_smoothing, rest_gate, corrective_smoothing, corrective_scale, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
+                                                use_temporal, deformation_prior, displacement_origin, corrective_frame, skinning_weights, skinning_bones, sw_hidden, sw_smoothing, sw_mirror, rest_gate, corrective_smoothing, corrective_scale, kc_dim, kc_layers, kc_heads, kc_ff, kc_chunk,
                                                 kc_overlap, wks_energies, wks_eigenpairs, pn_local, pn_global,
                                                 pn_hidden, face_feature_dim, fd_hidden, window, enc_dim, enc_heads,
                                                 enc_ff, augment, fc_hidden, time_dim, ode_method, window_state, temporal_frame_input, temporal_motion_input,

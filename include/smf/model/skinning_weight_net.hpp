@@ -11,7 +11,11 @@
 // logits to log w^S: w = softmax(log max(w^S, 1e-6) + S^k MLP(features)), where S smooths the added
 // logits over the mesh (sw_smoothing = k Jacobi steps x <- (x + mean of the neighbours' x) / 2):
 // the net decides per vertex, and a rough weight field would distort the faces between. The last
-// layer starts at zero, so untrained it is keypoint skinning (to within the floor). The weights do
+// layer starts at zero, so untrained it is keypoint skinning (to within the floor). With mirror the
+// net is left-right symmetric: MLP(f) is replaced by (MLP(f) + M MLP(M f)) / 2, M swapping each
+// left joint's slots with its right twin's (keypoint_mirror; every feature is itself unchanged by a
+// reflection), so a mirrored body gets mirrored weights and neither side learns what the other does
+// not (a left foot's skin is not given to the right foot for a habit of one side). The weights do
 // not depend on the pose: they are computed once per mesh, and skinned at the rest keypoints any
 // weights return the rest mesh.
 //
@@ -114,10 +118,15 @@ inline Eigen::MatrixXd skinning_base_logits(const Eigen::MatrixXd& W) { return W
 template <class T>
 class SkinningWeightNet : public nn::Module<T> {
  public:
-  // hidden: the MLP's hidden widths; smoothing: Jacobi steps over the mesh after the softmax
-  SkinningWeightNet(const std::vector<int>& hidden, int smoothing, nn::Rng& rng)
-      : nn::Module<T>("SkinningWeightNet"), mlp_(nn::MLPOptions(widths(hidden)).with_zero_last(), rng), smoothing_(smoothing) {
+  // hidden: the MLP's hidden widths; smoothing: Jacobi steps over the mesh after the softmax;
+  // mirror: left-right symmetric (above)
+  SkinningWeightNet(const std::vector<int>& hidden, int smoothing, nn::Rng& rng, bool mirror = false)
+      : nn::Module<T>("SkinningWeightNet"), mlp_(nn::MLPOptions(widths(hidden)).with_zero_last(), rng), smoothing_(smoothing), mirror_(mirror) {
     this->register_module("mlp", mlp_);
+    for (int j = 0; j < kNumKeypoints; ++j) {
+      joint_mirror_.push_back(keypoint_mirror()[size_t(j)]);
+      for (int c = 0; c < kBoneFeatures; ++c) feature_mirror_.push_back(kBoneFeatures * keypoint_mirror()[size_t(j)] + c);
+    }
   }
 
   // features [V, 88], base_logits [V, 22], the mesh's graph -> weights [V, 22], rows summing to 1
@@ -125,7 +134,8 @@ class SkinningWeightNet : public nn::Module<T> {
     const int64_t in = kNumKeypoints * kBoneFeatures;
     if (features.shape().rank() != 2 || features.shape()[1] != in || base_logits.shape() != Shape({features.shape()[0], kNumKeypoints}))
       shape_error("SkinningWeightNet", features.shape(), base_logits.shape(), "features [V, 88] and base logits [V, 22] expected, got");
-    Var<T> delta = mlp_(features);
+    Var<T> delta = mlp_(features);  // [V, 22]
+    if (mirror_) delta = mul_scalar(add(delta, index_select(mlp_(index_select(features, feature_mirror_, 1)), joint_mirror_, 1)), T(0.5));
     for (int i = 0; i < smoothing_; ++i) delta = graph(delta);
     return softmax(add(base_logits, delta), -1);
   }
@@ -154,6 +164,8 @@ class SkinningWeightNet : public nn::Module<T> {
   }
   nn::MLP<T> mlp_;
   int smoothing_;
+  bool mirror_;
+  std::vector<int> joint_mirror_, feature_mirror_;  // column permutations of the offsets and features
 };
 
 // The edge part of the loss (tensors scaled like SkinningResidualGram::tensor, per edge and frame).

@@ -51,7 +51,7 @@ class SmfModel : public nn::Module<T> {
                  rng),
         deformation(c, rng),
         temporal(c.use_temporal ? std::make_unique<TemporalModule<T>>(c, rng) : nullptr),
-        skin_weights(c.learned_skinning_weights() ? std::make_unique<SkinningWeightNet<T>>(c.sw_hidden, c.sw_smoothing, rng) : nullptr) {
+        skin_weights(c.learned_skinning_weights() ? std::make_unique<SkinningWeightNet<T>>(c.sw_hidden, c.sw_smoothing, rng, c.sw_mirror) : nullptr) {
     if (codes) this->register_module("codes", *codes);
     this->register_module("features", features);
     this->register_module("deformation", deformation);

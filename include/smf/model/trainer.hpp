@@ -405,7 +405,7 @@ class Trainer {
           if (std::find(others.begin(), others.end(), data_->sequence(i).character) != others.end()) set.push_back(i);
         Rng rng(Rng::derive(options_.seed, uint64_t(1000 + k)));
         const SmfConfig& cfg = model_->config;
-        const SkinningWeightNet<float> net(cfg.sw_hidden, cfg.sw_smoothing, rng);
+        const SkinningWeightNet<float> net(cfg.sw_hidden, cfg.sw_smoothing, rng, cfg.sw_mirror);
         if (options_.verbose) std::fprintf(stderr, "[skin] fold %d/%d: a net on %zu sequences of the other folds\n", k + 1, K, set.size());
         train_skinning_net(net, set, nullptr);
         for (int c : fold) {

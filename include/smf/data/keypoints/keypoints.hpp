@@ -32,6 +32,13 @@ inline const std::array<int, kNumKeypoints>& keypoint_parents() {
   return parents;
 }
 
+// The keypoint on the other side of the body (left <-> right; the spine, neck and head are their own).
+inline const std::array<int, kNumKeypoints>& keypoint_mirror() {
+  static const std::array<int, kNumKeypoints> mirror = {0, 2, 1, 3, 5, 4, 6, 8, 7, 9, 11,
+                                                        10, 12, 14, 13, 15, 17, 16, 19, 18, 21, 20};
+  return mirror;
+}
+
 // The child that continues each keypoint's chain away from the pelvis (-1 at the ends: feet, head,
 // wrists); used to interpolate a keypoint a source lacks between its neighbours.
 inline const std::array<int, kNumKeypoints>& keypoint_chain_children() {
