@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The evaluation in eval/default_model/ (Tables 1-3 and the drift of Figure 9), after
 # scripts/train_models.sh:
-#   scripts/evaluate_models.sh [DATA_DIR] [RUNS_DIR] [OUT_DIR]   (defaults /work/data/smf_v2, runs/, eval/default_model)
+#   scripts/evaluate_models.sh [DATA_DIR] [RUNS_DIR] [OUT_DIR]   (defaults /work/data/smf_v4, runs/, eval/default_model)
 # OUT_DIR/metrics.{md,csv}     L2-V, L2-dV, L2-J, L2-N per set and per motion category: SMF 3D and 2D,
 #                              no Kinetic Codes, per-frame, learned weights alone, keypoint skinning (all bones
 #                              and bones seen), rest pose
@@ -13,7 +13,7 @@
 #                              artist-animated meshes no model trained on (faerie.md2 is nowhere in training)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-data="${1:-/work/data/smf_v2}"
+data="${1:-/work/data/smf_v4}"
 runs="${2:-runs}"
 out="${3:-eval/default_model}"
 bash scripts/build.sh evaluate

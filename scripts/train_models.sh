@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # Reproduces the bundled models and the ablations they are evaluated against, on 2 cores:
-#   scripts/train_models.sh [DATA_DIR] [RUNS_DIR]      (defaults /work/data/smf_v2, runs/)
-# 1. generates the data set (16 characters: 14 humans, one with holes, one quadruped; 1000-1600
-#    faces; 10 procedural motion categories and CMU 01_01; 96 frames each; seed 1; ~15 s),
+#   scripts/train_models.sh [DATA_DIR] [RUNS_DIR]      (defaults /work/data/smf_v4, runs/)
+# 1. generates the data set (64 characters: 56 humans, 4 with holes, 4 quadrupeds, three in four of
+#    them standing in an idle rest pose rather than the T-pose, as artist meshes do (arms down,
+#    elbows and knees bent; rest_pose.hpp); 1000-1600 faces; 10 procedural motion categories and
+#    CMU 01_01; 96 frames each; 6 characters held out; seed 1; ~1 minute, 550 MB),
 # 2. trains five models, two at a time, one thread each (OpenMP's two threads gain less than two
 #    runs side by side). All use the `fast` preset, seed 1, the skinning prior with
 #    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame), 1500
-#    Kinetic Codes steps, the area-weighted Jacobian loss, window_state reset in training as in use,
+#    Kinetic Codes steps, the skinning prior's vertices following the bones they see through the
+#    body (skinning_bones seen), the weight net left-right symmetric (sw_mirror; both:
+#    eval/probes/README.md, "Training bodies in idle rest poses"), the area-weighted Jacobian loss, window_state reset in training as in use,
 #    displacements from the character's rest keypoints (displacement_origin rest, as transfer uses
 #    them), and one motion-field step in 8 on a character's rest pose held still (the identity the
 #    tests check). SMF 3D and its ablations (per-frame: no temporal module; no Kinetic Codes) then
@@ -23,11 +27,11 @@
 #    ablations to RUNS_DIR/*.smfc for scripts/evaluate_models.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-data="${1:-/work/data/smf_v2}"
+data="${1:-/work/data/smf_v4}"
 runs="${2:-runs}"
 bash scripts/build.sh make_dataset train export_model
-[ -f "$data/split.json" ] || ./build/examples/make_dataset "$data" --seed 1 --characters 16 --holed 1 --quadrupeds 1 \
-  --faces 1000:1600 --frames 96 --bvh /usr/share/assimp/models/BVH/01_01.bvh
+[ -f "$data/split.json" ] || ./build/examples/make_dataset "$data" --seed 1 --characters 64 --holed 4 --quadrupeds 4 \
+  --faces 1000:1600 --frames 96 --bvh /usr/share/assimp/models/BVH/01_01.bvh --test-characters 0.1 --rest-poses 0.75
 mkdir -p "$runs"
 train() {  # name, extra options (Kinetic Codes steps from KC_STEPS, default 1500: CLI11 takes an option once)
   local name="$1"
@@ -35,7 +39,7 @@ train() {  # name, extra options (Kinetic Codes steps from KC_STEPS, default 150
   OMP_NUM_THREADS=1 ./build/examples/train --dataset "$data" --out "$runs/$name" --preset fast --kc-steps "${KC_STEPS:-1500}" --kc-batch 8 \
     --window-count 1 --val-every 500 --ckpt-every 200 --max-val 4 --seed 1 --prior skinning --rest-every 8 "$@" > "$runs/$name.out" 2>&1
 }
-base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned"'
+base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned","skinning_bones":"seen","sw_mirror":true'
 small_lr="{$base,\"lr\":1e-4,\"kc_lr\":1e-3,\"jacobian_weight\":1e-4,\"rest_gate\":0.05,\"velocity_weight\":50}"
 pair() {  # two trainings side by side (each a quoted option list); fails if either does
   eval "train $1" & local a=$!
