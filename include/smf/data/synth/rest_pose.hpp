@@ -20,9 +20,9 @@ namespace smf {
 
 // An idle standing pose drawn from seed. Humans: arms lowered 30-85 degrees from the T-pose and
 // swung -15..30 forward, elbows bent 0-145 degrees (each side its own; sydney.md2's left is at
-// 140), legs spread -5..8 degrees (below 0 the feet come together), hips flexed -5..15 and knees
-// bent 0-45 with the feet kept level, a lean of the spine and a turn of the head. Quadrupeds: the
-// head raised or lowered and the legs a little bent.
+// 140), legs spread -2..8 degrees, hips flexed -5..15 and knees bent 0-45 with the feet kept
+// level, a lean of the spine and a turn of the head. Quadrupeds: the neck raised or lowered, the
+// rear knees and the front shoulders turned 0-12 degrees.
 inline Pose sample_rest_pose(BodyKind kind, uint64_t seed) {
   Rng rng(seed);
   const double deg = 3.14159265358979323846 / 180.0;
@@ -33,9 +33,9 @@ inline Pose sample_rest_pose(BodyKind kind, uint64_t seed) {
   if (kind == BodyKind::Quadruped) {
     const double neck = rng.uniform(-15.0, 20.0);
     p.rotation[12] = rot(neck, X);
-    for (int leg : {1, 2, 13, 14}) {
+    for (int joint : {4, 5, 16, 17}) {  // rear knees, front shoulders
       const double bend = rng.uniform(0.0, 12.0);
-      p.rotation[size_t(leg + 3)] = rot(leg < 13 ? bend : -bend, X);
+      p.rotation[size_t(joint)] = rot(joint < 16 ? bend : -bend, X);
     }
     return p;
   }
@@ -44,7 +44,7 @@ inline Pose sample_rest_pose(BodyKind kind, uint64_t seed) {
     const double down = rng.uniform(30.0, 85.0), forward = rng.uniform(-15.0, 30.0), elbow = rng.uniform(0.0, 145.0);
     p.rotation[size_t(16 + side)] = rot(-s * forward, Y) * rot(-s * down, Z);
     p.rotation[size_t(18 + side)] = rot(-s * elbow, Y);  // the forearm bends forward
-    const double spread = rng.uniform(-5.0, 8.0), hip = rng.uniform(-5.0, 15.0), knee = rng.uniform(0.0, 45.0);
+    const double spread = rng.uniform(-2.0, 8.0), hip = rng.uniform(-5.0, 15.0), knee = rng.uniform(0.0, 45.0);
     p.rotation[size_t(1 + side)] = rot(-hip, X) * rot(s * spread, Z);
     p.rotation[size_t(4 + side)] = rot(knee, X);       // the shin bends back
     p.rotation[size_t(7 + side)] = rot(hip - knee, X);  // the foot stays level
