@@ -136,11 +136,10 @@ TEST_CASE("motion quality: on an unseen character and motion the bundled 3D mode
   }
 }
 
-// Known to fail: measured 0.870 / 0.317 cm (punches / arm raises) against keypoint skinning's
-// 0.907 / 0.258, sum 1.187 against 1.165 (the model before the rest gate and the velocity term:
-// 0.866 / 0.309). The model beats keypoint skinning on the mean of every evaluation set (README),
-// but not on this character's arm raises: its learned skinning weights alone are at 0.278 there,
-// and the trained corrective adds 0.04 cm (README, "What does not hold yet").
+// Known to fail: measured 0.870 / 0.314 cm (punches / arm raises) against keypoint skinning's
+// 0.907 / 0.258, sum 1.183 against 1.165 (the models of 2026-12-18: 0.870 / 0.317). On this
+// T-pose human's arm raises the model stays above inverse-distance keypoint
+// skinning (README, "What does not hold yet").
 // should_fail: this test turns red the day the model passes, so that the mark is removed.
 TEST_CASE("motion quality: on an unseen character's held-out motions the bundled 3D model beats keypoint skinning (known failure)" *
           doctest::should_fail()) {
