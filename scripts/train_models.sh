@@ -53,10 +53,13 @@ KC_STEPS=0 train weights_only --steps 0 --config "{$base}"
 export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3" "${@:4}"; }
 # the models with a corrective filter it over frames (config.hpp corrective_smoothing; eval/probes/);
 # the per-frame ablation stays per frame, and learned weights alone have no corrective
-export_to smf3d models/smf_3d.smfc reset --corrective-smoothing 0.9
+# the 3D models apply a quarter of their learned correction (config.hpp corrective_scale): on the two
+# validation sets of eval/probes/README.md ("Training bodies in idle rest poses") the whole of it was
+# 0.5-3% worse on new humans and 29-51% on new quadrupeds than a quarter
+export_to smf3d models/smf_3d.smfc reset --corrective-smoothing 0.9 --corrective-scale 0.25
 export_to smf2d models/smf_2d.smfc reset --corrective-smoothing 0.9
-export_to nokc "$runs/nokc.smfc" reset --corrective-smoothing 0.9
-export_to perframe "$runs/perframe.smfc" reset
+export_to nokc "$runs/nokc.smfc" reset --corrective-smoothing 0.9 --corrective-scale 0.25
+export_to perframe "$runs/perframe.smfc" reset --corrective-scale 0.25
 export_to weights_only "$runs/weights_only.smfc" reset
 cp "$runs/smf3d/train_log.csv" models/smf_3d_train_log.csv
 cp "$runs/smf3d/train_log.png" models/smf_3d_train_log.png
