@@ -136,16 +136,13 @@ TEST_CASE("motion quality: on an unseen character and motion the bundled 3D mode
   }
 }
 
-// Known to fail: measured 0.870 / 0.314 cm (punches / arm raises) against keypoint skinning's
-// 0.907 / 0.258, sum 1.183 against 1.165 (the models of 2026-12-18: 0.870 / 0.317). On this
-// T-pose human's arm raises the model stays above inverse-distance keypoint
-// skinning (README, "What does not hold yet").
-// should_fail: this test turns red the day the model passes, so that the mark is removed.
-TEST_CASE("motion quality: on an unseen character's held-out motions the bundled 3D model beats keypoint skinning (known failure)" *
-          doctest::should_fail()) {
+// Measured with the models of 2026-12-22 (a quarter of the correction): punches 0.846, arm raises
+// 0.255 cm against keypoint skinning's 0.907 / 0.258 (a 1% margin there); the models of 2026-12-18
+// failed it (arm raises 0.317).
+TEST_CASE("motion quality: on an unseen character's held-out motions the bundled 3D model beats keypoint skinning") {
   double model = 0, skinned = 0;
   for (const HeldOutErrors& e : held_out_errors()) {
-    INFO(e.category << ": model " << e.model << " cm, keypoint skinning " << e.skinned << " cm");
+    MESSAGE(e.category << ": model " << e.model << " cm, keypoint skinning " << e.skinned << " cm");
     CHECK(e.model < e.skinned);
     model += e.model, skinned += e.skinned;
   }
