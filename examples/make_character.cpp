@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--legs", legs, "leg length factor");
   app.add_option("--arms", arms, "arm length factor");
   app.add_option("--rest-pose", rest_pose, "stand in an idle pose drawn from this seed (arms down, elbows and knees bent) rather than the T-pose")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(int64_t(0), int64_t(1000000000)));
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   const BodyKind kind = kind_name == "human" ? BodyKind::Human : kind_name == "holed" ? BodyKind::HumanWithHole : BodyKind::Quadruped;
   try {
