@@ -10,7 +10,8 @@
 #    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame), 1500
 #    Kinetic Codes steps, the skinning prior's vertices following the bones they see through the
 #    body (skinning_bones seen), the weight net left-right symmetric (sw_mirror; both:
-#    eval/probes/README.md, "Training bodies in idle rest poses"), the area-weighted Jacobian loss, window_state reset in training as in use,
+#    eval/probes/README.md, "Training bodies in idle rest poses"), the area-weighted Jacobian loss,
+#    window_state reset in training as in use,
 #    displacements from the character's rest keypoints (displacement_origin rest, as transfer uses
 #    them), and one motion-field step in 8 on a character's rest pose held still (the identity the
 #    tests check). SMF 3D and its ablations (per-frame: no temporal module; no Kinetic Codes) then

@@ -1,8 +1,3 @@
 #!/usr/bin/env bash
-# stage0_mirror.sh DATA NAME SEED: learned weights alone, bones seen, the net left-right symmetric
-cd /work/main
-base='"area_weighted_jacobian_loss":true,"window_state":"reset","displacement_origin":"rest","skinning_weights":"learned","skinning_bones":"seen","sw_mirror":true'
-OMP_NUM_THREADS=1 ./build/examples/train --dataset "$1" --out /work/runs/big/$2 --preset fast --kc-steps 0 --kc-batch 8 \
-  --window-count 1 --val-every 250 --ckpt-every 200 --max-val 4 --seed $3 --prior skinning --rest-every 8 --steps 0 \
-  --config "{$base}" > /work/runs/big/$2.out 2>&1
-./build/examples/export_model /work/runs/big/$2/model.smfc /work/runs/big/$2.smfc --window-state reset >> /work/runs/big/$2.out 2>&1
+# stage0_mirror.sh DATA NAME SEED: stage0_seen.sh with the weight net left-right symmetric
+EXTRA=',"sw_mirror":true' exec bash "$(dirname "$0")/stage0_seen.sh" "$@"
