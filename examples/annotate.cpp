@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
     try {
       return automatic ? run_auto(files[0], files[1], png, against) : run_from(files, png, against, min_confidence);
     } catch (const std::exception& e) {
-      std::cerr << "annotate: " << e.what() << "\n";
+      smf_examples::print_error("annotate", e);
       return 1;
     }
   }
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
     smf::write_keypoint_annotation(files[2], a);
     std::cout << "wrote " << files[2] << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "annotate: " << e.what() << "\n";
+    smf_examples::print_error("annotate", e);
     return 1;
   }
   return 0;

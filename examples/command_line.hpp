@@ -60,4 +60,11 @@ inline int parse(CLI::App& app, int argc, char** argv) {
   }
 }
 
+// A program's own error on stderr as "name: what", without the name twice where the library
+// function of the same name already leads the message (smf::make_dataset's "make_dataset: ...").
+inline void print_error(const std::string& name, const std::exception& e) {
+  const std::string what = e.what(), lead = name + ": ";
+  std::cerr << (what.rfind(lead, 0) == 0 ? what : lead + what) << "\n";
+}
+
 }  // namespace smf_examples

@@ -4,11 +4,14 @@
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
 //            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets | --sets ID,ID] [--no-codes] [--centred] [--no-cross-fade]
-//            [--placement absolute|relative] [--genus1-seed S] [--render] --out DIR
+//            [--placement absolute|relative] [--genus1-seed S] [--fit-motion] [--render] --out DIR
 //   --sets      only these evaluation sets (ids below), e.g. --sets md2 for an MD2 character alone
 //   --centred compares frames moved to their vertex means (placement errors left out)
 //   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
 //   --placement how predictions (and the rest pose) are placed, placement.hpp (default absolute)
+//   --fit-motion drives each target as transfer does: the keypoints brought to the bone lengths and
+//               facing of the target's annotated rest keypoints first (data/keypoints/fit_motion.hpp);
+//               what an annotation that is not the truth's (annotate --auto) costs a user
 //   --render    OUT/render/SET_SEQUENCE.png for the first sequence of each set: at a third and two
 //               thirds of it, the truth beside each method coloured by its vertex error (green 0 cm,
 //               red 2 cm and above; data/formats/preview.hpp), front and side views
@@ -49,6 +52,7 @@
 #include "smf/io/atomic_file.hpp"
 #include "smf/data/formats/bvh.hpp"
 #include "smf/data/keypoints/bvh_keypoints.hpp"
+#include "smf/data/keypoints/fit_motion.hpp"
 #include "smf/data/synth/character.hpp"
 #include "smf/data/dataset/dataset_loader.hpp"
 #include "smf/data/formats/md2.hpp"
@@ -155,7 +159,8 @@ int main(int argc, char** argv) {
            {"title", "the --plot-drift title"}})
     text.add(app, name, help);
   std::vector<std::string> model_args;
-  bool rest_pose = false, skinning = false, skinning_seen = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false;
+  bool rest_pose = false, skinning = false, skinning_seen = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false,
+       fit_motion = false;
   app.add_option("--model", model_args, "NAME=checkpoint (repeatable)")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--rest-pose", rest_pose, "the rest-pose baseline");
   app.add_flag("--keypoint-skinning", skinning, "the keypoint-skinning baseline");
@@ -164,6 +169,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-codes", no_codes, "no Kinetic Codes table");
   app.add_flag("--centred", centred, "frames centred before comparing (placement left out)");
   app.add_flag("--no-cross-fade", no_cross_fade, "temporal windows in one chain");
+  app.add_flag("--fit-motion", fit_motion, "keypoints fitted to the target's annotated rest keypoints first, as transfer does");
   app.add_flag("--render", render, "error heat maps of the first sequence of each set (OUT/render/)");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::map<std::string, std::string> a = text.given(app);
@@ -175,7 +181,7 @@ int main(int argc, char** argv) {
     try {
       return plot_drift_only(a);
     } catch (const std::exception& e) {
-      std::cerr << "evaluate: " << e.what() << "\n";
+      smf_examples::print_error("evaluate", e);
       return 1;
     }
   }
@@ -352,6 +358,7 @@ int main(int argc, char** argv) {
           for (auto& X : raw) gt.push_back(smf::target_frame(target, X, a["md2"]));
         }
         if (!S.allFinite()) throw std::runtime_error(job.sequence + ": keypoints hold NaN or Inf");
+        if (fit_motion) S = smf::fit_keypoints_to_target(S, smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation));
         std::vector<int64_t> shown;  // --render: the first sequence of each set, at 1/3 and 2/3
         if (render && rendered_sets.insert(job.set).second)
           shown = gt.size() < 3 ? std::vector<int64_t>{0} : std::vector<int64_t>{int64_t(gt.size()) / 3, 2 * int64_t(gt.size()) / 3};
@@ -435,7 +442,10 @@ int main(int argc, char** argv) {
       smf::write_file_atomic(out + "/metrics.md", [&](std::ostream& o) {
         o << "# SMF evaluation\n\nDataset `" << loader.root() << "`. Errors are frame-weighted means over each set's frames: L2-V and "
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
-          << "driven by its own keypoints from its first frame and compared with its ground-truth meshes"
+          << "driven by its own keypoints from its first frame"
+          << (fit_motion ? ", fitted first to the bone lengths and facing of the target's annotated rest keypoints (--fit-motion, as transfer does),"
+                         : "")
+          << " and compared with its ground-truth meshes"
           << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : std::string(" as placed (") + smf::placement_name(io.placement) + " placement, placement.hpp)")
           << (max_seq > 0 ? " (at most " + std::to_string(max_seq) + " sequences per set, evenly spread)" : "") << ". "
           << (centred ? "" : "A 2D model's frames take their depth (the vertex mean's z) from the ground truth: 2D keypoints hold none. ")
@@ -624,7 +634,7 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "evaluate: done in %.0f s\n", since(t_start));
   } catch (const std::exception& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
+    smf_examples::print_error("evaluate", e);
     return 1;
   }
   return 0;

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
                 long(model->num_parameters()), model->config.window_state.c_str(), model->config.corrective_smoothing,
                 model->config.corrective_scale);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "export_model: %s\n", e.what());
+    smf_examples::print_error("export_model", e);
     return 1;
   }
   return 0;

@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     std::printf("wrote %lld frames of the blend (%s) to %s\n", (long long)N,
                 ramp ? "alpha ramping 0 -> 1" : ("alpha " + std::to_string(alpha)).c_str(), out.c_str());
   } catch (const std::exception& e) {
-    std::cerr << "interpolate: " << e.what() << "\n";
+    smf_examples::print_error("interpolate", e);
     return 1;
   }
   return 0;

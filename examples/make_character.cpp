@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     std::printf("%s: %d vertices, %d faces, height %.2f m\n", out.c_str(), ch.rest.num_vertices(), ch.rest.num_faces(),
                 shape.height);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "make_character: %s\n", e.what());
+    smf_examples::print_error("make_character", e);
     return 1;
   }
   return 0;

@@ -89,12 +89,14 @@ int main(int argc, char** argv) {
       o.md2.emplace_back(m.substr(0, colon), m.substr(colon + 1));
     }
   } catch (const CLI::ValidationError& e) {
-    std::cerr << "make_dataset: " << e.what() << "\n";
+    smf_examples::print_error("make_dataset", e);
     return 2;
   }
   const auto t0 = std::chrono::steady_clock::now();
+  bool progress_shown = false;  // an error then starts on a line of its own
   try {
     const nlohmann::json split = smf::make_dataset(out, o, [&](int done, int total, const std::string& what) {
+      progress_shown = done < total;
       const int width = 30, fill = total > 0 ? done * width / total : width;
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "\r[%s%s] %d/%d %5.1fs %-40.40s", std::string(size_t(fill), '#').c_str(),
@@ -106,7 +108,8 @@ int main(int argc, char** argv) {
               << split["characters"].size() << " characters in " << s << " s; test motions " << split["test_motions"].dump()
               << ", test characters " << split["test_characters"].dump() << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "\nmake_dataset: " << e.what() << "\n";
+    if (progress_shown) std::cerr << "\n";
+    smf_examples::print_error("make_dataset", e);
     return 1;
   }
   return 0;

@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     try {
       plot_log(plot_csv, plot_png);
     } catch (const std::runtime_error& e) {
-      std::cerr << "train: " << e.what() << "\n";
+      smf_examples::print_error("train", e);
       return 1;
     }
     std::cerr << "train: wrote " << plot_png << "\n";
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
     if (o.val_every < 1 || o.ckpt_every < 1 || o.log_every < 1 || o.kc_batch < 1 || o.window_count < 1)
       throw std::invalid_argument("--val-every, --ckpt-every, --log-every, --kc-batch and --window-count must be >= 1");
   } catch (const std::exception& e) {
-    std::cerr << "train: " << e.what() << "\n";
+    smf_examples::print_error("train", e);
     return 2;
   }
   try {
@@ -176,10 +176,10 @@ int main(int argc, char** argv) {
     if (field_rows) plot_log(o.out + "/train_log.csv", o.out + "/train_log.png");
     std::cout << "checkpoint " << trainer.checkpoint_path() << ", log " << o.out << "/train_log.csv and .png\n";
   } catch (const smf::TrainingError& e) {
-    std::cerr << "train: " << e.what() << "\n";
+    smf_examples::print_error("train", e);
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "train: " << e.what() << "\n";
+    smf_examples::print_error("train", e);
     return 1;
   }
   return 0;

@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
     std::cerr << "\ntransfer: wrote " << n << " frames to " << out << " in " << t_run << " s (" << double(n) / t_run
               << " frames/s, writing included)\n";
   } catch (const std::exception& e) {
-    std::cerr << "transfer: " << e.what() << "\n";
+    smf_examples::print_error("transfer", e);
     return 1;
   }
   return 0;

@@ -40,8 +40,12 @@ seed() {  # target -> seed files
     checkpoint) echo models/smf_3d.smfc ;;
     dataset_split) echo "$seed_data/split.json" ;;
     sequence_meta) ls "$seed_data"/*/meta.json 2>/dev/null | head -1 ;;
-    assimp_gltf) find /usr/share/assimp/models/glTF2 -name "*.gltf" 2>/dev/null | sort | head -3 ;;
-    assimp_dae) ls /usr/share/assimp/models/Collada/*.dae 2>/dev/null | head -3 ;;
+    # whole files under -max_len (a truncated XML or JSON file only reaches assimp's error path,
+    # which is not instrumented: the fuzzer would see no coverage to follow); glTF with its buffers
+    # embedded, as a lone input file cannot bring its .bin along
+    assimp_gltf) find /usr/share/assimp/models/glTF2 -path "*Embedded*" -name "*.gltf" -size -60k 2>/dev/null | sort
+                 find /usr/share/assimp/models/glTF2 -name "*.gltf" 2>/dev/null | sort | head -3 ;;
+    assimp_dae) find /usr/share/assimp/models/Collada -iname "*.dae" -size -60k 2>/dev/null | sort ;;
   esac
 }
 status=0

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # The end-to-end cost of the automatic annotation: the evaluation sets run twice, with the data
 # set's exact annotations and with each character's `annotate --auto` one (the characters it
-# refuses keep their exact annotation, and are listed). The driving keypoints stay the exact
-# ones (the motion's joints, as mocap gives them); only the target's annotation changes.
+# refuses keep their exact annotation, and are listed). Two ways to drive them: the exact keypoints
+# as they are (the motion's joints, as mocap gives them: only the target's annotation changes), and
+# fitted first to the bone lengths and facing of the annotation's rest keypoints (evaluate
+# --fit-motion), as `transfer` drives a character.
 #   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR]
-#   (defaults build, /work/data/smf_v2, eval/annotation/end_to_end; about 5 minutes on 2 cores)
+#   (defaults build, /work/data/smf_v4, eval/annotation/end_to_end; about 10 minutes on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-build="${1:-build}" data="${2:-/work/data/smf_v2}" out="${3:-eval/annotation/end_to_end}"
+build="${1:-build}" data="${2:-/work/data/smf_v4}" out="${3:-eval/annotation/end_to_end}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$out" "$tmp/auto"
@@ -38,24 +40,29 @@ for f in os.listdir(data):
     if os.path.isfile(os.path.join(data, f)):
         os.symlink(os.path.join(data, f), os.path.join(tmp, "auto", f))
 PY
-for which in exact auto; do
-  src="$data"; [ "$which" = auto ] && src="$tmp/auto"
+for which in exact auto exact_fitted auto_fitted; do
+  src="$data" fit=()
+  case "$which" in auto*) src="$tmp/auto" ;; esac
+  case "$which" in *_fitted) fit=(--fit-motion) ;; esac
   OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$src" --model "SMF (3D)=models/smf_3d.smfc" --keypoint-skinning \
-    --no-codes --max-sequences 8 --wks-cache "$tmp/wks" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
+    --no-codes --max-sequences 8 --wks-cache "$tmp/wks" "${fit[@]}" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
   cp "$tmp/$which/metrics.csv" "$out/metrics_$which.csv"
 done
 python3 - "$out" <<'PY' | tee "$out/README.md"
 import csv, sys
 out = sys.argv[1]
-rows = {w: {(r["set"], r["model"]): float(r["l2_v_cm"]) for r in csv.DictReader(open(f"{out}/metrics_{w}.csv")) if r["scope"] == "set"} for w in ("exact", "auto")}
+rows = {w: {(r["set"], r["model"]): float(r["l2_v_cm"]) for r in csv.DictReader(open(f"{out}/metrics_{w}.csv")) if r["scope"] == "set"}
+        for w in ("exact", "auto", "exact_fitted", "auto_fitted")}
 print("# End-to-end cost of `annotate --auto` (eval/annotation/end_to_end.sh)\n")
 print("L2-V in cm per evaluation set, the data set's exact annotations against each character's automatic one")
 print("(characters refused keep the exact one: annotations.txt); at most 8 sequences per set. unseen_genus1 is the")
 print("holed human evaluate generates with its exact annotation, and the quadruped is refused: both rows are")
-print("unchanged by construction. The driving keypoints are the exact ones, as a motion's joints would be.\n")
-print("| set | method | exact | auto | auto / exact |\n|---|---|---|---|---|")
+print("unchanged by construction. As is: the exact keypoints drive the target, as a motion's joints would;")
+print("fitted: brought first to the bone lengths and facing of the annotation's rest keypoints (evaluate --fit-motion),")
+print("as `transfer` drives a character.\n")
+print("| set | method | as is: exact | auto | auto / exact | fitted: exact | auto | auto / exact |\n|---|---|---|---|---|---|---|---|")
 for (s, m), v in rows["exact"].items():
-    a = rows["auto"][(s, m)]
-    print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} |")
+    a, ef, af = rows["auto"][(s, m)], rows["exact_fitted"][(s, m)], rows["auto_fitted"][(s, m)]
+    print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} |")
 PY
 echo; cat "$out/annotations.txt"

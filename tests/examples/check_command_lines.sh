@@ -31,5 +31,10 @@ for cmd in "transfer --checkpoint m --mesh x --annotation a --motion b --out o -
   [ $rc -eq 2 ] || fail "'$cmd' exits $rc, not 2"
   grep -q "^$p: " <<< "$err" || fail "'$cmd' does not name the program: $err"
 done
-[ $status -eq 0 ] && echo "command_lines: 8 programs: --help exits 0, an unknown option or a bad number exits 2 with the program's name"
+# A program's own error (exit 1) names the program once, also where the library's message leads
+# with the function of the same name (smf::make_dataset).
+err=$("$dir/make_dataset" "$(mktemp -u)" --rest-poses 2 2>&1 > /dev/null); rc=$?
+[ $rc -eq 1 ] || fail "make_dataset --rest-poses 2 exits $rc, not 1"
+grep -qx "make_dataset: rest_poses must be in \[0, 1\]" <<< "$err" || fail "make_dataset --rest-poses 2 does not say 'make_dataset: rest_poses ...' once: $err"
+[ $status -eq 0 ] && echo "command_lines: 8 programs: --help exits 0, an unknown option or a bad number exits 2 with the program's name, an error names it once"
 exit $status

@@ -3,11 +3,20 @@
 // Local rotation i turns joint i's subtree about joint i, in its parent's posed frame; identity
 // rotations and zero translation give the rest skeleton.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 
 #include "smf/data/synth/skeleton.hpp"
 
 namespace smf {
+
+// Rotations by an angle in degrees about the X, Y and Z axes (the generator writes poses in degrees).
+inline Eigen::Matrix3d rotation_about(const Eigen::Vector3d& axis, double degrees) {
+  return Eigen::AngleAxisd(degrees * (3.14159265358979323846 / 180.0), axis).toRotationMatrix();
+}
+inline Eigen::Matrix3d rot_x(double degrees) { return rotation_about(Eigen::Vector3d::UnitX(), degrees); }
+inline Eigen::Matrix3d rot_y(double degrees) { return rotation_about(Eigen::Vector3d::UnitY(), degrees); }
+inline Eigen::Matrix3d rot_z(double degrees) { return rotation_about(Eigen::Vector3d::UnitZ(), degrees); }
 
 struct Pose {
   Eigen::Vector3d root_translation = Eigen::Vector3d::Zero();  // pelvis displacement from rest, metres

@@ -25,33 +25,30 @@ namespace smf {
 // rear knees and the front shoulders turned 0-12 degrees.
 inline Pose sample_rest_pose(BodyKind kind, uint64_t seed) {
   Rng rng(seed);
-  const double deg = 3.14159265358979323846 / 180.0;
-  auto rot = [&](double d, const Eigen::Vector3d& axis) { return Eigen::AngleAxisd(d * deg, axis).toRotationMatrix(); };
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
   Pose p;
   // One draw per statement: the order of a call's arguments is unspecified (as in character.hpp).
   if (kind == BodyKind::Quadruped) {
     const double neck = rng.uniform(-15.0, 20.0);
-    p.rotation[12] = rot(neck, X);
+    p.rotation[12] = rot_x(neck);
     for (int joint : {4, 5, 16, 17}) {  // rear knees, front shoulders
       const double bend = rng.uniform(0.0, 12.0);
-      p.rotation[size_t(joint)] = rot(joint < 16 ? bend : -bend, X);
+      p.rotation[size_t(joint)] = rot_x(joint < 16 ? bend : -bend);
     }
     return p;
   }
   for (int side = 0; side < 2; ++side) {
     const double s = side == 0 ? 1.0 : -1.0;  // left: +X
     const double down = rng.uniform(30.0, 85.0), forward = rng.uniform(-15.0, 30.0), elbow = rng.uniform(0.0, 145.0);
-    p.rotation[size_t(16 + side)] = rot(-s * forward, Y) * rot(-s * down, Z);
-    p.rotation[size_t(18 + side)] = rot(-s * elbow, Y);  // the forearm bends forward
+    p.rotation[size_t(16 + side)] = rot_y(-s * forward) * rot_z(-s * down);
+    p.rotation[size_t(18 + side)] = rot_y(-s * elbow);  // the forearm bends forward
     const double spread = rng.uniform(-2.0, 8.0), hip = rng.uniform(-5.0, 15.0), knee = rng.uniform(0.0, 45.0);
-    p.rotation[size_t(1 + side)] = rot(-hip, X) * rot(s * spread, Z);
-    p.rotation[size_t(4 + side)] = rot(knee, X);       // the shin bends back
-    p.rotation[size_t(7 + side)] = rot(hip - knee, X);  // the foot stays level
+    p.rotation[size_t(1 + side)] = rot_x(-hip) * rot_z(s * spread);
+    p.rotation[size_t(4 + side)] = rot_x(knee);       // the shin bends back
+    p.rotation[size_t(7 + side)] = rot_x(hip - knee);  // the foot stays level
   }
   const double lean = rng.uniform(-6.0, 6.0), turn = rng.uniform(-20.0, 20.0);
-  p.rotation[3] = rot(lean, X);
-  p.rotation[15] = rot(turn, Y);
+  p.rotation[3] = rot_x(lean);
+  p.rotation[15] = rot_y(turn);
   return p;
 }
 
