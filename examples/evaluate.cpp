@@ -9,9 +9,10 @@
 //   --centred compares frames moved to their vertex means (placement errors left out)
 //   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
 //   --placement how predictions (and the rest pose) are placed, placement.hpp (default absolute)
-//   --fit-motion drives each target as transfer does: the keypoints brought to the bone lengths and
-//               facing of the target's annotated rest keypoints first (data/keypoints/fit_motion.hpp);
-//               what an annotation that is not the truth's (annotate --auto) costs a user
+//   --fit-motion drives each target as transfer does: the keypoints brought to the bone lengths of
+//               the target's annotated rest keypoints first (data/keypoints/fit_motion.hpp; not turned
+//               to its facing, which the ground truth does not follow); what an annotation that is not
+//               the truth's (annotate --auto) costs a user
 //   --render    OUT/render/SET_SEQUENCE.png for the first sequence of each set: at a third and two
 //               thirds of it, the truth beside each method coloured by its vertex error (green 0 cm,
 //               red 2 cm and above; data/formats/preview.hpp), front and side views
@@ -169,7 +170,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-codes", no_codes, "no Kinetic Codes table");
   app.add_flag("--centred", centred, "frames centred before comparing (placement left out)");
   app.add_flag("--no-cross-fade", no_cross_fade, "temporal windows in one chain");
-  app.add_flag("--fit-motion", fit_motion, "keypoints fitted to the target's annotated rest keypoints first, as transfer does");
+  app.add_flag("--fit-motion", fit_motion, "keypoints fitted to the bone lengths of the target's annotated rest keypoints first, as transfer does");
   app.add_flag("--render", render, "error heat maps of the first sequence of each set (OUT/render/)");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::map<std::string, std::string> a = text.given(app);
@@ -358,7 +359,8 @@ int main(int argc, char** argv) {
           for (auto& X : raw) gt.push_back(smf::target_frame(target, X, a["md2"]));
         }
         if (!S.allFinite()) throw std::runtime_error(job.sequence + ": keypoints hold NaN or Inf");
-        if (fit_motion) S = smf::fit_keypoints_to_target(S, smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation));
+        if (fit_motion)  // not turned: the ground truth keeps the motion's heading
+          S = smf::fit_keypoints_to_target(S, smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation), false);
         std::vector<int64_t> shown;  // --render: the first sequence of each set, at 1/3 and 2/3
         if (render && rendered_sets.insert(job.set).second)
           shown = gt.size() < 3 ? std::vector<int64_t>{0} : std::vector<int64_t>{int64_t(gt.size()) / 3, 2 * int64_t(gt.size()) / 3};
@@ -443,7 +445,7 @@ int main(int argc, char** argv) {
         o << "# SMF evaluation\n\nDataset `" << loader.root() << "`. Errors are frame-weighted means over each set's frames: L2-V and "
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
           << "driven by its own keypoints from its first frame"
-          << (fit_motion ? ", fitted first to the bone lengths and facing of the target's annotated rest keypoints (--fit-motion, as transfer does),"
+          << (fit_motion ? ", fitted first to the bone lengths of the target's annotated rest keypoints (--fit-motion, as transfer does, but not turned),"
                          : "")
           << " and compared with its ground-truth meshes"
           << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : std::string(" as placed (") + smf::placement_name(io.placement) + " placement, placement.hpp)")

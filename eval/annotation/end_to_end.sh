@@ -3,8 +3,9 @@
 # set's exact annotations and with each character's `annotate --auto` one (the characters it
 # refuses keep their exact annotation, and are listed). Two ways to drive them: the exact keypoints
 # as they are (the motion's joints, as mocap gives them: only the target's annotation changes), and
-# fitted first to the bone lengths and facing of the annotation's rest keypoints (evaluate
-# --fit-motion), as `transfer` drives a character.
+# fitted first to the bone lengths of the annotation's rest keypoints (evaluate --fit-motion), as
+# `transfer` drives a character (which also turns the motion to the character's facing; the
+# ground truth keeps the motion's, so the evaluation does not turn it).
 #   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR]
 #   (defaults build, /work/data/smf_v4, eval/annotation/end_to_end; about 10 minutes on 2 cores)
 set -euo pipefail
@@ -58,8 +59,8 @@ print("L2-V in cm per evaluation set, the data set's exact annotations against e
 print("(characters refused keep the exact one: annotations.txt); at most 8 sequences per set. unseen_genus1 is the")
 print("holed human evaluate generates with its exact annotation, and the quadruped is refused: both rows are")
 print("unchanged by construction. As is: the exact keypoints drive the target, as a motion's joints would;")
-print("fitted: brought first to the bone lengths and facing of the annotation's rest keypoints (evaluate --fit-motion),")
-print("as `transfer` drives a character.\n")
+print("fitted: brought first to the bone lengths of the annotation's rest keypoints (evaluate --fit-motion), as")
+print("`transfer` drives a character (not turned to its facing: the ground truth keeps the motion's).\n")
 print("| set | method | as is: exact | auto | auto / exact | fitted: exact | auto | auto / exact |\n|---|---|---|---|---|---|---|---|")
 for (s, m), v in rows["exact"].items():
     a, ef, af = rows["auto"][(s, m)], rows["exact_fitted"][(s, m)], rows["auto_fitted"][(s, m)]

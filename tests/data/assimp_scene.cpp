@@ -83,4 +83,12 @@ TEST_CASE("a glTF whose accessor runs past its bufferView is refused before assi
   CHECK_NOTHROW(smf::check_gltf_ranges(std::string(SMF_SOURCE_DIR) + "/tests/data/files/three_joints.bvh"));  // not glTF: left alone
 }
 
+TEST_CASE("a COLLADA file with a damaged index list is refused before assimp reads it") {
+  // the assimp_dae fuzzer's finding: Debian's libassimp appends indices until memory runs out
+  // (data/formats/collada_counts.hpp; tests/data/collada_counts.cpp checks the rest)
+  const std::string damaged = std::string(SMF_SOURCE_DIR) + "/tests/fuzz/reproducers/assimp_dae_endless_indices.dae";
+  CHECK_THROWS_WITH_AS(smf::RiggedAsset{damaged}, doctest::Contains("assimp_dae_endless_indices.dae: damaged COLLADA: <p> on line 38"),
+                       std::invalid_argument);
+}
+
 }  // namespace data_assimp_scene_test

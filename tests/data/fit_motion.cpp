@@ -59,6 +59,19 @@ TEST_CASE("fit_keypoints_to_target: another body's motion gets the target's bone
     }
 }
 
+TEST_CASE("fit_keypoints_to_target without the turn: the target's bone lengths, the motion's heading") {
+  const P22 target = skeleton_joints(2), source = skeleton_joints(9);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(100 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const P22 a = source * R.transpose();
+  const P22 f0 = frame(fit_keypoints_to_target(as_rows({a}), target, false), 0);
+  CHECK(fit_detail::heading(f0, "fit") == doctest::Approx(fit_detail::heading(a, "source")).epsilon(1e-9));
+  CHECK(std::abs(fit_detail::heading(f0, "fit") - fit_detail::heading(target, "target")) > 1.5);  // 100 degrees off the target's
+  const auto& parent = keypoint_parents();
+  for (int k = 1; k < kNumKeypoints; ++k)
+    CHECK((f0.row(k) - f0.row(parent[size_t(k)])).norm() == doctest::Approx((target.row(k) - target.row(parent[size_t(k)])).norm()));
+  CHECK(f0(0, 0) == doctest::Approx(a(0, 0)));
+}
+
 TEST_CASE("fit_keypoints_to_target: bad input is named") {
   const P22 rest = skeleton_joints(2);
   CHECK_THROWS_WITH_AS(fit_keypoints_to_target(Eigen::MatrixXd::Zero(3, 44), rest), doctest::Contains("66"), std::invalid_argument);

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/data/formats/collada_counts.hpp"
 #include "smf/data/formats/gltf_ranges.hpp"
 #include "smf/geom/mesh.hpp"
 
@@ -87,7 +88,8 @@ class RiggedAsset {
     importer_->SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
                                                               aiComponent_COLORS | aiComponent_TEXCOORDS);
     importer_->SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    check_gltf_ranges(path);  // what Debian's libassimp would read out of bounds
+    check_gltf_ranges(path);     // what Debian's libassimp would read out of bounds
+    check_collada_counts(path);  // and the counts it would allocate or loop by
     scene_ = importer_->ReadFile(path, aiProcess_Triangulate | aiProcess_RemoveComponent | aiProcess_JoinIdenticalVertices |
                                            aiProcess_SortByPType);
     if (!scene_ || !scene_->mRootNode)

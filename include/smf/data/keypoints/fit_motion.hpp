@@ -2,9 +2,10 @@
 // A 3D keypoint motion brought to a target character: the motion's bone directions with the
 // target's bone lengths, and its initial heading turned to the target's facing.
 //
-//   fit_keypoints_to_target(S, target_rest) -> T by 66
+//   fit_keypoints_to_target(S, target_rest, turn = true) -> T by 66
 //     S            T by 66 keypoints of the motion (keypoints.hpp layout, Y up)
 //     target_rest  22 by 3 rest keypoints of the target (its annotation on its rest mesh), same units
+//     turn         false: the motion keeps its own heading (an evaluation against meshes that kept it)
 // Heading: a body's facing is (left - right) x up over the hips and shoulders, on the ground
 // plane; every frame is turned about Y (around frame 0's pelvis) by the angle from the motion's
 // frame-0 facing to the target's. Proportions: from the pelvis out along the keypoint tree, each
@@ -38,7 +39,7 @@ inline double leg_length(const KeypointMatrix& P) {
 }
 }  // namespace fit_detail
 
-inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const KeypointMatrix& target_rest) {
+inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const KeypointMatrix& target_rest, bool turn = true) {
   if (S.cols() != 3 * kNumKeypoints)
     throw std::invalid_argument("fit_keypoints_to_target: expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
   if (S.rows() == 0) return S;
@@ -49,8 +50,8 @@ inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const K
     return P;
   };
   const KeypointMatrix first = frame(0);
-  const double turn = fit_detail::heading(target_rest, "the target's rest pose") - fit_detail::heading(first, "the motion's frame 0");
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const double angle = turn ? fit_detail::heading(target_rest, "the target's rest pose") - fit_detail::heading(first, "the motion's frame 0") : 0.0;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const double source_leg = fit_detail::leg_length(first);
   const double ratio = source_leg > 1e-9 ? fit_detail::leg_length(target_rest) / source_leg : 1.0;
   const Eigen::RowVector3d p0 = first.row(0);
