@@ -69,6 +69,7 @@ TEST_CASE("check_collada_counts: what Debian's libassimp trusts is refused, nami
   refused(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 -2 0 2 3"), "holds index -2 outside [0, 2^31)");
   refused(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 99999999999 0 2 3"), "holds a number beyond 2^31");
   refused(replaced(kSquare, "count=\"12\"", "count=\"2000000000\""), "<float_array> on line 6 says count 2000000000 but holds 12 values");
+  refused(replaced(kSquare, " count=\"12\"", ""), "<float_array> on line 6 has no count");
   refused(replaced(kSquare, "1 1 0 0 1 0<", "1 1 0 0 1\xa0" "0<"), "<float_array> on line 6 holds '\\xA0' in its numbers");
   refused(replaced(kSquare, "<accessor count=\"4\"", "<accessor count=\"5\""), "<accessor> on line 7 reads 5 elements of stride 3");
   refused(replaced(kSquare, "stride=\"3\"", "stride=\"2000000000\""), "reads 4 elements of stride 2000000000 from offset 0, past the 12 values");
@@ -96,6 +97,9 @@ TEST_CASE("check_collada_counts: the fuzzer's findings are refused; other files 
                        doctest::Contains("<p> on line 38 holds '0\\xA0', not an integer (value 8)"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(smf::check_collada_counts(dir + "assimp_dae_vertical_tab.dae"),
                        doctest::Contains("<p> on line 116 holds '\\x0B', not an integer (value 35)"), std::invalid_argument);
+  // a float_array without its count: libassimp read it through a null pointer
+  CHECK_THROWS_WITH_AS(smf::check_collada_counts(dir + "assimp_dae_array_without_count.dae"),
+                       doctest::Contains("<float_array> on line 99 has no count"), std::invalid_argument);
   Scratch s;
   CHECK_NOTHROW(smf::check_collada_counts(s.write(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 x 0 2 3"), "in.xml")));  // not .dae
   CHECK_NOTHROW(smf::check_collada_counts(s.write("<COLLADA><p a=1>0 x</p></COLLADA>", "odd.dae")));  // XML the scan cannot follow

@@ -5,7 +5,7 @@
 // gigabytes, a stride of 2e9 reads far out of bounds (the assimp_dae fuzzer, tests/fuzz/reproducers/).
 // Refuses such a file naming the element and its line.
 //   check_collada_counts(path)   .dae; other files are left alone
-// Checked: every *_array's count is the number of values it holds; the index lists (<p>, <v>,
+// Checked: every *_array has a count, the number of values it holds; the index lists (<p>, <v>,
 // <vcount>, <h>, <int_array>) hold integers only, in [0, 2^31) where they index; an <accessor>
 // stays inside its array; a primitive's (<triangles>, <polylist>, <vertex_weights>, ...) input
 // offsets are below its number of inputs and its count agrees with its index lists; elements
@@ -144,7 +144,7 @@ class Checker {
       if (e.name == "float_array") numbers(e);
     }
     for (const Element& e : el_) {
-      if (is_array(e.name) && e.attributes.count("count")) {
+      if (is_array(e.name)) {  // the count is required: libassimp reads an array without one through a null pointer
         const int64_t n = attribute(e, "count", -1), held = tokens(e.text);
         if (n != held) fail(e, "says count " + std::to_string(n) + " but holds " + std::to_string(held) + " values");
       }
