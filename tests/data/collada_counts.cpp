@@ -88,6 +88,8 @@ TEST_CASE("check_collada_counts: what Debian's libassimp trusts is refused, nami
   std::string utf16 = "\xff\xfe";
   for (char c : replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 x 0 2 3")) utf16 += c, utf16 += '\0';
   refused(utf16, "<p> on line 12 holds 'x'");
+  // and an 8-bit document behind a UTF-16 byte order mark is checked as 8-bit text as well
+  refused("\xfe\xff" + replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 x 0 2 3"), "<p> on line 12 holds 'x'");
 }
 
 TEST_CASE("check_collada_counts: the fuzzer's findings are refused; other files are left alone") {
@@ -100,6 +102,9 @@ TEST_CASE("check_collada_counts: the fuzzer's findings are refused; other files 
   // a float_array without its count: libassimp read it through a null pointer
   CHECK_THROWS_WITH_AS(smf::check_collada_counts(dir + "assimp_dae_array_without_count.dae"),
                        doctest::Contains("<float_array> on line 99 has no count"), std::invalid_argument);
+  // 0xFE 0xFF before an 8-bit document (which libassimp read as such) and a no-break space in <p>
+  CHECK_THROWS_WITH_AS(smf::check_collada_counts(dir + "assimp_dae_false_byte_order_mark.dae"),
+                       doctest::Contains("<p> on line 353 holds '2\\xA0', not an integer (value 94)"), std::invalid_argument);
   Scratch s;
   CHECK_NOTHROW(smf::check_collada_counts(s.write(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 x 0 2 3"), "in.xml")));  // not .dae
   CHECK_NOTHROW(smf::check_collada_counts(s.write("<COLLADA><p a=1>0 x</p></COLLADA>", "odd.dae")));  // XML the scan cannot follow

@@ -48,12 +48,17 @@ inline std::string printable(const std::string& s) {
   return out;
 }
 
-// A UTF-16 document (with its byte order mark) as 8-bit text, every code unit above ASCII as
-// '?' (no element name, number or attribute COLLADA checks here needs one); other text as it is.
-inline std::string narrowed(const std::string& s) {
-  const bool le = s.size() >= 2 && uint8_t(s[0]) == 0xFF && uint8_t(s[1]) == 0xFE;
-  const bool be = s.size() >= 2 && uint8_t(s[0]) == 0xFE && uint8_t(s[1]) == 0xFF;
-  if (!le && !be) return s;
+// 0xFF 0xFE (UTF-16 LE) or 0xFE 0xFF (BE), or 0 where s opens with neither.
+inline int utf16_byte_order_mark(const std::string& s) {
+  if (s.size() < 2) return 0;
+  const uint8_t a = uint8_t(s[0]), b = uint8_t(s[1]);
+  return a == 0xFF && b == 0xFE ? 1 : a == 0xFE && b == 0xFF ? 2 : 0;
+}
+
+// A UTF-16 document behind its byte order mark as 8-bit text, every code unit above ASCII as '?'
+// (no element name, number or attribute checked here needs one).
+inline std::string utf16_as_text(const std::string& s) {
+  const bool le = utf16_byte_order_mark(s) == 1;
   std::string out;
   for (size_t i = 2; i + 1 < s.size(); i += 2) {
     const unsigned u = le ? uint8_t(s[i]) | unsigned(uint8_t(s[i + 1])) << 8 : unsigned(uint8_t(s[i])) << 8 | uint8_t(s[i + 1]);
@@ -292,10 +297,15 @@ inline void check_collada_counts(const std::string& path) {
   if (ext != ".dae") return;
   std::ifstream in(path, std::ios::binary);
   if (!in) return;  // the importer says it cannot open it
-  const std::string text = collada_detail::narrowed(std::string((std::istreambuf_iterator<char>(in)), {}));
-  std::vector<collada_detail::Element> elements;
-  if (!collada_detail::parse(text, elements, path)) return;  // not XML the scan follows: the importer gives its own error
-  collada_detail::Checker(elements, path).run();
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  // Behind a UTF-16 byte order mark both readings are checked: which one an importer takes is its
+  // own affair (libassimp read a 0xFE 0xFF-led file as 8-bit text: the fuzzer's out-of-memory).
+  std::vector<std::string> readings{bytes};
+  if (collada_detail::utf16_byte_order_mark(bytes)) readings.push_back(collada_detail::utf16_as_text(bytes));
+  for (const std::string& text : readings) {
+    std::vector<collada_detail::Element> elements;
+    if (collada_detail::parse(text, elements, path)) collada_detail::Checker(elements, path).run();
+  }  // XML the scan does not follow is the importer's to refuse
 }
 
 }  // namespace smf
