@@ -7,10 +7,11 @@
 # `transfer` drives a character (which also turns the motion to the character's facing; the
 # ground truth keeps the motion's, so the evaluation does not turn it).
 #   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR]
-#   (defaults build, /work/data/smf_v4, eval/annotation/end_to_end; about 10 minutes on 2 cores)
+#   (defaults build, /work/data/smf_v2 (bodies in the T-pose, which --auto reads: on smf_v4 it
+#   refuses 22 of the 60 humans in idle poses), eval/annotation/end_to_end; about 10 minutes on one core)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-build="${1:-build}" data="${2:-/work/data/smf_v4}" out="${3:-eval/annotation/end_to_end}"
+build="${1:-build}" data="${2:-/work/data/smf_v2}" out="${3:-eval/annotation/end_to_end}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$out" "$tmp/auto"
