@@ -68,6 +68,7 @@ TEST_CASE("check_collada_counts: what Debian's libassimp trusts is refused, nami
   refused(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1\v2 0 2 3"), "<p> on line 12 holds '1\\x0B', not an integer");
   refused(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 -2 0 2 3"), "holds index -2 outside [0, 2^31)");
   refused(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 99999999999 0 2 3"), "holds a number beyond 2^31");
+  refused(replaced(kSquare, "<p>0 1 2 0 2 3", "<p>0 1 2 0 2 4"), "<p> on line 12 holds index 4 (value 5) for input VERTEX, whose source #v has 4 elements");
   refused(replaced(kSquare, "count=\"12\"", "count=\"2000000000\""), "<float_array> on line 6 says count 2000000000 but holds 12 values");
   refused(replaced(kSquare, " count=\"12\"", ""), "<float_array> on line 6 has no count");
   refused(replaced(kSquare, "1 1 0 0 1 0<", "1 1 0 0 1\xa0" "0<"), "<float_array> on line 6 holds '\\xA0' in its numbers");
@@ -102,6 +103,10 @@ TEST_CASE("check_collada_counts: the fuzzer's findings are refused; other files 
   // a float_array without its count: libassimp read it through a null pointer
   CHECK_THROWS_WITH_AS(smf::check_collada_counts(dir + "assimp_dae_array_without_count.dae"),
                        doctest::Contains("<float_array> on line 99 has no count"), std::invalid_argument);
+  // a weight index past the skin's weights: libassimp's assertion aborted the program
+  CHECK_THROWS_WITH_AS(smf::check_collada_counts(dir + "assimp_dae_weight_index.dae"),
+                       doctest::Contains("<v> on line 116 holds index 14 (value 3) for input WEIGHT, whose source #Armature_Cube-skin-weights has 8 elements"),
+                       std::invalid_argument);
   // 0xFE 0xFF before an 8-bit document (which libassimp read as such) and a no-break space in <p>
   CHECK_THROWS_WITH_AS(smf::check_collada_counts(dir + "assimp_dae_false_byte_order_mark.dae"),
                        doctest::Contains("<p> on line 353 holds '2\\xA0', not an integer (value 94)"), std::invalid_argument);

@@ -8,8 +8,8 @@
 // Checked: every *_array has a count, the number of values it holds; the index lists (<p>, <v>,
 // <vcount>, <h>, <int_array>) hold integers only, in [0, 2^31) where they index; an <accessor>
 // stays inside its array; a primitive's (<triangles>, <polylist>, <vertex_weights>, ...) input
-// offsets are below its number of inputs and its count agrees with its index lists; elements
-// nest at most 256 deep.
+// offsets are below its number of inputs, its count agrees with its index lists, and each index
+// is below the element count of the source its input names; elements nest at most 256 deep.
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
@@ -139,7 +139,9 @@ class Checker {
   Checker(const std::vector<Element>& elements, const std::string& path) : el_(elements), path_(path) {
     for (size_t i = 0; i < el_.size(); ++i) {
       auto id = el_[i].attributes.find("id");
-      if (id != el_[i].attributes.end() && is_array(el_[i].name)) array_by_id_[id->second] = int(i);
+      if (id == el_[i].attributes.end()) continue;
+      if (is_array(el_[i].name)) array_by_id_[id->second] = int(i);
+      if (el_[i].name == "source" || el_[i].name == "vertices") source_by_id_[id->second] = int(i);
     }
   }
 
@@ -244,6 +246,27 @@ class Checker {
                   ", past the " + std::to_string(held) + " values of " + printable(src->second));
   }
 
+  // How many elements the input source `ref` ("#id") has: its accessor's count; for <vertices>,
+  // the fewest of its own inputs' sources. -1: unknown (not found: the importer's to refuse).
+  int64_t elements_of(const std::string& ref, int depth = 0) const {
+    if (ref.size() < 2 || ref[0] != '#' || depth > 2) return -1;
+    const auto it = source_by_id_.find(ref.substr(1));
+    if (it == source_by_id_.end()) return -1;
+    const Element& src = el_[size_t(it->second)];
+    int64_t n = -1;
+    if (src.name == "vertices") {
+      for (const Element* in : children(src, "input")) {
+        const auto r = in->attributes.find("source");
+        const int64_t m = r == in->attributes.end() ? -1 : elements_of(r->second, depth + 1);
+        if (m >= 0 && (n < 0 || m < n)) n = m;
+      }
+      return n;
+    }
+    for (const Element* t : children(src, "technique_common"))
+      for (const Element* a : children(*t, "accessor")) n = attribute(*a, "count", -1);
+    return n;
+  }
+
   void primitive(const Element& e) const {
     const auto inputs = children(e, "input");
     int64_t stride = 0;
@@ -265,6 +288,19 @@ class Checker {
       indices += n;
     }
     const int64_t vertices = indices / stride;
+    for (const Element* in : inputs) {  // every index inside the source it indexes
+      const auto r = in->attributes.find("source");
+      const int64_t limit = r == in->attributes.end() ? -1 : elements_of(r->second), offset = attribute(*in, "offset", 0);
+      if (limit < 0) continue;
+      for (const Element* p : lists) {
+        const std::vector<int64_t> index = integers(*p, true);
+        for (size_t k = size_t(offset); k < index.size(); k += size_t(stride))
+          if (index[k] >= limit)
+            fail(*p, "holds index " + std::to_string(index[k]) + " (value " + std::to_string(k) + ") for input " +
+                         printable(in->attributes.count("semantic") ? in->attributes.at("semantic") : "?") + ", whose source " + printable(r->second) +
+                         " has " + std::to_string(limit) + " elements");
+      }
+    }
     if (e.name == "polylist" || e.name == "vertex_weights") {
       const auto vcount = children(e, "vcount");
       std::vector<int64_t> per = vcount.empty() ? std::vector<int64_t>{} : integers(*vcount[0], true);
@@ -286,7 +322,7 @@ class Checker {
 
   const std::vector<Element>& el_;
   const std::string& path_;
-  std::map<std::string, int> array_by_id_;
+  std::map<std::string, int> array_by_id_, source_by_id_;
 };
 
 }  // namespace collada_detail
