@@ -11,7 +11,7 @@ seconds="${1:-60}"
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(npy npy_rows bvh joint_map md2 obj annotation coco openpose checkpoint dataset_split
-                                      sequence_meta)  # assimp_gltf, assimp_dae: by name (Debian's libassimp leaks on damaged glTF)
+                                      sequence_meta assimp_gltf assimp_dae)
 command -v clang++ > /dev/null || { echo "fuzz: clang++ not installed (apt-get install clang): skipped" >&2; exit 77; }
 out=build/fuzz
 mkdir -p "$out/findings"
