@@ -189,12 +189,14 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const smf::Mesh mesh = smf::read_mesh(files[0]);
+    // an MD2 is read once: its first frame is the mesh, its frames keep the annotation coherent
+    const bool is_md2 = std::filesystem::path(files[0]).extension() == ".md2";
+    const smf::Md2Model md2 = is_md2 ? smf::read_md2(files[0]) : smf::Md2Model{};
+    const smf::Mesh mesh = is_md2 ? md2.rest() : smf::read_mesh(files[0]);
     const smf::KeypointJoints kj = smf::read_keypoint_joints(files[1], default_radius);
     const Eigen::MatrixXd& joints = kj.positions;
     smf::KeypointAnnotation a = smf::annotation_from_joints(mesh.V, mesh.F, joints, kj.radii);
-    if (std::filesystem::path(files[0]).extension() == ".md2") {
-      const smf::Md2Model md2 = smf::read_md2(files[0]);
+    if (is_md2) {
       const smf::KeypointAnnotation coherent = smf::coherent_annotation(a, joints, md2.frames, md2.F);
       size_t dropped = 0;
       for (int k = 0; k < smf::kNumKeypoints; ++k) dropped += a.faces[size_t(k)].size() - coherent.faces[size_t(k)].size();
