@@ -111,17 +111,18 @@ static void run(const char* name, const Mesh& m) {
     q.push_back(m.V.row(v).transpose() - 0.02 * N.row(v).transpose());
   }
   const WindingNumber fast(m.V, m.F), exact(m.V, m.F, 1e30);
-  double worst = 0, sink = 0;
+  double worst = 0;
+  volatile double sink = 0;  // the timed queries' results go here, so that they are computed
   for (const Eigen::Vector3d& p : q) worst = std::max(worst, std::abs(fast(p) - exact(p)));
   if (!(worst < 0.02)) {
     std::fprintf(stderr, "WindingNumber: the tree and the exact sum differ by %g\n", worst);
     std::exit(1);
   }
   const double tbuild = median_seconds([&] { WindingNumber w(m.V, m.F); }, 3, 0);
-  const double tq = median_seconds([&] { for (const Eigen::Vector3d& p : q) sink += fast(p); }, 3, 0);
-  const double te = median_seconds([&] { for (int i = 0; i < 100; ++i) sink += exact(q[size_t(i)]); }, 3, 0) * 10;
+  const double tq = median_seconds([&] { for (const Eigen::Vector3d& p : q) sink = sink + fast(p); }, 3, 0);
+  const double te = median_seconds([&] { for (int i = 0; i < 100; ++i) sink = sink + exact(q[size_t(i)]); }, 3, 0) * 10;
   std::printf("winding number: tree %.1f ms to build, %.3f ms per 1000 points; exact sum %.1f ms per 1000 (%.0fx; worst difference %.4f)\n",
-              ms(tbuild), ms(tq), ms(te), te / tq, worst + 0 * sink);
+              ms(tbuild), ms(tq), ms(te), te / tq, worst);
 }
 
 // The machine is shared: the load average says how far to trust absolute times (ratios between
