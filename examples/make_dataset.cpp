@@ -5,6 +5,8 @@
 //                [--secondary-motion AMPLITUDE[:HZ[:DAMPING]]] [--rest-poses FRACTION] [--md2 FILE.md2:ANNOTATION.json,...]
 //                                                                   (--help says more)
 // The same options give byte-identical files. Progress goes to stderr.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -94,11 +96,19 @@ int main(int argc, char** argv) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   bool progress_shown = false;  // an error then starts on a line of its own
+  const bool terminal = isatty(STDERR_FILENO);  // a bar redrawn in place; into a log, a line per tenth
+  int tenths = -1;
   try {
     const nlohmann::json split = smf::make_dataset(out, o, [&](int done, int total, const std::string& what) {
-      progress_shown = done < total;
       const int width = 30, fill = total > 0 ? done * width / total : width;
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!terminal) {
+        const int t = total > 0 ? done * 10 / total : 10;
+        if (t != tenths) std::fprintf(stderr, "make_dataset: %d/%d sequences, %.1f s\n", done, total, s);
+        tenths = t;
+        return;
+      }
+      progress_shown = done < total;
       std::fprintf(stderr, "\r[%s%s] %d/%d %5.1fs %-40.40s", std::string(size_t(fill), '#').c_str(),
                    std::string(size_t(width - fill), '.').c_str(), done, total, s, what.c_str());
       if (done == total) std::fprintf(stderr, "\n");
