@@ -39,6 +39,7 @@
 #include "smf/data/keypoints/auto_annotation.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/formats/md2.hpp"
+#include "smf/io/file_extension.hpp"
 #include "smf/data/formats/preview.hpp"
 #include "smf/data/formats/read_mesh.hpp"
 #include "smf/geom/read_obj.hpp"
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
   }
   try {
     // an MD2 is read once: its first frame is the mesh, its frames keep the annotation coherent
-    const bool is_md2 = std::filesystem::path(files[0]).extension() == ".md2";
+    const bool is_md2 = smf::file_extension(files[0]) == ".md2";  // as read_mesh tells them
     const smf::Md2Model md2 = is_md2 ? smf::read_md2(files[0]) : smf::Md2Model{};
     const smf::Mesh mesh = is_md2 ? md2.rest() : smf::read_mesh(files[0]);
     const smf::KeypointJoints kj = smf::read_keypoint_joints(files[1], default_radius);

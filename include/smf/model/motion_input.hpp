@@ -13,7 +13,6 @@
 // Errors name the file: unknown extension, --fps or --joint-map where they do not apply, no
 // frames, a keypoint count other than 22, non-finite values.
 #include <Eigen/Core>
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +20,7 @@
 #include "smf/data/keypoints/bvh_keypoints.hpp"
 #include "smf/data/keypoints/coco.hpp"
 #include "smf/data/keypoints/keypoints.hpp"
+#include "smf/io/file_extension.hpp"
 #include "smf/tensor/tensor.hpp"
 
 namespace smf {
@@ -40,8 +40,7 @@ struct KeypointMotion {
 };
 
 inline KeypointMotion read_keypoint_motion(const std::string& path, const MotionOptions& opt = {}) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = file_extension(path);
   if (ext != ".bvh" && (opt.fps > 0 || !opt.joint_map.empty()))
     throw std::invalid_argument(path + ": --fps and --joint-map apply to BVH motions only");
   if (opt.fps < 0 || opt.frames < 0 || !(opt.height > 0)) throw std::invalid_argument(path + ": fps and frames must be >= 0, height > 0");

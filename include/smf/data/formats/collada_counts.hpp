@@ -14,7 +14,6 @@
 #include <cctype>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -22,6 +21,7 @@
 #include <vector>
 
 #include "smf/data/formats/xml_elements.hpp"
+#include "smf/io/file_extension.hpp"
 
 namespace smf {
 
@@ -163,37 +163,38 @@ class Checker {
 
   void primitive(const XmlElement& e) const {
     const auto inputs = children(e, "input");
+    std::vector<int64_t> offsets;
     int64_t stride = 0;
     for (const XmlElement* in : inputs) {
-      const int64_t offset = attribute(*in, "offset", e.name == "vertex_weights" ? -1 : 0);
-      if (offset >= int64_t(inputs.size()))
-        fail(*in, "has offset " + std::to_string(offset) + " but <" + e.name + "> on line " + std::to_string(e.line) + " has " +
+      offsets.push_back(attribute(*in, "offset", e.name == "vertex_weights" ? -1 : 0));
+      if (offsets.back() >= int64_t(inputs.size()))
+        fail(*in, "has offset " + std::to_string(offsets.back()) + " but <" + e.name + "> on line " + std::to_string(e.line) + " has " +
                       std::to_string(inputs.size()) + " inputs");
-      stride = std::max(stride, offset + 1);
+      stride = std::max(stride, offsets.back() + 1);
       attribute(*in, "set", 0);
     }
     const int64_t count = attribute(e, "count", -1);
     if (stride == 0) return;  // no inputs: nothing the lists could index
     const auto lists = children(e, e.name == "vertex_weights" ? "v" : "p");
+    std::vector<std::vector<int64_t>> index;  // each list's values, parsed once
     int64_t indices = 0;
     for (const XmlElement* p : lists) {
-      const int64_t n = tokens(p->text);
+      index.push_back(integers(*p, true));
+      const int64_t n = int64_t(index.back().size());
       if (n % stride) fail(*p, "holds " + std::to_string(n) + " indices, not a multiple of its " + std::to_string(stride) + " inputs");
       indices += n;
     }
     const int64_t vertices = indices / stride;
-    for (const XmlElement* in : inputs) {  // every index inside the source it indexes
-      const auto r = in->attributes.find("source");
-      const int64_t limit = r == in->attributes.end() ? -1 : elements_of(r->second), offset = attribute(*in, "offset", 0);
+    for (size_t i = 0; i < inputs.size(); ++i) {  // every index inside the source it indexes
+      const auto r = inputs[i]->attributes.find("source");
+      const int64_t limit = r == inputs[i]->attributes.end() ? -1 : elements_of(r->second);
       if (limit < 0) continue;
-      for (const XmlElement* p : lists) {
-        const std::vector<int64_t> index = integers(*p, true);
-        for (size_t k = size_t(offset); k < index.size(); k += size_t(stride))
-          if (index[k] >= limit)
-            fail(*p, "holds index " + std::to_string(index[k]) + " (value " + std::to_string(k) + ") for input " +
-                         printable_bytes(in->attributes.count("semantic") ? in->attributes.at("semantic") : "?") + ", whose source " + printable_bytes(r->second) +
-                         " has " + std::to_string(limit) + " elements");
-      }
+      for (size_t l = 0; l < lists.size(); ++l)
+        for (size_t k = size_t(offsets[i]); k < index[l].size(); k += size_t(stride))
+          if (index[l][k] >= limit)
+            fail(*lists[l], "holds index " + std::to_string(index[l][k]) + " (value " + std::to_string(k) + ") for input " +
+                                printable_bytes(inputs[i]->attributes.count("semantic") ? inputs[i]->attributes.at("semantic") : "?") +
+                                ", whose source " + printable_bytes(r->second) + " has " + std::to_string(limit) + " elements");
     }
     if (e.name == "polylist" || e.name == "vertex_weights") {
       const auto vcount = children(e, "vcount");
@@ -222,9 +223,7 @@ class Checker {
 }  // namespace collada_detail
 
 inline void check_collada_counts(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".dae") return;
+  if (file_extension(path) != ".dae") return;
   std::ifstream in(path, std::ios::binary);
   if (!in) return;  // the importer says it cannot open it
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});

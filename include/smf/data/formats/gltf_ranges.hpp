@@ -4,7 +4,6 @@
 // (a heap overflow, tests/fuzz/reproducers/). Refuses such a file naming the element.
 //   check_gltf_ranges(path)   .gltf or .glb; other files are left alone
 #include <algorithm>
-#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+
+#include "smf/io/file_extension.hpp"
 
 namespace smf {
 
@@ -93,8 +94,7 @@ inline void check(const nlohmann::json& j, int64_t bin_bytes, const std::filesys
 }  // namespace gltf_detail
 
 inline void check_gltf_ranges(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = file_extension(path);
   if (ext != ".gltf" && ext != ".glb") return;
   std::ifstream in(path, std::ios::binary);
   if (!in) return;  // the importer says it cannot open it

@@ -4,19 +4,17 @@
 // indexes, nothing dropped. validate_mesh (or prepare_inference_target, which renumbers the
 // annotation to match) removes degenerate faces afterwards.
 #include <algorithm>
-#include <cctype>
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 
 #include "smf/data/formats/md2.hpp"
 #include "smf/geom/read_obj.hpp"
+#include "smf/io/file_extension.hpp"
 
 namespace smf {
 
 inline Mesh read_mesh(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = file_extension(path);
   if (ext == ".obj") return read_obj_triangles(path);
   if (ext == ".md2") return read_md2(path).rest();
   throw std::invalid_argument(path + ": unknown mesh format '" + ext + "' (.obj or .md2)");

@@ -34,7 +34,7 @@ struct Motion {
 
 namespace motion_detail {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = kRadiansPerDegree;
 
 // Random parameters of one motion instance.
 struct Params {

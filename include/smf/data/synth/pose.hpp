@@ -11,8 +11,9 @@
 namespace smf {
 
 // Rotations by an angle in degrees about the X, Y and Z axes (the generator writes poses in degrees).
+constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
 inline Eigen::Matrix3d rotation_about(const Eigen::Vector3d& axis, double degrees) {
-  return Eigen::AngleAxisd(degrees * (3.14159265358979323846 / 180.0), axis).toRotationMatrix();
+  return Eigen::AngleAxisd(degrees * kRadiansPerDegree, axis).toRotationMatrix();
 }
 inline Eigen::Matrix3d rot_x(double degrees) { return rotation_about(Eigen::Vector3d::UnitX(), degrees); }
 inline Eigen::Matrix3d rot_y(double degrees) { return rotation_about(Eigen::Vector3d::UnitY(), degrees); }
