@@ -50,16 +50,9 @@
 #include <sstream>
 
 #include "command_line.hpp"
-#include "smf/io/atomic_file.hpp"
-#include "smf/data/formats/bvh.hpp"
-#include "smf/data/keypoints/bvh_keypoints.hpp"
 #include "smf/data/keypoints/fit_motion.hpp"
-#include "smf/data/synth/character.hpp"
-#include "smf/data/dataset/dataset_loader.hpp"
-#include "smf/data/formats/md2.hpp"
-#include "smf/data/keypoints/retarget.hpp"
-#include "smf/data/dataset/sequence.hpp"
 #include "smf/eval.hpp"
+#include "smf/io/atomic_file.hpp"
 
 namespace {
 
@@ -70,14 +63,6 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
   std::cerr << "evaluate: " << why << "\n(evaluate --help lists the options)\n";
   std::exit(2);
 }
-
-// One sequence to evaluate.
-struct Job {
-  std::string set, sequence, category;
-  int target = 0;
-  int md2_first = -1, md2_count = 0;  // MD2 animation frames; -1: a dataset sequence
-  int generated = -1;                 // index into the generated sequences; -1: none
-};
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -227,138 +212,46 @@ int main(int argc, char** argv) {
         for (const smf::Predictor& p : preds) found |= p.name == n;
         if (!found) throw std::invalid_argument("--drift-models: no model called '" + n + "'");
       }
-    std::set<std::string> wanted_sets;  // empty: all
+    smf::EvaluationPlanOptions plan_options;
+    plan_options.max_sequences = max_seq;
+    plan_options.genus1_seed = uint64_t(num("genus1-seed", 20252));
+    if (a.count("md2")) plan_options.md2 = a["md2"], plan_options.md2_annotation = a["md2-annotation"];
     if (a.count("sets")) {
       if (no_sets) usage("--sets and --no-sets exclude each other");
-      for (const std::string& id : split_list(a["sets"])) {
-        bool known = false;
-        for (const smf::EvaluationSet& si : smf::evaluation_sets()) known |= si.id == id;
-        if (!known) throw std::invalid_argument("--sets: no evaluation set '" + id + "' (see evaluate --help)");
-        wanted_sets.insert(id);
-      }
+      const auto ids = split_list(a["sets"]);
+      plan_options.sets = std::set<std::string>(ids.begin(), ids.end());
     }
-    auto evaluated = [&](const std::string& id) { return !no_sets && (wanted_sets.empty() || wanted_sets.count(id) > 0); };
+    if (no_sets) plan_options.sets.clear();
     const smf::DatasetLoader loader(a["dataset"]);
     std::filesystem::create_directories(out);
+
+    // 2. What is evaluated: the data set's sequences, a generated genus-1 human, the MD2's animations.
+    const smf::EvaluationPlan plan = smf::plan_evaluation(loader, plan_options);
+    const std::vector<smf::EvaluationJob>& jobs = plan.jobs;
     for (smf::Predictor& p : preds) p.model = smf::load_model_checkpoint(p.path);
     for (auto [wanted, b] : {std::pair{skinning, smf::Baseline::keypoint_skinning}, std::pair{skinning_seen, smf::Baseline::keypoint_skinning_seen},
                              std::pair{rest_pose, smf::Baseline::rest_pose}})
       if (wanted) preds.push_back(smf::Predictor::of_baseline(b));
     const size_t P = preds.size();
 
-    // 2. The dataset's sequences: membership, kind, motion, character.
-    const std::map<std::string, smf::DatasetSequenceInfo> info = smf::dataset_sequence_info(loader);
-    std::vector<smf::EvaluationSet> sets = smf::evaluation_sets();
-    std::vector<smf::EvaluationTarget> targets;
-    std::map<std::string, int> target_of_character;
-    std::vector<Job> jobs;
-    if (!no_sets) {
-      std::map<std::string, std::vector<std::string>> members;
-      for (const auto& [s, i] : info) {
-        const std::string set = smf::evaluation_set_of(i);
-        if (!set.empty()) members[set].push_back(s);
-      }
-      bool quad_trained = false;
-      for (const auto& [s, i] : info) quad_trained |= i.kind == "quadruped" && i.trained;
-      for (smf::EvaluationSet& si : sets)
-        if (si.id == "quadruped" && !members["quadruped"].empty())
-          si.note = quad_trained ? "the quadruped's other motions were in training: not a pure human-to-quadruped transfer"
-                                 : "no quadruped sequence was in training: human-to-quadruped transfer";
-      for (const smf::EvaluationSet& si : sets) {
-        if (si.id == "md2" || !evaluated(si.id)) continue;
-        for (const std::string& s : smf::spread_evenly(members[si.id], max_seq)) {
-          const smf::DatasetSequenceInfo& i = info.at(s);
-          auto it = target_of_character.find(i.character);
-          if (it == target_of_character.end()) {
-            it = target_of_character.emplace(i.character, int(targets.size())).first;
-            targets.push_back(smf::make_evaluation_target(loader.root() + "/" + s + "/rest.obj", loader.rest(s), loader.annotation(s)));
-          }
-          jobs.push_back(Job{si.id, s, i.category(), it->second});
-        }
-      }
-    }
-    // A genus-1 human the model never saw, when the dataset holds out none: generated here with the
-    // seen human motion categories, at the dataset's frame count and rate.
-    auto test_human_faces = [&] {  // the size of a held-out human of the dataset (1500 if none)
-      for (const auto& [s, i] : info)
-        if (i.unseen_character && i.kind == "human") return loader.meta(s)["faces"].get<int>();
-      return 1500;
-    };
-    std::vector<smf::Sequence> generated;
-    bool holed_held_out = false;
-    for (const auto& [s, i] : info) holed_held_out |= i.unseen_character && i.kind == "human_hole";
-    if (evaluated("unseen_genus1") && !holed_held_out && !info.empty()) {
-      const uint64_t seed = uint64_t(num("genus1-seed", 20252));
-      const nlohmann::json m0 = loader.meta(info.begin()->first);
-      const int frames = loader.num_frames(info.begin()->first);
-      const double fps = m0.value("fps", 30.0);
-      const smf::Character ch =
-          smf::make_character(smf::sample_body_shape(smf::BodyKind::HumanWithHole, seed), {test_human_faces(), seed + 1, true}, "genus1_human");
-      const smf::KeypointAnnotation ann = smf::character_annotation(ch);
-      const int t = int(targets.size());
-      targets.push_back(smf::make_evaluation_target("genus1_human (generated, seed " + std::to_string(seed) + ")", ch.rest, ann));
-      const auto held_out = loader.split().value("test_motions", std::vector<std::string>());
-      std::vector<std::string> cats;
-      for (const std::string& c : smf::motion_categories(smf::BodyKind::HumanWithHole))
-        if (std::count(held_out.begin(), held_out.end(), c) == 0) cats.push_back(c);
-      for (const std::string& c : smf::spread_evenly(cats, max_seq)) {
-        generated.push_back(smf::animate(ch, smf::procedural_motion(c, ch.skeleton, frames, fps, seed + 2 + generated.size()), ann, loader.secondary_motion()));
-        jobs.push_back(Job{"unseen_genus1", "genus1_human-" + c, c, t, -1, 0, int(generated.size()) - 1});
-      }
-      for (smf::EvaluationSet& si : sets)
-        if (si.id == "unseen_genus1")
-          si.note = "the dataset holds out no genus-1 character: one generated by evaluate (seed " + std::to_string(seed) + ", " +
-                    std::to_string(ch.rest.F.rows()) + " faces), seen motion categories";
-    }
-    smf::Md2Model md2;
-    smf::KeypointAnnotation md2_ann;
-    if (a.count("md2") && evaluated("md2")) {
-      md2 = smf::read_md2(a["md2"]);
-      md2_ann = smf::read_keypoint_annotation(a["md2-annotation"], int(md2.F.rows()));
-      const int t = int(targets.size());
-      targets.push_back(smf::make_evaluation_target(a["md2"], md2.rest(), md2_ann));
-      std::vector<std::string> anims;
-      for (const auto& an : md2.animations) anims.push_back(an.name);
-      for (const std::string& name : smf::spread_evenly(anims, max_seq)) {
-        const smf::Md2Animation& an = md2.animations[size_t(md2.find_animation(name))];
-        jobs.push_back(Job{"md2", std::filesystem::path(a["md2"]).stem().string() + "-" + an.name, "md2/" + an.name, t, an.first, an.count});
-      }
-      sets.back().title = std::filesystem::path(a["md2"]).filename().string() + " on its MD2 animations";
-      sets.back().note = "keypoints from " + a["md2-annotation"] + "; each animation starts at its own first frame";
-    }
-
     // 3. Per target: each predictor prepared once, then its sequences.
     std::vector<std::vector<smf::MetricsTotal>> result(jobs.size(), std::vector<smf::MetricsTotal>(P));
     std::set<std::string> rendered_sets;
-    std::fprintf(stderr, "evaluate: %zu sequences on %zu targets, %zu predictors\n", jobs.size(), targets.size(), P);
+    std::fprintf(stderr, "evaluate: %zu sequences on %zu targets, %zu predictors\n", jobs.size(), plan.targets.size(), P);
     size_t done = 0;
-    for (size_t ti = 0; ti < targets.size(); ++ti) {
-      const smf::EvaluationTarget& target = targets[ti];
+    for (size_t ti = 0; ti < plan.targets.size(); ++ti) {
+      const smf::EvaluationTarget& target = plan.targets[ti];
       const auto t0 = Clock::now();
       std::vector<smf::PreparedPredictor> runners;
       for (const smf::Predictor& p : preds) runners.push_back(smf::prepare_predictor(p, target, io));
       std::fprintf(stderr, "evaluate: %s (%lld faces) prepared in %.1f s\n", target.name.c_str(), (long long)target.rest.F.rows(), since(t0));
       for (size_t j = 0; j < jobs.size(); ++j) {
-        const Job& job = jobs[j];
+        const smf::EvaluationJob& job = jobs[j];
         if (job.target != int(ti)) continue;
         const auto t1 = Clock::now();
-        std::vector<Eigen::MatrixXd> gt;
-        Eigen::MatrixXd S;
-        if (job.generated >= 0) {
-          const smf::Sequence& g = generated[size_t(job.generated)];
-          for (const auto& X : g.frames) gt.push_back(smf::target_frame(target, X, job.sequence));
-          S = g.keypoints;
-        } else if (job.md2_first < 0) {
-          const int T = loader.num_frames(job.sequence);
-          smf::SequenceWindow w = loader.window(job.sequence, 0, T);
-          for (auto& X : w.frames) gt.push_back(smf::target_frame(target, X, loader.root() + "/" + job.sequence + "/frames.npy"));
-          S = w.keypoints;
-        } else {
-          std::vector<Eigen::MatrixXd> raw(md2.frames.begin() + job.md2_first, md2.frames.begin() + job.md2_first + job.md2_count);
-          S = smf::keypoint_sequence(raw, md2.F, md2_ann);
-          for (auto& X : raw) gt.push_back(smf::target_frame(target, X, a["md2"]));
-        }
-        if (!S.allFinite()) throw std::runtime_error(job.sequence + ": keypoints hold NaN or Inf");
+        smf::EvaluationFrames frames = smf::evaluation_frames(plan, loader, job);
+        const std::vector<Eigen::MatrixXd>& gt = frames.truth;
+        Eigen::MatrixXd& S = frames.keypoints;
         if (fit_motion)  // not turned: the ground truth keeps the motion's heading
           S = smf::fit_keypoints_to_target(S, smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation), false);
         std::vector<int64_t> shown;  // --render: the first sequence of each set, at 1/3 and 2/3
@@ -397,8 +290,8 @@ int main(int argc, char** argv) {
     // 4. metrics.csv / metrics.md.
     if (!no_sets) {
       std::vector<smf::EvaluationSet> used;
-      for (const smf::EvaluationSet& si : sets)
-        for (const Job& j : jobs)
+      for (const smf::EvaluationSet& si : plan.sets)
+        for (const smf::EvaluationJob& j : jobs)
           if (j.set == si.id) {
             used.push_back(si);
             break;
@@ -407,16 +300,14 @@ int main(int argc, char** argv) {
       std::map<std::string, std::set<std::string>> set_chars, set_motions;
       std::vector<std::string> cats;
       for (size_t j = 0; j < jobs.size(); ++j) {
-        const Job& job = jobs[j];
+        const smf::EvaluationJob& job = jobs[j];
         auto& s = by_set[job.set];
         auto& c = by_cat[job.category];
         if (s.empty()) s.resize(P);
         if (c.empty()) c.resize(P), cats.push_back(job.category);
         for (size_t p = 0; p < P; ++p) s[p].add(result[j][p]), c[p].add(result[j][p]);
-        const bool from_dataset = job.md2_first < 0 && job.generated < 0;
-        set_chars[job.set].insert(from_dataset ? info.at(job.sequence).character
-                                  : job.generated >= 0 ? generated[size_t(job.generated)].character : "sydney");
-        set_motions[job.set].insert(from_dataset ? info.at(job.sequence).motion : job.generated >= 0 ? job.category : job.category.substr(4));
+        set_chars[job.set].insert(job.character);
+        set_motions[job.set].insert(job.motion);
       }
       const auto test_motions = loader.split().value("test_motions", std::vector<std::string>());
       auto unseen_cat = [&](const std::string& c) {
@@ -492,47 +383,21 @@ int main(int argc, char** argv) {
 
     // 5. Kinetic Codes reconstruction (Table 3): seen = trained sequences, unseen = held-out motions.
     if (!no_codes) {
-      std::map<std::string, double> scale_of;  // character -> network scale factor (height 1)
       struct Row {
-        std::string model, split, category;
-        smf::CodesReconstruction r;
-        int sequences = 0;
+        std::string model;
+        smf::CodesErrorRow r;
       };
       std::vector<Row> rows;
       for (const smf::Predictor& p : preds) {
         if (!p.model || !p.model->codes) continue;
-        const smf::SmfConfig& c = p.model->config;
-        const double cm = 100.0 * 1.7 / c.character_height;
-        std::map<std::pair<int, std::string>, Row> acc;
         const auto t0 = Clock::now();
-        for (const auto& [s, i] : info) {
-          if (!i.trained && !i.unseen_motion) continue;
-          auto it = scale_of.find(i.character);
-          const smf::Mesh rest = loader.rest(s);
-          if (it == scale_of.end()) it = scale_of.emplace(i.character, 1.0 / smf::mesh_height(rest.V)).first;
-          const Eigen::MatrixXd S = smf::read_keypoints_npy(loader.root() + "/" + s + "/keypoints.npy");
-          const Eigen::MatrixXd g = smf::model_keypoints(S, it->second * c.character_height, c.keypoint_dim);
-          const smf::KeypointMatrix rest_kp =
-              smf::keypoint_positions(rest.V * (it->second * c.character_height), rest.F, loader.annotation(s));
-          const smf::Tensor<float> gd =
-              p.model->displacements(smf::to_tensor<float>(g, {g.rows(), smf::kNumKeypoints, c.keypoint_dim}), &rest_kp);
-          const auto r = smf::codes_reconstruction(*p.model->codes, gd, c.keypoint_dim);
-          for (const std::string& cat : {i.category(), std::string("all")}) {
-            Row& row = acc[{i.trained ? 0 : 1, cat}];
-            row.model = p.name, row.split = i.trained ? "seen" : "unseen", row.category = cat;
-            row.r.add(r), ++row.sequences;
-          }
-        }
-        for (auto& [key, row] : acc) {
-          row.r.sum_distance *= cm;  // network units -> cm
-          rows.push_back(row);
-        }
+        for (const smf::CodesErrorRow& r : smf::codes_error_rows(*p.model, loader, plan.info)) rows.push_back(Row{p.name, r});
         std::fprintf(stderr, "evaluate: Kinetic Codes of %s in %.1f s\n", p.name.c_str(), since(t0));
       }
       smf::write_file_atomic(out + "/kinetic_codes.csv", [&](std::ostream& o) {
         o << "model,split,category,sequences,keypoint_frames,error_cm\n";
         for (const Row& r : rows)
-          o << '"' << r.model << "\"," << r.split << ',' << r.category << ',' << r.sequences << ',' << r.r.count << ',' << smf::metric_text(r.r.mean(), "%.6g") << '\n';
+          o << '"' << r.model << "\"," << r.r.split << ',' << r.r.category << ',' << r.r.sequences << ',' << r.r.error.count << ',' << smf::metric_text(r.r.error.mean(), "%.6g") << '\n';
       });
       smf::write_file_atomic(out + "/kinetic_codes.md", [&](std::ostream& o) {
         o << "# Kinetic Codes reconstruction error (Table 3)\n\nMean keypoint distance |decode(encode(γδ)) − γδ| over frames and "
@@ -545,8 +410,8 @@ int main(int argc, char** argv) {
             model = r.model;
             o << "\n## " << model << "\n\n| Motion | Split | Sequences | Error (10⁻³ cm) | Error (cm) |\n|---|---|---|---|---|\n";
           }
-          o << "| " << (r.category == "all" ? "**all**" : r.category) << " | " << r.split << " | " << r.sequences << " | "
-            << smf::metric_text(r.r.mean() * 1000, "%.2f") << " | " << smf::metric_text(r.r.mean(), "%.4f") << " |\n";
+          o << "| " << (r.r.category == "all" ? "**all**" : r.r.category) << " | " << r.r.split << " | " << r.r.sequences << " | "
+            << smf::metric_text(r.r.error.mean() * 1000, "%.2f") << " | " << smf::metric_text(r.r.error.mean(), "%.4f") << " |\n";
         }
       });
       std::fprintf(stderr, "evaluate: wrote %s/kinetic_codes.csv and kinetic_codes.md\n", out.c_str());
@@ -566,25 +431,21 @@ int main(int argc, char** argv) {
       } else {
         for (size_t p = 0; p < P; ++p) which.push_back(p);
       }
-      int faces = int(num("drift-faces", 0));
-      if (faces <= 0) faces = test_human_faces();
-      const uint64_t seed = uint64_t(num("drift-seed", 20251));
-      smf::BvhClip clip = smf::read_bvh(a["drift-bvh"]);
-      if (num("drift-fps", 0) > 0) clip = smf::resample(clip, num("drift-fps", 0));
-      const smf::Character ch = smf::make_character(smf::sample_body_shape(smf::BodyKind::Human, seed), {faces, seed + 1, true}, "drift_human");
-      const smf::KeypointAnnotation ann = smf::character_annotation(ch);
-      const int start = int(num("drift-start", 1));
-      if (start < 0 || start >= clip.num_frames())
-        throw std::invalid_argument("--drift-start " + std::to_string(start) + " outside " + a["drift-bvh"] + "'s " + std::to_string(clip.num_frames()) + " frames");
-      int frames = int(num("drift-frames", 0));
-      if (frames <= 0 || frames > clip.num_frames() - start) frames = clip.num_frames() - start;
-      const smf::Motion motion = smf::retarget_bvh(clip, smf::cmu_joint_map(), ch.skeleton, start, frames);
-      // the ground truth and its keypoints as the data set makes them (animate, with its
-      // secondary motion): frames of a few thousand vertices, kept
-      const smf::Sequence gt = smf::animate(ch, motion, ann, loader.secondary_motion());
-      auto gt_frame = [&](int64_t t) -> const Eigen::MatrixXd& { return gt.frames.at(size_t(t)); };
-      const Eigen::MatrixXd& S = gt.keypoints;
-      const smf::EvaluationTarget target = smf::make_evaluation_target("drift_human (seed " + std::to_string(seed) + ")", ch.rest, ann);
+      smf::DriftOptions drift;
+      drift.bvh = a["drift-bvh"];
+      drift.fps = num("drift-fps", 0);
+      drift.start = int(num("drift-start", 1));
+      drift.frames = int(num("drift-frames", 0));
+      drift.faces = int(num("drift-faces", 0));
+      if (drift.faces <= 0) drift.faces = smf::held_out_human_faces(loader, plan.info);
+      drift.seed = uint64_t(num("drift-seed", 20251));
+      const smf::DriftTruth truth = smf::make_drift_truth(drift, loader.secondary_motion());
+      const smf::BvhClip& clip = truth.clip;
+      const int start = truth.start, frames = truth.frames;
+      const uint64_t seed = drift.seed;
+      const Eigen::MatrixXd& S = truth.truth.keypoints;
+      const smf::EvaluationTarget& target = truth.target;
+      auto gt_frame = [&](int64_t t) -> const Eigen::MatrixXd& { return truth.truth.frames.at(size_t(t)); };
       std::fprintf(stderr, "evaluate: drift: frames %d-%d of %s at %.0f fps on a new %lld-face human\n", start, start + frames - 1,
                    a["drift-bvh"].c_str(), clip.fps(), (long long)target.rest.F.rows());
       std::vector<smf::SequenceMetrics> dm;

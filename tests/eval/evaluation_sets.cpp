@@ -4,8 +4,7 @@
 
 #include <algorithm>
 
-#include "smf/data/dataset/dataset.hpp"
-#include "support/temp_dir.hpp"
+#include "support/small_dataset.hpp"
 
 using namespace smf;
 
@@ -40,13 +39,7 @@ TEST_CASE("evaluation sets: at most n names, evenly spread from the first") {
 }
 
 TEST_CASE("evaluation sets: a generated data set's sequences, each in the split it was written to") {
-  smf::test::TempDir dir("eval_sets");
-  DatasetOptions o;
-  o.seed = 5, o.characters = 3, o.holed = 1, o.quadrupeds = 1, o.min_faces = 400, o.max_faces = 500, o.frames = 4;
-  o.motions = {"walk", "squat", "kicks"};
-  o.test_motion_fraction = 0.34, o.test_character_fraction = 0.34;
-  make_dataset(dir.path.string(), o);
-  const DatasetLoader loader(dir.path.string());
+  const DatasetLoader loader(smf::test::small_dataset());
   const auto info = dataset_sequence_info(loader);
   REQUIRE(!info.empty());
   const auto test_motions = loader.split().value("test_motions", std::vector<std::string>());

@@ -253,7 +253,6 @@ class StreamingInference {
   // f_D's Jacobians [w, F, 9] of frames [start, start + w), face chunk by face chunk; prior: the
   // frames' skinning prior (skinning_jacobians; undefined for the rest prior).
   Tensor<T> deform(const Var<T>& codes, const T* g0, int64_t start, int64_t w, Var<T>& prior) const {
-    const SmfConfig& c = model_.config;
     const int64_t F = target_.num_faces();
     const Var<T> zw = slice(codes, 0, start, start + w);  // [w, K*D]
     prior = prior_of(g0, start, w);

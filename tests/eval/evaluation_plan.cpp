@@ -1,0 +1,120 @@
+#include "smf/eval/evaluation_plan.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+
+#include "support/small_dataset.hpp"
+#include "support/test_models.hpp"
+
+using namespace smf;
+
+
+TEST_CASE("evaluation plan: every untrained sequence in its set, each character a target once, the truth as the loader reads it") {
+  const DatasetLoader loader(smf::test::small_dataset());
+  EvaluationPlanOptions o;
+  o.genus1_seed = 11;
+  const EvaluationPlan plan = plan_evaluation(loader, o);
+  REQUIRE(!plan.info.empty());
+  int expected = 0;
+  for (const auto& entry : plan.info) expected += !evaluation_set_of(entry.second).empty();
+  int from_dataset = 0;
+  std::set<int> targets;
+  for (const EvaluationJob& job : plan.jobs) {
+    CAPTURE(job.sequence);
+    REQUIRE(job.target >= 0);
+    REQUIRE(job.target < int(plan.targets.size()));
+    targets.insert(job.target);
+    if (job.generated >= 0) {
+      CHECK(job.set == "unseen_genus1");
+      CHECK(job.character == "genus1_human");
+      continue;
+    }
+    ++from_dataset;
+    const DatasetSequenceInfo& i = plan.info.at(job.sequence);
+    CHECK(job.set == evaluation_set_of(i));
+    CHECK(job.character == i.character);
+    CHECK(job.motion == i.motion);
+    CHECK(job.category == i.category());
+    for (const EvaluationJob& other : plan.jobs)  // one target per character
+      if (other.generated < 0 && other.character == job.character) CHECK(other.target == job.target);
+  }
+  CHECK(from_dataset == expected);
+  CHECK(targets.size() == plan.targets.size());
+
+  // A sequence's truth and keypoints: its frames as the loader reads them, one keypoint row each.
+  const EvaluationJob& job = plan.jobs.front();
+  REQUIRE(job.generated < 0);
+  const EvaluationFrames f = evaluation_frames(plan, loader, job);
+  const SequenceWindow w = loader.window(job.sequence, 0, loader.num_frames(job.sequence));
+  REQUIRE(f.truth.size() == w.frames.size());
+  CHECK(f.keypoints == w.keypoints);
+  for (size_t t = 0; t < f.truth.size(); ++t) CHECK(f.truth[t].rows() == plan.targets[size_t(job.target)].rest.V.rows());
+  CHECK(f.truth.back() == target_frame(plan.targets[size_t(job.target)], w.frames.back(), "w"));
+}
+
+TEST_CASE("evaluation plan: a genus-1 human generated when none is held out, in the seen motion categories") {
+  const DatasetLoader loader(smf::test::small_dataset());
+  EvaluationPlanOptions o;
+  o.sets = {"unseen_genus1"}, o.genus1_seed = 11, o.max_sequences = 2;
+  const EvaluationPlan plan = plan_evaluation(loader, o);
+  bool holed_held_out = false;
+  for (const auto& entry : plan.info) holed_held_out |= entry.second.unseen_character && entry.second.kind == "human_hole";
+  REQUIRE(!holed_held_out);  // the small data set trains on its holed human
+  const auto held_out = loader.split().value("test_motions", std::vector<std::string>());
+  REQUIRE(plan.generated.size() == 2);  // max_sequences
+  REQUIRE(plan.jobs.size() == 2);
+  CHECK(plan.targets.size() == 1);
+  CHECK(plan.sets[3].note.find("seed 11") != std::string::npos);
+  for (const EvaluationJob& job : plan.jobs) {
+    CAPTURE(job.sequence);
+    CHECK(job.set == "unseen_genus1");
+    CHECK(job.generated >= 0);
+    CHECK(std::count(held_out.begin(), held_out.end(), job.category) == 0);
+    const EvaluationFrames f = evaluation_frames(plan, loader, job);
+    CHECK(int(f.truth.size()) == loader.num_frames(plan.info.begin()->first));
+    CHECK(f.keypoints.rows() == int(f.truth.size()));
+    CHECK(f.keypoints.cols() == 3 * kNumKeypoints);
+    CHECK(f.truth[0].rows() == plan.targets[0].rest.V.rows());
+  }
+  // The same seed, the same character and motions.
+  const EvaluationPlan again = plan_evaluation(loader, o);
+  REQUIRE(again.generated.size() == plan.generated.size());
+  for (size_t g = 0; g < plan.generated.size(); ++g) CHECK(again.generated[g].keypoints == plan.generated[g].keypoints);
+}
+
+TEST_CASE("evaluation plan: an MD2 character on its animations, with its own name") {
+  const DatasetLoader loader(smf::test::small_dataset());
+  EvaluationPlanOptions o;
+  o.sets = {"md2"}, o.max_sequences = 3;
+  o.md2 = assimp_model("MD2/faerie.md2"), o.md2_annotation = std::string(SMF_SOURCE_DIR) + "/data/annotations/faerie.json";
+  const EvaluationPlan plan = plan_evaluation(loader, o);
+  REQUIRE(plan.jobs.size() == 3);
+  REQUIRE(plan.targets.size() == 1);
+  for (const EvaluationJob& job : plan.jobs) {
+    CHECK(job.set == "md2");
+    CHECK(job.character == "faerie");
+    CHECK(job.category == "md2/" + job.motion);
+    const EvaluationFrames f = evaluation_frames(plan, loader, job);
+    CHECK(int(f.truth.size()) == job.md2_count);
+    CHECK(f.keypoints.rows() == job.md2_count);
+  }
+  CHECK(plan.sets.back().title == "faerie.md2 on its MD2 animations");
+}
+
+TEST_CASE("evaluation plan: no sets, an unknown set, an MD2 without its annotation") {
+  const DatasetLoader loader(smf::test::small_dataset());
+  EvaluationPlanOptions none;
+  none.sets.clear();
+  const EvaluationPlan plan = plan_evaluation(loader, none);
+  CHECK(plan.jobs.empty());
+  CHECK(plan.targets.empty());
+  CHECK(!plan.info.empty());  // still there for the Kinetic Codes table and the drift character
+  CHECK(held_out_human_faces(loader, plan.info) > 0);
+  EvaluationPlanOptions unknown;
+  unknown.sets = {"unseen_motion", "unseen_moton"};
+  CHECK_THROWS_WITH_AS(plan_evaluation(loader, unknown), doctest::Contains("no evaluation set 'unseen_moton'"), std::invalid_argument);
+  EvaluationPlanOptions half;
+  half.md2 = "sydney.md2";
+  CHECK_THROWS_AS(plan_evaluation(loader, half), std::invalid_argument);
+}
