@@ -21,9 +21,10 @@ TEST_CASE("drift truth: a BVH clip's frames on a generated human, from the start
   CHECK(d.target.name.find("seed 3") != std::string::npos);
 
   // frames past the end are cut at the clip's last frame; a rate resamples it
-  o.frames = 1000000;
   const int clip_frames = read_bvh(o.bvh).num_frames();
-  CHECK(make_drift_truth(o).frames == clip_frames - 5);
+  o.start = clip_frames - 3, o.frames = 1000000;
+  CHECK(make_drift_truth(o).frames == 3);
+  o.start = 5;
   o.frames = 4, o.fps = 30;
   CHECK(make_drift_truth(o).clip.fps() == doctest::Approx(30));
 

@@ -17,6 +17,7 @@
 
 #include "smf/io/rng.hpp"
 #include "smf/geom/mesh.hpp"
+#include "smf/geom/mesh_of_faces.hpp"
 
 namespace smf {
 
@@ -164,24 +165,16 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
   }
   }
   // Compact.
-  std::vector<int> remap(size_t(nv), -1);
-  int n_out = 0;
-  for (int f = 0; f < nf; ++f)
-    if (face_alive[size_t(f)])
-      for (int v : F[size_t(f)])
-        if (remap[size_t(v)] < 0) remap[size_t(v)] = n_out++;
-  Mesh out;
-  out.V.resize(n_out, 3);
-  for (int v = 0; v < nv; ++v)
-    if (remap[size_t(v)] >= 0) out.V.row(remap[size_t(v)]) = X[size_t(v)].transpose();
-  out.F.resize(faces_left, 3);
-  int r = 0;
-  for (int f = 0; f < nf; ++f)
-    if (face_alive[size_t(f)]) {
-      for (int c = 0; c < 3; ++c) out.F(r, c) = remap[size_t(F[size_t(f)][size_t(c)])];
-      ++r;
-    }
-  return out;
+  Mesh all;
+  all.V.resize(nv, 3);
+  all.F.resize(nf, 3);
+  std::vector<int> alive;
+  for (int v = 0; v < nv; ++v) all.V.row(v) = X[size_t(v)].transpose();
+  for (int f = 0; f < nf; ++f) {
+    for (int c = 0; c < 3; ++c) all.F(f, c) = F[size_t(f)][size_t(c)];
+    if (face_alive[size_t(f)]) alive.push_back(f);
+  }
+  return mesh_of_faces(all, alive, VertexOrder::first_use);
 }
 
 }  // namespace smf

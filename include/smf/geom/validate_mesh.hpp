@@ -20,6 +20,7 @@
 #include "smf/geom/connected_components.hpp"
 #include "smf/geom/face_normals.hpp"
 #include "smf/geom/mesh.hpp"
+#include "smf/geom/mesh_of_faces.hpp"
 #include "smf/geom/orient_outward.hpp"
 #include "smf/io/warning.hpp"
 
@@ -88,21 +89,9 @@ inline Mesh validate_mesh(const Mesh& in, const std::string& source, MeshReport*
     warn(source + ": dropped " + std::to_string(rep.dropped_faces.size()) + " degenerate face(s) (" + std::to_string(repeated) +
          " with a repeated index, the others of zero area); first: " + first);
   // Unreferenced vertices.
-  rep.vertex_map.assign(size_t(nv), -1);
-  for (int f : keep)
-    for (int k = 0; k < 3; ++k) rep.vertex_map[size_t(in.F(f, k))] = 0;
-  int next = 0;
-  for (auto& m : rep.vertex_map)
-    if (m == 0) m = next++;
-  rep.dropped_vertices = int(nv) - next;
+  Mesh out = mesh_of_faces(in, keep, VertexOrder::input, &rep.vertex_map);
+  rep.dropped_vertices = int(nv) - out.num_vertices();
   if (rep.dropped_vertices > 0) warn(source + ": dropped " + std::to_string(rep.dropped_vertices) + " vertex(es) in no face");
-  Mesh out;
-  out.V.resize(next, 3);
-  for (Eigen::Index v = 0; v < nv; ++v)
-    if (rep.vertex_map[size_t(v)] >= 0) out.V.row(rep.vertex_map[size_t(v)]) = in.V.row(v);
-  out.F.resize(Eigen::Index(keep.size()), 3);
-  for (size_t i = 0; i < keep.size(); ++i)
-    for (int k = 0; k < 3; ++k) out.F(Eigen::Index(i), k) = rep.vertex_map[size_t(in.F(keep[i], k))];
   // Winding.
   Components comps = connected_components(out.F, out.V.rows());
   rep.num_components = comps.count;
