@@ -4,7 +4,7 @@
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
 //            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets | --sets ID,ID] [--no-codes] [--centred] [--no-cross-fade]
-//            [--placement absolute|relative] [--genus1-seed S] [--fit-motion] [--render] --out DIR
+//            [--placement absolute|relative] [--genus1-seed S] [--fit-motion] [--keypoints-from-truth] [--render] --out DIR
 //   --sets      only these evaluation sets (ids below), e.g. --sets md2 for an MD2 character alone
 //   --centred compares frames moved to their vertex means (placement errors left out)
 //   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
@@ -13,6 +13,9 @@
 //               the target's annotated rest keypoints first (data/keypoints/fit_motion.hpp; not turned
 //               to its facing, which the ground truth does not follow); what an annotation that is not
 //               the truth's (annotate --auto) costs a user
+//   --keypoints-from-truth drives each sequence by keypoints extracted from its truth frames through
+//               the target's annotation (the data set's meta.json), not by its keypoints.npy: with
+//               another annotation in meta.json (annotate --auto), the motion in that annotation's own keypoints
 //   --render    OUT/render/SET_SEQUENCE.png for the first sequence of each set: at a third and two
 //               thirds of it, the truth beside each method coloured by its vertex error (green 0 cm,
 //               red 2 cm and above; data/formats/preview.hpp), front and side views
@@ -146,7 +149,7 @@ int main(int argc, char** argv) {
     text.add(app, name, help);
   std::vector<std::string> model_args;
   bool rest_pose = false, skinning = false, skinning_seen = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false,
-       fit_motion = false;
+       fit_motion = false, keypoints_from_truth = false;
   app.add_option("--model", model_args, "NAME=checkpoint (repeatable)")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--rest-pose", rest_pose, "the rest-pose baseline");
   app.add_flag("--keypoint-skinning", skinning, "the keypoint-skinning baseline");
@@ -156,6 +159,8 @@ int main(int argc, char** argv) {
   app.add_flag("--centred", centred, "frames centred before comparing (placement left out)");
   app.add_flag("--no-cross-fade", no_cross_fade, "temporal windows in one chain");
   app.add_flag("--fit-motion", fit_motion, "keypoints fitted to the bone lengths of the target's annotated rest keypoints first, as transfer does");
+  app.add_flag("--keypoints-from-truth", keypoints_from_truth,
+               "keypoints extracted from each sequence's truth frames through the target's annotation, not its keypoints.npy");
   app.add_flag("--render", render, "error heat maps of the first sequence of each set (OUT/render/)");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::map<std::string, std::string> a = text.given(app);
@@ -249,7 +254,7 @@ int main(int argc, char** argv) {
         const smf::EvaluationJob& job = jobs[j];
         if (job.target != int(ti)) continue;
         const auto t1 = Clock::now();
-        smf::EvaluationFrames frames = smf::evaluation_frames(plan, loader, job);
+        smf::EvaluationFrames frames = smf::evaluation_frames(plan, loader, job, keypoints_from_truth);
         const std::vector<Eigen::MatrixXd>& gt = frames.truth;
         Eigen::MatrixXd& S = frames.keypoints;
         if (fit_motion)  // not turned: the ground truth keeps the motion's heading
@@ -336,6 +341,7 @@ int main(int argc, char** argv) {
         o << "# SMF evaluation\n\nDataset `" << loader.root() << "`. Errors are frame-weighted means over each set's frames: L2-V and "
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
           << "driven by its own keypoints from its first frame"
+          << (keypoints_from_truth ? " (extracted from its ground-truth meshes through the target's annotation, --keypoints-from-truth)" : "")
           << (fit_motion ? ", fitted first to the bone lengths of the target's annotated rest keypoints (--fit-motion, as transfer does, but not turned),"
                          : "")
           << " and compared with its ground-truth meshes"

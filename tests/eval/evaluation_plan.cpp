@@ -51,6 +51,17 @@ TEST_CASE("evaluation plan: every untrained sequence in its set, each character 
   CHECK(f.keypoints == w.keypoints);
   for (size_t t = 0; t < f.truth.size(); ++t) CHECK(f.truth[t].rows() == plan.targets[size_t(job.target)].rest.V.rows());
   CHECK(f.truth.back() == target_frame(plan.targets[size_t(job.target)], w.frames.back(), "w"));
+
+  // Keypoints from the truth through the target's annotation: the data set's own (stored as
+  // float32) when the annotation is the one it was made with; another annotation, other keypoints.
+  const EvaluationFrames g = evaluation_frames(plan, loader, job, true);
+  CHECK((g.keypoints - f.keypoints).cwiseAbs().maxCoeff() < 1e-6);
+  EvaluationPlan other = plan;
+  KeypointAnnotation& a = other.targets[size_t(job.target)].annotation;
+  std::swap(a.faces[0], a.faces[1]);  // pelvis and left hip traded
+  const EvaluationFrames h = evaluation_frames(other, loader, job, true);
+  CHECK((h.keypoints.leftCols(3) - f.keypoints.middleCols(3, 3)).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK((h.keypoints.leftCols(3) - f.keypoints.leftCols(3)).cwiseAbs().maxCoeff() > 1e-3);
 }
 
 TEST_CASE("evaluation plan: a genus-1 human generated when none is held out, in the seen motion categories") {

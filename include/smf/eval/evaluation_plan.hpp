@@ -158,8 +158,12 @@ struct EvaluationFrames {
 };
 
 // A job's truth and keypoints, read (or taken) from its source; throws naming the sequence when
-// its keypoints are not finite or a frame does not fit the target.
-inline EvaluationFrames evaluation_frames(const EvaluationPlan& plan, const DatasetLoader& loader, const EvaluationJob& job) {
+// its keypoints are not finite or a frame does not fit the target. keypoints_from_truth: the
+// keypoints extracted from the truth frames through the target's annotation instead (a data set's
+// keypoints.npy came from the annotation it was made with, which another annotation of the same
+// character does not reproduce).
+inline EvaluationFrames evaluation_frames(const EvaluationPlan& plan, const DatasetLoader& loader, const EvaluationJob& job,
+                                          bool keypoints_from_truth = false) {
   const EvaluationTarget& target = plan.targets.at(size_t(job.target));
   EvaluationFrames f;
   if (job.generated >= 0) {
@@ -176,6 +180,7 @@ inline EvaluationFrames evaluation_frames(const EvaluationPlan& plan, const Data
     for (const Eigen::MatrixXd& X : w.frames) f.truth.push_back(target_frame(target, X, loader.root() + "/" + job.sequence + "/frames.npy"));
     f.keypoints = std::move(w.keypoints);
   }
+  if (keypoints_from_truth) f.keypoints = keypoint_sequence(f.truth, target.rest.F, target.annotation);
   if (!f.keypoints.allFinite()) throw std::runtime_error(job.sequence + ": keypoints hold NaN or Inf");
   return f;
 }
