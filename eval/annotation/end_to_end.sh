@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # The end-to-end cost of the automatic annotation: the evaluation sets run twice, with the data
 # set's exact annotations and with each character's `annotate --auto` one (the characters it
-# refuses keep their exact annotation, and are listed). Two ways to drive them: the exact keypoints
-# as they are (the motion's joints, as mocap gives them: only the target's annotation changes), and
+# refuses keep their exact annotation, and are listed). Three ways to drive them: the exact keypoints
+# as they are (the motion's joints, as mocap gives them: only the target's annotation changes);
 # fitted first to the bone lengths of the annotation's rest keypoints (evaluate --fit-motion), as
 # `transfer` drives a character (which also turns the motion to the character's facing; the
-# ground truth keeps the motion's, so the evaluation does not turn it).
+# ground truth keeps the motion's, so the evaluation does not turn it); and the motion in the
+# automatic annotation's own keypoints (evaluate --keypoints-from-truth: extracted from the truth
+# meshes through it), the cost of where the keypoints sit apart from their disagreement with the
+# motion's.
 #   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR]
 #   (defaults build, /work/data/smf_v2 (bodies in the T-pose, which --auto reads: on smf_v4 it
-#   refuses 22 of the 60 humans in idle poses), eval/annotation/end_to_end; about 10 minutes on one core)
+#   refuses 22 of the 60 humans in idle poses), eval/annotation/end_to_end; about 7 minutes on two cores)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build}" data="${2:-/work/data/smf_v2}" out="${3:-eval/annotation/end_to_end}"
@@ -42,29 +45,37 @@ for f in os.listdir(data):
     if os.path.isfile(os.path.join(data, f)):
         os.symlink(os.path.join(data, f), os.path.join(tmp, "auto", f))
 PY
-for which in exact auto exact_fitted auto_fitted; do
-  src="$data" fit=()
+run() {  # which: exact|auto[_fitted|_own]
+  local which=$1 src="$data" opts=()
   case "$which" in auto*) src="$tmp/auto" ;; esac
-  case "$which" in *_fitted) fit=(--fit-motion) ;; esac
+  case "$which" in *_fitted) opts=(--fit-motion) ;; *_own) opts=(--keypoints-from-truth) ;; esac
   OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$src" --model "SMF (3D)=models/smf_3d.smfc" --keypoint-skinning \
-    --no-codes --max-sequences 8 --wks-cache "$tmp/wks" "${fit[@]}" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
+    --no-codes --max-sequences 8 --wks-cache "$tmp/wks_$which" "${opts[@]}" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
   cp "$tmp/$which/metrics.csv" "$out/metrics_$which.csv"
+}
+for pair in "exact auto" "exact_fitted auto_fitted" "auto_own"; do  # two at a time, one core each
+  pids=()
+  for which in $pair; do run "$which" & pids+=($!); done
+  for pid in "${pids[@]}"; do wait "$pid"; done  # a failed run fails the script (set -e)
 done
 python3 - "$out" <<'PY' | tee "$out/README.md"
 import csv, sys
 out = sys.argv[1]
 rows = {w: {(r["set"], r["model"]): float(r["l2_v_cm"]) for r in csv.DictReader(open(f"{out}/metrics_{w}.csv")) if r["scope"] == "set"}
-        for w in ("exact", "auto", "exact_fitted", "auto_fitted")}
+        for w in ("exact", "auto", "exact_fitted", "auto_fitted", "auto_own")}
 print("# End-to-end cost of `annotate --auto` (eval/annotation/end_to_end.sh)\n")
 print("L2-V in cm per evaluation set, the data set's exact annotations against each character's automatic one")
 print("(characters refused keep the exact one: annotations.txt); at most 8 sequences per set. unseen_genus1 is the")
 print("holed human evaluate generates with its exact annotation, and the quadruped is refused: both rows are")
 print("unchanged by construction. As is: the exact keypoints drive the target, as a motion's joints would;")
 print("fitted: brought first to the bone lengths of the annotation's rest keypoints (evaluate --fit-motion), as")
-print("`transfer` drives a character (not turned to its facing: the ground truth keeps the motion's).\n")
-print("| set | method | as is: exact | auto | auto / exact | fitted: exact | auto | auto / exact |\n|---|---|---|---|---|---|---|---|")
+print("`transfer` drives a character (not turned to its facing: the ground truth keeps the motion's); own keypoints:")
+print("the motion in the automatic annotation's keypoints (extracted from the truth meshes through it,")
+print("evaluate --keypoints-from-truth), against the exact annotation as is.\n")
+print("| set | method | as is: exact | auto | auto / exact | fitted: exact | auto | auto / exact | own keypoints: auto | auto / exact |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 for (s, m), v in rows["exact"].items():
-    a, ef, af = rows["auto"][(s, m)], rows["exact_fitted"][(s, m)], rows["auto_fitted"][(s, m)]
-    print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} |")
+    a, ef, af, ao = rows["auto"][(s, m)], rows["exact_fitted"][(s, m)], rows["auto_fitted"][(s, m)], rows["auto_own"][(s, m)]
+    print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} | {ao:.2f} | {ao / v:.2f} |")
 PY
 echo; cat "$out/annotations.txt"
