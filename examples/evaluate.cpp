@@ -4,7 +4,7 @@
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
 //            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets | --sets ID,ID] [--no-codes] [--centred] [--no-cross-fade]
-//            [--placement absolute|relative] [--genus1-seed S] [--fit-motion] [--keypoints-from-truth] [--render] --out DIR
+//            [--placement absolute|relative] [--genus1-seed S] [--fit-motion | --fit-relative] [--annotations DIR] [--keypoints-from-truth] [--render] --out DIR
 //   --sets      only these evaluation sets (ids below), e.g. --sets md2 for an MD2 character alone
 //   --centred compares frames moved to their vertex means (placement errors left out)
 //   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
@@ -13,6 +13,11 @@
 //               the target's annotated rest keypoints first (data/keypoints/fit_motion.hpp; not turned
 //               to its facing, which the ground truth does not follow); what an annotation that is not
 //               the truth's (annotate --auto) costs a user
+//   --fit-relative drives each target by the motion's bones turned and stretched from the motion's own
+//               rest keypoints (its annotation's on the rest mesh) onto the target's rest bones
+//               (fit_keypoints_relative): the target's rest pose at the motion's rest pose
+//   --annotations DIR  the data set's characters as targets with DIR/CHARACTER.json's annotation
+//               (where there is one; annotate --auto's), the motions keeping their keypoints
 //   --keypoints-from-truth drives each sequence by keypoints extracted from its truth frames through
 //               the target's annotation (the data set's meta.json), not by its keypoints.npy: with
 //               another annotation in meta.json (annotate --auto), the motion in that annotation's own keypoints
@@ -141,6 +146,7 @@ int main(int argc, char** argv) {
            {"face-chunk", "faces per chunk of inference"},
            {"wks-cache", "folder of cached WKS descriptors (default OUT/wks_cache)"},
            {"placement", "absolute or relative"},
+           {"annotations", "a folder of CHARACTER.json: the data set's characters annotated otherwise as targets (the motions keep their keypoints)"},
            {"genus1-seed", "the generated genus-1 character's seed, when the data set holds none out (default 20252)"},
            {"plot-drift", "drift.csv[,other/drift.csv]: draw them in one plot (with --png; --y-max, --title)"},
            {"png", "the --plot-drift picture"},
@@ -149,7 +155,7 @@ int main(int argc, char** argv) {
     text.add(app, name, help);
   std::vector<std::string> model_args;
   bool rest_pose = false, skinning = false, skinning_seen = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false,
-       fit_motion = false, keypoints_from_truth = false;
+       fit_motion = false, fit_relative = false, keypoints_from_truth = false;
   app.add_option("--model", model_args, "NAME=checkpoint (repeatable)")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--rest-pose", rest_pose, "the rest-pose baseline");
   app.add_flag("--keypoint-skinning", skinning, "the keypoint-skinning baseline");
@@ -159,6 +165,8 @@ int main(int argc, char** argv) {
   app.add_flag("--centred", centred, "frames centred before comparing (placement left out)");
   app.add_flag("--no-cross-fade", no_cross_fade, "temporal windows in one chain");
   app.add_flag("--fit-motion", fit_motion, "keypoints fitted to the bone lengths of the target's annotated rest keypoints first, as transfer does");
+  app.add_flag("--fit-relative", fit_relative,
+               "keypoints turned and stretched bone by bone from the motion's rest keypoints onto the target's (fit_keypoints_relative)");
   app.add_flag("--keypoints-from-truth", keypoints_from_truth,
                "keypoints extracted from each sequence's truth frames through the target's annotation, not its keypoints.npy");
   app.add_flag("--render", render, "error heat maps of the first sequence of each set (OUT/render/)");
@@ -221,6 +229,11 @@ int main(int argc, char** argv) {
     plan_options.max_sequences = max_seq;
     plan_options.genus1_seed = uint64_t(num("genus1-seed", 20252));
     if (a.count("md2")) plan_options.md2 = a["md2"], plan_options.md2_annotation = a["md2-annotation"];
+    if (a.count("annotations")) {
+      if (!std::filesystem::is_directory(a["annotations"])) throw std::invalid_argument("--annotations " + a["annotations"] + ": no such folder");
+      plan_options.annotations = a["annotations"];
+    }
+    if (fit_motion && fit_relative) usage("--fit-motion and --fit-relative exclude each other");
     if (a.count("sets")) {
       if (no_sets) usage("--sets and --no-sets exclude each other");
       const auto ids = split_list(a["sets"]);
@@ -257,8 +270,9 @@ int main(int argc, char** argv) {
         smf::EvaluationFrames frames = smf::evaluation_frames(plan, loader, job, keypoints_from_truth);
         const std::vector<Eigen::MatrixXd>& gt = frames.truth;
         Eigen::MatrixXd& S = frames.keypoints;
-        if (fit_motion)  // not turned: the ground truth keeps the motion's heading
-          S = smf::fit_keypoints_to_target(S, smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation), false);
+        const smf::KeypointMatrix target_rest = smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation);
+        if (fit_motion) S = smf::fit_keypoints_to_target(S, target_rest, false);  // not turned: the truth keeps the motion's heading
+        if (fit_relative) S = smf::fit_keypoints_relative(S, plan.motion_rest[ti], target_rest);
         std::vector<int64_t> shown;  // --render: the first sequence of each set, at 1/3 and 2/3
         if (render && rendered_sets.insert(job.set).second)
           shown = gt.size() < 3 ? std::vector<int64_t>{0} : std::vector<int64_t>{int64_t(gt.size()) / 3, 2 * int64_t(gt.size()) / 3};
@@ -341,6 +355,8 @@ int main(int argc, char** argv) {
         o << "# SMF evaluation\n\nDataset `" << loader.root() << "`. Errors are frame-weighted means over each set's frames: L2-V and "
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
           << "driven by its own keypoints from its first frame"
+          << (a.count("annotations") ? " (targets annotated by " + a["annotations"] + " where it holds the character)" : std::string())
+          << (fit_relative ? ", turned and stretched bone by bone from the motion's rest keypoints onto the target's (--fit-relative)," : "")
           << (keypoints_from_truth ? " (extracted from its ground-truth meshes through the target's annotation, --keypoints-from-truth)" : "")
           << (fit_motion ? ", fitted first to the bone lengths of the target's annotated rest keypoints (--fit-motion, as transfer does, but not turned),"
                          : "")

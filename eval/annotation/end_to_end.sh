@@ -8,16 +8,17 @@
 # ground truth keeps the motion's, so the evaluation does not turn it); and the motion in the
 # automatic annotation's own keypoints (evaluate --keypoints-from-truth: extracted from the truth
 # meshes through it), the cost of where the keypoints sit apart from their disagreement with the
-# motion's.
+# motion's; and turned bone by bone from the motion's rest keypoints onto the annotation's
+# (evaluate --fit-relative, with --annotations), which needs the motion's rest pose.
 #   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR]
 #   (defaults build, /work/data/smf_v2 (bodies in the T-pose, which --auto reads: on smf_v4 it
-#   refuses 22 of the 60 humans in idle poses), eval/annotation/end_to_end; about 7 minutes on two cores)
+#   refuses 22 of the 60 humans in idle poses), eval/annotation/end_to_end; about 10 minutes on two cores)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build}" data="${2:-/work/data/smf_v2}" out="${3:-eval/annotation/end_to_end}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-mkdir -p "$out" "$tmp/auto"
+mkdir -p "$out" "$tmp/auto" "$tmp/annotations"
 python3 - "$data" "$tmp" "$build/examples/annotate" > "$out/annotations.txt" <<'PY'
 import json, os, subprocess, sys
 data, tmp, annotate = sys.argv[1:4]
@@ -29,7 +30,7 @@ for seq in sorted(os.listdir(data)):
     meta = json.load(open(meta_path))
     c = meta["character"]
     if c not in auto:
-        target = os.path.join(tmp, c + ".json")
+        target = os.path.join(tmp, "annotations", c + ".json")
         r = subprocess.run([annotate, "--auto", os.path.join(data, seq, "rest.obj"), target], capture_output=True, text=True)
         auto[c] = json.load(open(target)) if r.returncode == 0 else None
         print(c, "annotated" if r.returncode == 0 else "refused, exact kept: " + r.stderr.strip().splitlines()[-1])
@@ -45,15 +46,15 @@ for f in os.listdir(data):
     if os.path.isfile(os.path.join(data, f)):
         os.symlink(os.path.join(data, f), os.path.join(tmp, "auto", f))
 PY
-run() {  # which: exact|auto[_fitted|_own]
+run() {  # which: exact|auto[_fitted|_own|_relative]
   local which=$1 src="$data" opts=()
-  case "$which" in auto*) src="$tmp/auto" ;; esac
-  case "$which" in *_fitted) opts=(--fit-motion) ;; *_own) opts=(--keypoints-from-truth) ;; esac
+  case "$which" in auto_relative) opts=(--annotations "$tmp/annotations") ;; auto*) src="$tmp/auto" ;; esac
+  case "$which" in *_fitted) opts=(--fit-motion) ;; *_own) opts=(--keypoints-from-truth) ;; *_relative) opts+=(--fit-relative) ;; esac
   OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$src" --model "SMF (3D)=models/smf_3d.smfc" --keypoint-skinning \
     --no-codes --max-sequences 8 --wks-cache "$tmp/wks_$which" "${opts[@]}" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
   cp "$tmp/$which/metrics.csv" "$out/metrics_$which.csv"
 }
-for pair in "exact auto" "exact_fitted auto_fitted" "auto_own"; do  # two at a time, one core each
+for pair in "exact auto" "exact_fitted auto_fitted" "auto_own exact_relative" "auto_relative"; do  # two at a time, one core each
   pids=()
   for which in $pair; do run "$which" & pids+=($!); done
   for pid in "${pids[@]}"; do wait "$pid"; done  # a failed run fails the script (set -e)
@@ -62,7 +63,7 @@ python3 - "$out" <<'PY' | tee "$out/README.md"
 import csv, sys
 out = sys.argv[1]
 rows = {w: {(r["set"], r["model"]): float(r["l2_v_cm"]) for r in csv.DictReader(open(f"{out}/metrics_{w}.csv")) if r["scope"] == "set"}
-        for w in ("exact", "auto", "exact_fitted", "auto_fitted", "auto_own")}
+        for w in ("exact", "auto", "exact_fitted", "auto_fitted", "auto_own", "exact_relative", "auto_relative")}
 print("# End-to-end cost of `annotate --auto` (eval/annotation/end_to_end.sh)\n")
 print("L2-V in cm per evaluation set, the data set's exact annotations against each character's automatic one")
 print("(characters refused keep the exact one: annotations.txt); at most 8 sequences per set. unseen_genus1 is the")
@@ -71,11 +72,13 @@ print("unchanged by construction. As is: the exact keypoints drive the target, a
 print("fitted: brought first to the bone lengths of the annotation's rest keypoints (evaluate --fit-motion), as")
 print("`transfer` drives a character (not turned to its facing: the ground truth keeps the motion's); own keypoints:")
 print("the motion in the automatic annotation's keypoints (extracted from the truth meshes through it,")
-print("evaluate --keypoints-from-truth), against the exact annotation as is.\n")
-print("| set | method | as is: exact | auto | auto / exact | fitted: exact | auto | auto / exact | own keypoints: auto | auto / exact |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("evaluate --keypoints-from-truth), against the exact annotation as is; relative: turned and stretched bone by bone")
+print("from the motion's rest keypoints onto the annotation's (evaluate --fit-relative).\n")
+print("| set | method | as is: exact | auto | auto / exact | fitted: exact | auto | auto / exact | own keypoints: auto | auto / exact | relative: exact | auto | auto / exact |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for (s, m), v in rows["exact"].items():
     a, ef, af, ao = rows["auto"][(s, m)], rows["exact_fitted"][(s, m)], rows["auto_fitted"][(s, m)], rows["auto_own"][(s, m)]
-    print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} | {ao:.2f} | {ao / v:.2f} |")
+    er, ar = rows["exact_relative"][(s, m)], rows["auto_relative"][(s, m)]
+    print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} | {ao:.2f} | {ao / v:.2f} | {er:.2f} | {ar:.2f} | {ar / er:.2f} |")
 PY
 echo; cat "$out/annotations.txt"

@@ -83,4 +83,36 @@ TEST_CASE("fit_keypoints_to_target: bad input is named") {
   CHECK_THROWS_WITH_AS(fit_keypoints_to_target(as_rows({rest}), flat), doctest::Contains("left-right"), std::invalid_argument);
 }
 
+TEST_CASE("fit_keypoints_relative: the motion itself from its own rest, the target's rest at the motion's rest") {
+  const P22 source = skeleton_joints(9), target = skeleton_joints(2);
+  // a motion: the source's left forearm (elbow 18 -> wrist 20) swung 60 degrees up (about an axis
+  // across it: the minimal rotation is that one), walked 0.3 m
+  P22 moved = source;
+  const Eigen::Vector3d axis = Eigen::Vector3d(source.row(20) - source.row(18)).cross(Eigen::Vector3d::UnitY()).normalized();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(60 * M_PI / 180, axis).toRotationMatrix();
+  moved.row(20) = source.row(18) + (source.row(20) - source.row(18)) * R.transpose();
+  moved.rowwise() += Eigen::RowVector3d(0, 0, 0.3);
+  const Eigen::MatrixXd S = as_rows({source, moved});
+  CHECK((fit_keypoints_relative(S, source, source) - S).cwiseAbs().maxCoeff() < 1e-12);  // its own rest: the motion
+  const Eigen::MatrixXd fit = fit_keypoints_relative(S, source, target);
+  const P22 f0 = frame(fit, 0), f1 = frame(fit, 1);
+  CHECK((f0 - target).cwiseAbs().maxCoeff() < 1e-12);  // the motion's rest: the target's rest
+  // the target's forearm swung the same 60 degrees, its other bones as at rest, the pelvis walked
+  const Eigen::RowVector3d fore = f1.row(20) - f1.row(18), rest_fore = target.row(20) - target.row(18);
+  CHECK((fore - rest_fore * R.transpose()).norm() < 1e-9);
+  const double ratio = fit_detail::leg_length(target) / fit_detail::leg_length(source);
+  CHECK((f1.row(0) - target.row(0) - Eigen::RowVector3d(0, 0, 0.3 * ratio)).norm() < 1e-12);
+  for (int k : {4, 7, 12, 15, 16, 19})
+    CHECK((f1.row(k) - f1.row(keypoint_parents()[size_t(k)]) - (target.row(k) - target.row(keypoint_parents()[size_t(k)]))).norm() < 1e-9);
+  // a keypoint on its parent (zero-length bone) keeps the target's rest bone, turned with its parent
+  P22 folded = moved;
+  folded.row(21) = folded.row(19);  // the right wrist on the right elbow
+  const P22 g = frame(fit_keypoints_relative(as_rows({folded}), source, target), 0);
+  CHECK((g.row(21) - g.row(19)).norm() == doctest::Approx((target.row(21) - target.row(19)).norm()));
+  CHECK_THROWS_WITH_AS(fit_keypoints_relative(Eigen::MatrixXd::Zero(3, 44), source, target), doctest::Contains("66"), std::invalid_argument);
+  Eigen::MatrixXd bad = S;
+  bad(1, 7) = INFINITY;
+  CHECK_THROWS_WITH_AS(fit_keypoints_relative(bad, source, target), doctest::Contains("NaN or Inf"), std::invalid_argument);
+}
+
 }  // namespace data_fit_motion_test

@@ -41,6 +41,9 @@ TEST_CASE("evaluation plan: every untrained sequence in its set, each character 
   }
   CHECK(from_dataset == expected);
   CHECK(targets.size() == plan.targets.size());
+  REQUIRE(plan.motion_rest.size() == plan.targets.size());
+  for (size_t t = 0; t < plan.targets.size(); ++t)  // the data set's own annotation: the targets' rest keypoints
+    CHECK((plan.motion_rest[t] - keypoint_positions(plan.targets[t].rest, plan.targets[t].annotation)).cwiseAbs().maxCoeff() < 1e-12);
 
   // A sequence's truth and keypoints: its frames as the loader reads them, one keypoint row each.
   const EvaluationJob& job = plan.jobs.front();
@@ -62,6 +65,25 @@ TEST_CASE("evaluation plan: every untrained sequence in its set, each character 
   const EvaluationFrames h = evaluation_frames(other, loader, job, true);
   CHECK((h.keypoints.leftCols(3) - f.keypoints.middleCols(3, 3)).cwiseAbs().maxCoeff() < 1e-6);
   CHECK((h.keypoints.leftCols(3) - f.keypoints.leftCols(3)).cwiseAbs().maxCoeff() > 1e-3);
+}
+
+TEST_CASE("evaluation plan: a folder of other annotations makes the targets', the motions keep theirs") {
+  const DatasetLoader loader(smf::test::small_dataset());
+  smf::test::TempDir dir("eval_plan_annotations", true);
+  EvaluationPlanOptions o;
+  o.sets = {"unseen_character", "unseen_both"};
+  const EvaluationPlan plain = plan_evaluation(loader, o);
+  REQUIRE(!plain.jobs.empty());
+  const EvaluationJob& job = plain.jobs.front();
+  KeypointAnnotation other = plain.targets[size_t(job.target)].annotation;  // no face dropped: the file's faces
+  std::swap(other.faces[0], other.faces[1]);
+  write_keypoint_annotation((dir.path / (job.character + ".json")).string(), other);
+  o.annotations = dir.path.string();
+  const EvaluationPlan swapped = plan_evaluation(loader, o);
+  const size_t t = size_t(swapped.jobs.front().target);
+  CHECK(swapped.targets[t].annotation.faces[0] == other.faces[0]);
+  CHECK((swapped.motion_rest[t] - plain.motion_rest[t]).cwiseAbs().maxCoeff() == 0);  // the motion's own
+  CHECK((keypoint_positions(swapped.targets[t].rest, swapped.targets[t].annotation).row(0) - plain.motion_rest[t].row(1)).norm() < 1e-12);
 }
 
 TEST_CASE("evaluation plan: a genus-1 human generated when none is held out, in the seen motion categories") {

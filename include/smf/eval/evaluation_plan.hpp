@@ -40,6 +40,8 @@ struct EvaluationPlanOptions {
   int max_sequences = 0;                   // per set at most, evenly spread; 0: all
   uint64_t genus1_seed = 20252;            // the generated genus-1 human's, when the data set holds none out
   std::string md2, md2_annotation;         // an MD2 character and its annotation; "": no md2 set
+  std::string annotations;                 // a folder of CHARACTER.json: the data set's characters annotated
+                                           // otherwise as targets (the motions keep their keypoints); "": none
 
   static std::set<std::string> all_ids() {
     std::set<std::string> ids;
@@ -52,6 +54,8 @@ struct EvaluationPlan {
   std::map<std::string, DatasetSequenceInfo> info;  // every sequence of the data set
   std::vector<EvaluationSet> sets;                  // table order, with this run's notes
   std::vector<EvaluationTarget> targets;            // each character once
+  std::vector<KeypointMatrix> motion_rest;          // per target: the rest keypoints in the motions' own
+                                                    // annotation (the data set's, the generator's, the MD2's)
   std::vector<EvaluationJob> jobs;                  // in set order
   std::vector<Sequence> generated;                  // the generated sequences' truth and keypoints
   std::string md2_path;                             // the MD2 set's character ("" none), its frames and annotation
@@ -98,7 +102,13 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
       auto it = target_of_character.find(i.character);
       if (it == target_of_character.end()) {
         it = target_of_character.emplace(i.character, int(plan.targets.size())).first;
-        plan.targets.push_back(make_evaluation_target(loader.root() + "/" + s + "/rest.obj", loader.rest(s), loader.annotation(s)));
+        const Mesh rest = loader.rest(s);
+        const KeypointAnnotation own = loader.annotation(s);
+        const std::string other = o.annotations.empty() ? "" : o.annotations + "/" + i.character + ".json";
+        const bool replaced = !other.empty() && std::filesystem::is_regular_file(other);
+        plan.targets.push_back(make_evaluation_target(loader.root() + "/" + s + "/rest.obj", rest,
+                                                      replaced ? read_keypoint_annotation(other, int(rest.F.rows())) : own));
+        plan.motion_rest.push_back(keypoint_positions(rest.V, rest.F, own));
       }
       plan.jobs.push_back(EvaluationJob{si.id, s, i.category(), i.character, i.motion, it->second});
     }
@@ -116,6 +126,7 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
     const KeypointAnnotation ann = character_annotation(ch);
     const int t = int(plan.targets.size());
     plan.targets.push_back(make_evaluation_target("genus1_human (generated, seed " + std::to_string(seed) + ")", ch.rest, ann));
+    plan.motion_rest.push_back(keypoint_positions(ch.rest.V, ch.rest.F, ann));
     const auto held_out = loader.split().value("test_motions", std::vector<std::string>());
     std::vector<std::string> cats;
     for (const std::string& c : motion_categories(BodyKind::HumanWithHole))
@@ -138,6 +149,7 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
     plan.md2_annotation = read_keypoint_annotation(o.md2_annotation, int(plan.md2.F.rows()));
     const int t = int(plan.targets.size());
     plan.targets.push_back(make_evaluation_target(o.md2, plan.md2.rest(), plan.md2_annotation));
+    plan.motion_rest.push_back(keypoint_positions(plan.md2.rest().V, plan.md2.F, plan.md2_annotation));
     const std::string stem = std::filesystem::path(o.md2).stem().string();
     std::vector<std::string> anims;
     for (const auto& an : plan.md2.animations) anims.push_back(an.name);

@@ -15,13 +15,25 @@
 // ratio of the target's to the motion's leg length (hip to ankle), and the whole motion is shifted
 // vertically so frame 0's lowest foot keypoint stays where the motion had it.
 // Mocap played on a character of other proportions then neither stretches its limbs nor faces away.
+//
+//   fit_keypoints_relative(S, source_rest, target_rest) -> T by 66
+//     source_rest  22 by 3 keypoints of the motion's own rest pose (the pose it is measured from)
+//     target_rest  22 by 3 rest keypoints of the target
+// The motion as it moves away from its rest pose: each bone of the keypoint tree turned (minimal
+// rotation) and stretched from its source rest bone to the frame's bone, and the target's rest
+// bone turned and stretched alike; the pelvis moved by the motion's displacement from its rest,
+// scaled by the ratio of the leg lengths. At the source rest pose it is the target's rest pose,
+// whatever the two annotations' conventions; with source_rest == target_rest it is the motion.
+// For a target standing as the motion's rest pose does (a T-pose character, a T-pose bind pose).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "smf/data/keypoints/keypoint_skinning.hpp"  // KeypointMatrix
+#include "smf/geom/rotation_between.hpp"
 
 namespace smf {
 
@@ -73,6 +85,36 @@ inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const K
   double before = 1e300, after = 1e300;
   for (int k : {7, 8, 10, 11}) before = std::min(before, first(k, 1)), after = std::min(after, out(0, 3 * k + 1));
   for (int k = 0; k < kNumKeypoints; ++k) out.col(3 * k + 1).array() += before - after;
+  return out;
+}
+
+inline Eigen::MatrixXd fit_keypoints_relative(const Eigen::MatrixXd& S, const KeypointMatrix& source_rest, const KeypointMatrix& target_rest) {
+  if (S.cols() != 3 * kNumKeypoints)
+    throw std::invalid_argument("fit_keypoints_relative: expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
+  if (!S.allFinite() || !source_rest.allFinite() || !target_rest.allFinite())
+    throw std::invalid_argument("fit_keypoints_relative: keypoints hold NaN or Inf");
+  const double source_leg = fit_detail::leg_length(source_rest);
+  const double ratio = source_leg > 1e-9 ? fit_detail::leg_length(target_rest) / source_leg : 1.0;
+  const auto& parent = keypoint_parents();
+  Eigen::MatrixXd out(S.rows(), S.cols());
+  std::array<Eigen::Matrix3d, kNumKeypoints> turn;  // each bone's rotation in this frame
+  for (Eigen::Index t = 0; t < S.rows(); ++t) {
+    KeypointMatrix Q;
+    Q.row(0) = target_rest.row(0) + ratio * (S.block<1, 3>(t, 0) - source_rest.row(0));
+    turn[0].setIdentity();
+    for (int k = 1; k < kNumKeypoints; ++k) {
+      const int p = parent[size_t(k)];
+      const Eigen::Vector3d s0 = (source_rest.row(k) - source_rest.row(p)).transpose();
+      const Eigen::Vector3d s = (S.block<1, 3>(t, 3 * k) - S.block<1, 3>(t, 3 * p)).transpose();
+      const Eigen::Vector3d v0 = (target_rest.row(k) - target_rest.row(p)).transpose();
+      // a zero-length bone, at rest or now, turns with its parent and keeps its length
+      const bool defined = s0.norm() > 1e-9 && s.norm() > 1e-9;
+      turn[size_t(k)] = defined ? rotation_between(s0, s) : turn[size_t(p)];
+      const double stretch = defined ? s.norm() / s0.norm() : 1.0;
+      Q.row(k) = Q.row(p) + stretch * (turn[size_t(k)] * v0).transpose();
+    }
+    for (int k = 0; k < kNumKeypoints; ++k) out.block<1, 3>(t, 3 * k) = Q.row(k);
+  }
   return out;
 }
 
