@@ -1,10 +1,14 @@
 // transfer: animate a target mesh with a keypoint motion through a trained SMF checkpoint.
 //   transfer --checkpoint model.smf --mesh target.obj|.md2 --annotation keypoints.json
 //            --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]
-//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit] [--no-obj] [--preview PNG] --out DIR
+//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit | --fit-relative FRAME] [--no-obj] [--preview PNG] --out DIR
 // --preview writes a contact sheet of 8 evenly spaced frames (front and side views, data/formats/preview.hpp).
 // A 3D motion is first fitted to the target (data/keypoints/fit_motion.hpp: the target's bone lengths, the
-// motion's heading turned to the target's facing); --no-fit plays its keypoints as they are.
+// motion's heading turned to the target's facing); --no-fit plays its keypoints as they are;
+// --fit-relative FRAME turns the target's rest bones as the motion turns its bones away from its
+// frame FRAME, one that stands as the target's rest pose does (CMU clips open with a T-pose:
+// frame 0 for a T-pose character; fit_keypoints_relative): the annotation then need not agree with
+// the mocap skeleton's joints, but a pose of its own in that frame is carried into every frame.
 // writes DIR/frame_0000.obj ... (one per frame, the target's units), DIR/frames.npy
 // (T x V x 3 float32), and DIR/motion.pc2 with DIR/rest.obj: a point cache in the rest OBJ's
 // vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2), and
@@ -55,11 +59,16 @@ int main(int argc, char** argv) {
   double fps = 0;
   int64_t frames = 0, face_chunk = 0;
   bool no_obj = false, no_fit = false;
+  int64_t rest_frame = -1;
   app.add_option("--fps", fps, "resample a BVH motion to this rate")->check(smf_examples::positive());
   app.add_option("--frames", frames, "at most this many frames")->check(smf_examples::positive());
   app.add_option("--face-chunk", face_chunk, "faces per chunk of inference")->check(smf_examples::positive());
   app.add_flag("--no-obj", no_obj, "no OBJ per frame");
   app.add_flag("--no-fit", no_fit, "play a 3D motion's keypoints as they are (not fitted to the target's bones and facing)");
+  app.add_option("--fit-relative", rest_frame,
+                 "FRAME: turn the target's rest bones as the motion turns its own away from its frame FRAME, one that stands as the target does")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes("--no-fit");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::map<std::string, std::string> a = text.given(app);
   const bool write_objs = !no_obj, fit = !no_fit;
@@ -78,6 +87,9 @@ int main(int argc, char** argv) {
     if (motion.dim != config.keypoint_dim)
       throw std::invalid_argument(a["motion"] + ": a " + std::to_string(motion.dim) + "D motion, but " + a["checkpoint"] +
                                   " was trained on " + std::to_string(config.keypoint_dim) + "D keypoints");
+    if (rest_frame >= 0 && (motion.dim != 3 || rest_frame >= motion.num_frames()))
+      throw std::invalid_argument(a["motion"] + ": --fit-relative " + std::to_string(rest_frame) + " needs a 3D motion with that frame (it has " +
+                                  std::to_string(motion.num_frames()) + " frames of " + std::to_string(motion.dim) + "D keypoints)");
     if (motion.keypoints.cols() / motion.dim != config.num_keypoints)
       throw std::invalid_argument(a["motion"] + ": " + std::to_string(motion.keypoints.cols() / motion.dim) + " keypoints, the model takes " +
                                   std::to_string(config.num_keypoints));
@@ -97,7 +109,13 @@ int main(int argc, char** argv) {
     const std::string out = a["out"];
     std::filesystem::create_directories(out);
     const auto& target = inference.target();
-    if (fit && motion.dim == 3) motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
+    if (rest_frame >= 0) {
+      smf::KeypointMatrix rest;
+      for (int k = 0; k < smf::kNumKeypoints; ++k) rest.row(k) = motion.keypoints.block<1, 3>(rest_frame, 3 * k);
+      motion.keypoints = smf::fit_keypoints_relative(motion.keypoints, rest, target.rest_keypoints, true);
+    } else if (fit && motion.dim == 3) {
+      motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
+    }
     smf::NpyFrameSink npy((std::filesystem::path(out) / "frames.npy").string(), motion.num_frames(), target.num_vertices());
     smf::Pc2FrameSink pc2((std::filesystem::path(out) / "motion.pc2").string(), motion.num_frames(), target.num_vertices());
     smf::GlbFrameSink glb((std::filesystem::path(out) / "motion.glb").string(), target.rest.F, motion.num_frames(), target.num_vertices(),

@@ -109,6 +109,15 @@ TEST_CASE("fit_keypoints_relative: the motion itself from its own rest, the targ
   folded.row(21) = folded.row(19);  // the right wrist on the right elbow
   const P22 g = frame(fit_keypoints_relative(as_rows({folded}), source, target), 0);
   CHECK((g.row(21) - g.row(19)).norm() == doctest::Approx((target.row(21) - target.row(19)).norm()));
+  // turned: a motion whose rest pose faces -X walks along its facing; the target (facing +Z) walks along +Z
+  const Eigen::Matrix3d away = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const P22 turned_rest = source * away.transpose();
+  const Eigen::RowVector3d facing = (away * Eigen::Vector3d::UnitZ()).transpose();
+  P22 stepped = turned_rest;
+  stepped.rowwise() += 0.5 * facing;
+  const Eigen::MatrixXd walked = fit_keypoints_relative(as_rows({turned_rest, stepped}), turned_rest, target, true);
+  CHECK((frame(walked, 0) - target).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK((frame(walked, 1).row(0) - target.row(0) - Eigen::RowVector3d(0, 0, 0.5 * ratio)).norm() < 1e-9);
   CHECK_THROWS_WITH_AS(fit_keypoints_relative(Eigen::MatrixXd::Zero(3, 44), source, target), doctest::Contains("66"), std::invalid_argument);
   Eigen::MatrixXd bad = S;
   bad(1, 7) = INFINITY;

@@ -16,15 +16,20 @@
 // vertically so frame 0's lowest foot keypoint stays where the motion had it.
 // Mocap played on a character of other proportions then neither stretches its limbs nor faces away.
 //
-//   fit_keypoints_relative(S, source_rest, target_rest) -> T by 66
+//   fit_keypoints_relative(S, source_rest, target_rest, turn = false) -> T by 66
 //     source_rest  22 by 3 keypoints of the motion's own rest pose (the pose it is measured from)
 //     target_rest  22 by 3 rest keypoints of the target
-// The motion as it moves away from its rest pose: each bone of the keypoint tree turned (minimal
-// rotation) and stretched from its source rest bone to the frame's bone, and the target's rest
-// bone turned and stretched alike; the pelvis moved by the motion's displacement from its rest,
-// scaled by the ratio of the leg lengths. At the source rest pose it is the target's rest pose,
-// whatever the two annotations' conventions; with source_rest == target_rest it is the motion.
-// For a target standing as the motion's rest pose does (a T-pose character, a T-pose bind pose).
+//     turn         true: the motion first turned about Y (around its rest pelvis) from its rest
+//                  pose's facing to the target's
+// The motion as it moves away from its rest pose: the pelvis turned as the motion's hips and spine
+// turn (a full rotation), then down the keypoint tree each bone turned as its parent did and swung
+// (the least rotation) onto the frame's bone, and stretched as the motion's bone stretches; the
+// target's rest bones turned and stretched alike; the pelvis moved by the motion's displacement from its rest,
+// scaled by the ratio of the leg lengths: the character performs the motion from where it stands.
+// At the source rest pose it is the target's rest pose, whatever the two annotations' (or a mocap
+// skeleton's) conventions; with source_rest == target_rest it is the motion.
+// For a target standing as the motion's rest pose does (a T-pose character and a mocap clip's
+// T-pose frame): a pose of the target's own in its rest is carried into every frame.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
@@ -45,6 +50,16 @@ inline double heading(const KeypointMatrix& P, const std::string& what) {
   forward.y() = 0;
   if (forward.norm() < 1e-9) throw std::invalid_argument("fit_keypoints_to_target: " + what + " has no left-right direction on the ground");
   return std::atan2(forward.x(), forward.z());
+}
+// An orthonormal frame (columns) of the pelvis: across the hips (left - right), up the spine
+// orthogonalised, forward; the identity where the hips or the spine have no direction.
+inline Eigen::Matrix3d pelvis_frame(const KeypointMatrix& P) {
+  const Eigen::Vector3d across = (P.row(1) - P.row(2)).transpose(), up = (P.row(3) - P.row(0)).transpose();
+  const Eigen::Vector3d x = across.normalized(), y = (up - up.dot(x) * x).normalized();
+  if (across.norm() < 1e-9 || (up - up.dot(x) * x).norm() < 1e-9) return Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d F;
+  F << x, y, x.cross(y);
+  return F;
 }
 inline double leg_length(const KeypointMatrix& P) {
   return 0.5 * ((P.row(1) - P.row(4)).norm() + (P.row(4) - P.row(7)).norm() + (P.row(2) - P.row(5)).norm() + (P.row(5) - P.row(8)).norm());
@@ -88,30 +103,41 @@ inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const K
   return out;
 }
 
-inline Eigen::MatrixXd fit_keypoints_relative(const Eigen::MatrixXd& S, const KeypointMatrix& source_rest, const KeypointMatrix& target_rest) {
+inline Eigen::MatrixXd fit_keypoints_relative(const Eigen::MatrixXd& S, const KeypointMatrix& source_rest_in, const KeypointMatrix& target_rest,
+                                              bool turn = false) {
   if (S.cols() != 3 * kNumKeypoints)
     throw std::invalid_argument("fit_keypoints_relative: expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
-  if (!S.allFinite() || !source_rest.allFinite() || !target_rest.allFinite())
+  if (!S.allFinite() || !source_rest_in.allFinite() || !target_rest.allFinite())
     throw std::invalid_argument("fit_keypoints_relative: keypoints hold NaN or Inf");
+  const double angle = turn ? fit_detail::heading(target_rest, "the target's rest pose") - fit_detail::heading(source_rest_in, "the motion's rest pose") : 0.0;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::RowVector3d c = source_rest_in.row(0);
+  const KeypointMatrix source_rest = ((source_rest_in.rowwise() - c) * R.transpose()).rowwise() + c;
+  auto keypoint = [&](Eigen::Index t, int k) -> Eigen::RowVector3d { return (S.block<1, 3>(t, 3 * k) - c) * R.transpose() + c; };
   const double source_leg = fit_detail::leg_length(source_rest);
   const double ratio = source_leg > 1e-9 ? fit_detail::leg_length(target_rest) / source_leg : 1.0;
   const auto& parent = keypoint_parents();
   Eigen::MatrixXd out(S.rows(), S.cols());
-  std::array<Eigen::Matrix3d, kNumKeypoints> turn;  // each bone's rotation in this frame
+  std::array<Eigen::Matrix3d, kNumKeypoints> bone_turn;  // each bone's rotation in this frame
+  const Eigen::Matrix3d rest_frame = fit_detail::pelvis_frame(source_rest);
   for (Eigen::Index t = 0; t < S.rows(); ++t) {
+    KeypointMatrix P;
+    for (int k = 0; k < kNumKeypoints; ++k) P.row(k) = keypoint(t, k);
     KeypointMatrix Q;
-    Q.row(0) = target_rest.row(0) + ratio * (S.block<1, 3>(t, 0) - source_rest.row(0));
-    turn[0].setIdentity();
+    Q.row(0) = target_rest.row(0) + ratio * (P.row(0) - source_rest.row(0));
+    bone_turn[0] = fit_detail::pelvis_frame(P) * rest_frame.transpose();  // the hips' and spine's turn, twist included
     for (int k = 1; k < kNumKeypoints; ++k) {
       const int p = parent[size_t(k)];
       const Eigen::Vector3d s0 = (source_rest.row(k) - source_rest.row(p)).transpose();
-      const Eigen::Vector3d s = (S.block<1, 3>(t, 3 * k) - S.block<1, 3>(t, 3 * p)).transpose();
+      const Eigen::Vector3d s = (P.row(k) - P.row(p)).transpose();
       const Eigen::Vector3d v0 = (target_rest.row(k) - target_rest.row(p)).transpose();
-      // a zero-length bone, at rest or now, turns with its parent and keeps its length
+      // the parent's turn, then the least swing that lays the bone along the frame's; a zero-length
+      // bone, at rest or now, turns with its parent and keeps its length
+      const Eigen::Matrix3d& base = bone_turn[size_t(p)];
       const bool defined = s0.norm() > 1e-9 && s.norm() > 1e-9;
-      turn[size_t(k)] = defined ? rotation_between(s0, s) : turn[size_t(p)];
+      bone_turn[size_t(k)] = defined ? Eigen::Matrix3d(rotation_between(base * s0, s) * base) : base;
       const double stretch = defined ? s.norm() / s0.norm() : 1.0;
-      Q.row(k) = Q.row(p) + stretch * (turn[size_t(k)] * v0).transpose();
+      Q.row(k) = Q.row(p) + stretch * (bone_turn[size_t(k)] * v0).transpose();
     }
     for (int k = 0; k < kNumKeypoints; ++k) out.block<1, 3>(t, 3 * k) = Q.row(k);
   }
