@@ -22,8 +22,8 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   int runs = 3, faces = 30000;
   CLI::App app{"Time to generate a character and to animate 1000 frames on it (median of runs).", "bench_data_generate"};
-  app.add_option("RUNS", runs, "runs")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("FACES", faces, "face budget")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("RUNS", runs, "runs")->check(smf_examples::positive())->capture_default_str();
+  app.add_option("FACES", faces, "face budget")->check(smf_examples::positive())->capture_default_str();
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::vector<double> t_char, t_anim, t_motion;
   int got_faces = 0;

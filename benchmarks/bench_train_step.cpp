@@ -40,7 +40,7 @@ static TrainStepCase train_step_case(const SmfConfig& c, int faces) {
 int main(int argc, char** argv) {
   int faces_target = 2000;
   CLI::App app{"One training step (forward, backward, Adam) of the default and fast presets on a torus.", "bench_train_step"};
-  app.add_option("FACES", faces_target, "about this many faces")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("FACES", faces_target, "about this many faces")->check(smf_examples::positive())->capture_default_str();
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   {  // gradient check of one window on a tiny mesh, w.r.t. f_D's first layer and the temporal field
     SmfConfig c = SmfConfig::preset("tiny");

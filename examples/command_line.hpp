@@ -32,19 +32,22 @@ class TextOptions {
   std::map<std::string, std::string> values_;
 };
 
-// A value that must be a number > 0 (CLI::PositiveNumber's message prints the whole double range).
-inline CLI::Validator positive() {
+// A value that must be a number for which ok(value) holds, described as `what` (CLI11's own range
+// checks print the whole double range in their messages).
+inline CLI::Validator number_that(bool (*ok)(double), const std::string& what) {
   return CLI::Validator(
-      [](std::string& v) {
+      [ok, what](std::string& v) {
         try {
           size_t used = 0;
-          if (std::stod(v, &used) > 0 && used == v.size()) return std::string();
+          if (ok(std::stod(v, &used)) && used == v.size()) return std::string();
         } catch (const std::exception&) {
         }
-        return "must be a number > 0, got '" + v + "'";
+        return "must be a number " + what + ", got '" + v + "'";
       },
-      "> 0");
+      what);
 }
+inline CLI::Validator positive() { return number_that([](double x) { return x > 0; }, "> 0"); }
+inline CLI::Validator non_negative() { return number_that([](double x) { return x >= 0; }, ">= 0"); }
 
 // -1: go on; otherwise the exit code.
 inline int parse(CLI::App& app, int argc, char** argv) {

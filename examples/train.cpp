@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   app.add_option("--sw-lr", o.sw_lr, "skinning-weights learning rate");
   app.add_option("--sw-edge-weight", o.sw_edge_weight, "weight of the mean squared edge-vector error in the skinning-weights loss");
   app.add_option("--sw-folds", o.sw_folds, "K >= 2: the training characters' skinning priors cross-fitted over K folds (each from a net that did not see it)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(smf_examples::non_negative());
   app.add_option("--window-count", o.window_count, "windows per sequence and step");
   app.add_option("--warmup-windows", o.warmup_windows, "windows run without gradient before the trained ones");
   app.add_option("--val-every", o.val_every, "steps between validations");

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-fit", no_fit, "play a 3D motion's keypoints as they are (not fitted to the target's bones and facing)");
   app.add_option("--fit-relative", rest_frame,
                  "FRAME: turn the target's rest bones as the motion turns its own away from its frame FRAME, one that stands as the target does")
-      ->check(CLI::NonNegativeNumber)
+      ->check(smf_examples::non_negative())
       ->excludes("--no-fit");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::map<std::string, std::string> a = text.given(app);
