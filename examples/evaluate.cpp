@@ -164,9 +164,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-codes", no_codes, "no Kinetic Codes table");
   app.add_flag("--centred", centred, "frames centred before comparing (placement left out)");
   app.add_flag("--no-cross-fade", no_cross_fade, "temporal windows in one chain");
-  app.add_flag("--fit-motion", fit_motion, "keypoints fitted to the bone lengths of the target's annotated rest keypoints first, as transfer does");
+  CLI::Option* fit_motion_option =
+      app.add_flag("--fit-motion", fit_motion, "keypoints fitted to the bone lengths of the target's annotated rest keypoints first, as transfer does");
   app.add_flag("--fit-relative", fit_relative,
-               "keypoints turned and stretched bone by bone from the motion's rest keypoints onto the target's (fit_keypoints_relative)");
+               "keypoints turned and stretched bone by bone from the motion's rest keypoints onto the target's (fit_keypoints_relative)")
+      ->excludes(fit_motion_option);
   app.add_flag("--keypoints-from-truth", keypoints_from_truth,
                "keypoints extracted from each sequence's truth frames through the target's annotation, not its keypoints.npy");
   app.add_flag("--render", render, "error heat maps of the first sequence of each set (OUT/render/)");
@@ -233,7 +235,6 @@ int main(int argc, char** argv) {
       if (!std::filesystem::is_directory(a["annotations"])) throw std::invalid_argument("--annotations " + a["annotations"] + ": no such folder");
       plan_options.annotations = a["annotations"];
     }
-    if (fit_motion && fit_relative) usage("--fit-motion and --fit-relative exclude each other");
     if (a.count("sets")) {
       if (no_sets) usage("--sets and --no-sets exclude each other");
       const auto ids = split_list(a["sets"]);
@@ -246,6 +247,9 @@ int main(int argc, char** argv) {
     // 2. What is evaluated: the data set's sequences, a generated genus-1 human, the MD2's animations.
     const smf::EvaluationPlan plan = smf::plan_evaluation(loader, plan_options);
     const std::vector<smf::EvaluationJob>& jobs = plan.jobs;
+    if (a.count("annotations"))  // a character missing there keeps its own: say how many were found
+      std::fprintf(stderr, "evaluate: %d characters annotated from %s (the others keep the data set's)\n", plan.annotations_replaced,
+                   a["annotations"].c_str());
     for (smf::Predictor& p : preds) p.model = smf::load_model_checkpoint(p.path);
     for (auto [wanted, b] : {std::pair{skinning, smf::Baseline::keypoint_skinning}, std::pair{skinning_seen, smf::Baseline::keypoint_skinning_seen},
                              std::pair{rest_pose, smf::Baseline::rest_pose}})
@@ -263,6 +267,7 @@ int main(int argc, char** argv) {
       std::vector<smf::PreparedPredictor> runners;
       for (const smf::Predictor& p : preds) runners.push_back(smf::prepare_predictor(p, target, io));
       std::fprintf(stderr, "evaluate: %s (%lld faces) prepared in %.1f s\n", target.name.c_str(), (long long)target.rest.F.rows(), since(t0));
+      const smf::KeypointMatrix target_rest = smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation);  // --fit-*
       for (size_t j = 0; j < jobs.size(); ++j) {
         const smf::EvaluationJob& job = jobs[j];
         if (job.target != int(ti)) continue;
@@ -270,7 +275,6 @@ int main(int argc, char** argv) {
         smf::EvaluationFrames frames = smf::evaluation_frames(plan, loader, job, keypoints_from_truth);
         const std::vector<Eigen::MatrixXd>& gt = frames.truth;
         Eigen::MatrixXd& S = frames.keypoints;
-        const smf::KeypointMatrix target_rest = smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation);
         if (fit_motion) S = smf::fit_keypoints_to_target(S, target_rest, false);  // not turned: the truth keeps the motion's heading
         if (fit_relative) S = smf::fit_keypoints_relative(S, plan.motion_rest[ti], target_rest);
         std::vector<int64_t> shown;  // --render: the first sequence of each set, at 1/3 and 2/3

@@ -110,8 +110,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out);
     const auto& target = inference.target();
     if (rest_frame >= 0) {
-      smf::KeypointMatrix rest;
-      for (int k = 0; k < smf::kNumKeypoints; ++k) rest.row(k) = motion.keypoints.block<1, 3>(rest_frame, 3 * k);
+      const smf::KeypointMatrix rest = smf::keypoint_frame(motion.keypoints, rest_frame);
       motion.keypoints = smf::fit_keypoints_relative(motion.keypoints, rest, target.rest_keypoints, true);
     } else if (fit && motion.dim == 3) {
       motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
@@ -136,11 +135,7 @@ int main(int argc, char** argv) {
       if (write_objs) obj(t, V);
       if (std::find(shown.begin(), shown.end(), t) != shown.end()) {
         shown_frames.push_back(V);
-        if (motion.dim == 3) {
-          Eigen::MatrixXd P(smf::kNumKeypoints, 3);
-          for (int k = 0; k < smf::kNumKeypoints; ++k) P.row(k) = motion.keypoints.block<1, 3>(t, 3 * k) / target.scale;
-          shown_keypoints.push_back(P);
-        }
+        if (motion.dim == 3) shown_keypoints.push_back(smf::keypoint_frame(motion.keypoints, t) / target.scale);
       }
       if ((t + 1) % 32 == 0 || t + 1 == n) std::cerr << "\rtransfer: frame " << t + 1 << " / " << n << std::flush;
     });

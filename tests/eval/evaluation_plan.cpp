@@ -80,6 +80,8 @@ TEST_CASE("evaluation plan: a folder of other annotations makes the targets', th
   write_keypoint_annotation((dir.path / (job.character + ".json")).string(), other);
   o.annotations = dir.path.string();
   const EvaluationPlan swapped = plan_evaluation(loader, o);
+  CHECK(plain.annotations_replaced == 0);
+  CHECK(swapped.annotations_replaced == 1);
   const size_t t = size_t(swapped.jobs.front().target);
   CHECK(swapped.targets[t].annotation.faces[0] == other.faces[0]);
   CHECK((swapped.motion_rest[t] - plain.motion_rest[t]).cwiseAbs().maxCoeff() == 0);  // the motion's own

@@ -56,6 +56,7 @@ struct EvaluationPlan {
   std::vector<EvaluationTarget> targets;            // each character once
   std::vector<KeypointMatrix> motion_rest;          // per target: the rest keypoints in the motions' own
                                                     // annotation (the data set's, the generator's, the MD2's)
+  int annotations_replaced = 0;                     // targets annotated from options.annotations
   std::vector<EvaluationJob> jobs;                  // in set order
   std::vector<Sequence> generated;                  // the generated sequences' truth and keypoints
   std::string md2_path;                             // the MD2 set's character ("" none), its frames and annotation
@@ -106,6 +107,7 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
         const KeypointAnnotation own = loader.annotation(s);
         const std::string other = o.annotations.empty() ? "" : o.annotations + "/" + i.character + ".json";
         const bool replaced = !other.empty() && std::filesystem::is_regular_file(other);
+        plan.annotations_replaced += replaced;
         plan.targets.push_back(make_evaluation_target(loader.root() + "/" + s + "/rest.obj", rest,
                                                       replaced ? read_keypoint_annotation(other, int(rest.F.rows())) : own));
         plan.motion_rest.push_back(keypoint_positions(rest.V, rest.F, own));
@@ -148,8 +150,9 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
     plan.md2 = read_md2(o.md2);
     plan.md2_annotation = read_keypoint_annotation(o.md2_annotation, int(plan.md2.F.rows()));
     const int t = int(plan.targets.size());
-    plan.targets.push_back(make_evaluation_target(o.md2, plan.md2.rest(), plan.md2_annotation));
-    plan.motion_rest.push_back(keypoint_positions(plan.md2.rest().V, plan.md2.F, plan.md2_annotation));
+    const Mesh rest = plan.md2.rest();
+    plan.targets.push_back(make_evaluation_target(o.md2, rest, plan.md2_annotation));
+    plan.motion_rest.push_back(keypoint_positions(rest.V, rest.F, plan.md2_annotation));
     const std::string stem = std::filesystem::path(o.md2).stem().string();
     std::vector<std::string> anims;
     for (const auto& an : plan.md2.animations) anims.push_back(an.name);

@@ -16,6 +16,8 @@
 // vertically so frame 0's lowest foot keypoint stays where the motion had it.
 // Mocap played on a character of other proportions then neither stretches its limbs nor faces away.
 //
+//   keypoint_frame(S, t) -> 22 by 3, frame t of S
+//
 //   fit_keypoints_relative(S, source_rest, target_rest, turn = false) -> T by 66
 //     source_rest  22 by 3 keypoints of the motion's own rest pose (the pose it is measured from)
 //     target_rest  22 by 3 rest keypoints of the target
@@ -42,23 +44,31 @@
 
 namespace smf {
 
+// Frame t of a T by 66 keypoint sequence as 22 by 3 (row k = keypoint k).
+inline KeypointMatrix keypoint_frame(const Eigen::MatrixXd& S, Eigen::Index t) {
+  KeypointMatrix P;
+  for (int k = 0; k < kNumKeypoints; ++k) P.row(k) = S.block<1, 3>(t, 3 * k);
+  return P;
+}
+
 namespace fit_detail {
-// The facing of 22 keypoints (row k = keypoint k) as an angle about Y; throws if undefined.
+// The facing of 22 keypoints (row k = keypoint k) as an angle about Y; throws naming `what` if undefined.
 inline double heading(const KeypointMatrix& P, const std::string& what) {
   const Eigen::Vector3d across = (P.row(1) - P.row(2) + P.row(16) - P.row(17)).transpose();  // left - right
   Eigen::Vector3d forward = across.cross(Eigen::Vector3d::UnitY());
   forward.y() = 0;
-  if (forward.norm() < 1e-9) throw std::invalid_argument("fit_keypoints_to_target: " + what + " has no left-right direction on the ground");
+  if (forward.norm() < 1e-9) throw std::invalid_argument(what + " has no left-right direction on the ground");
   return std::atan2(forward.x(), forward.z());
 }
 // An orthonormal frame (columns) of the pelvis: across the hips (left - right), up the spine
 // orthogonalised, forward; the identity where the hips or the spine have no direction.
 inline Eigen::Matrix3d pelvis_frame(const KeypointMatrix& P) {
   const Eigen::Vector3d across = (P.row(1) - P.row(2)).transpose(), up = (P.row(3) - P.row(0)).transpose();
-  const Eigen::Vector3d x = across.normalized(), y = (up - up.dot(x) * x).normalized();
-  if (across.norm() < 1e-9 || (up - up.dot(x) * x).norm() < 1e-9) return Eigen::Matrix3d::Identity();
+  if (across.norm() < 1e-9) return Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d x = across.normalized(), y = up - up.dot(x) * x;
+  if (y.norm() < 1e-9) return Eigen::Matrix3d::Identity();
   Eigen::Matrix3d F;
-  F << x, y, x.cross(y);
+  F << x, y.normalized(), x.cross(y.normalized());
   return F;
 }
 inline double leg_length(const KeypointMatrix& P) {
@@ -71,13 +81,8 @@ inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const K
     throw std::invalid_argument("fit_keypoints_to_target: expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
   if (S.rows() == 0) return S;
   if (!S.allFinite() || !target_rest.allFinite()) throw std::invalid_argument("fit_keypoints_to_target: keypoints hold NaN or Inf");
-  auto frame = [&](Eigen::Index t) {
-    KeypointMatrix P;
-    for (int k = 0; k < kNumKeypoints; ++k) P.row(k) = S.block<1, 3>(t, 3 * k);
-    return P;
-  };
-  const KeypointMatrix first = frame(0);
-  const double angle = turn ? fit_detail::heading(target_rest, "the target's rest pose") - fit_detail::heading(first, "the motion's frame 0") : 0.0;
+  const KeypointMatrix first = keypoint_frame(S, 0);
+  const double angle = turn ? fit_detail::heading(target_rest, "fit_keypoints_to_target: the target's rest pose") - fit_detail::heading(first, "fit_keypoints_to_target: the motion's frame 0") : 0.0;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const double source_leg = fit_detail::leg_length(first);
   const double ratio = source_leg > 1e-9 ? fit_detail::leg_length(target_rest) / source_leg : 1.0;
@@ -85,7 +90,7 @@ inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const K
   const auto& parent = keypoint_parents();
   Eigen::MatrixXd out(S.rows(), S.cols());
   for (Eigen::Index t = 0; t < S.rows(); ++t) {
-    const KeypointMatrix P = frame(t);
+    const KeypointMatrix P = keypoint_frame(S, t);
     KeypointMatrix Q;
     Q.row(0) = p0 + ratio * ((P.row(0) - p0) * R.transpose());
     for (int k = 1; k < kNumKeypoints; ++k) {
@@ -109,11 +114,12 @@ inline Eigen::MatrixXd fit_keypoints_relative(const Eigen::MatrixXd& S, const Ke
     throw std::invalid_argument("fit_keypoints_relative: expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
   if (!S.allFinite() || !source_rest_in.allFinite() || !target_rest.allFinite())
     throw std::invalid_argument("fit_keypoints_relative: keypoints hold NaN or Inf");
-  const double angle = turn ? fit_detail::heading(target_rest, "the target's rest pose") - fit_detail::heading(source_rest_in, "the motion's rest pose") : 0.0;
+  const double angle = turn ? fit_detail::heading(target_rest, "fit_keypoints_relative: the target's rest pose") -
+                                  fit_detail::heading(source_rest_in, "fit_keypoints_relative: the motion's rest pose") : 0.0;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::RowVector3d c = source_rest_in.row(0);
-  const KeypointMatrix source_rest = ((source_rest_in.rowwise() - c) * R.transpose()).rowwise() + c;
-  auto keypoint = [&](Eigen::Index t, int k) -> Eigen::RowVector3d { return (S.block<1, 3>(t, 3 * k) - c) * R.transpose() + c; };
+  auto turned = [&](const KeypointMatrix& P) -> KeypointMatrix { return ((P.rowwise() - c) * R.transpose()).rowwise() + c; };
+  const KeypointMatrix source_rest = turned(source_rest_in);
   const double source_leg = fit_detail::leg_length(source_rest);
   const double ratio = source_leg > 1e-9 ? fit_detail::leg_length(target_rest) / source_leg : 1.0;
   const auto& parent = keypoint_parents();
@@ -121,8 +127,7 @@ inline Eigen::MatrixXd fit_keypoints_relative(const Eigen::MatrixXd& S, const Ke
   std::array<Eigen::Matrix3d, kNumKeypoints> bone_turn;  // each bone's rotation in this frame
   const Eigen::Matrix3d rest_frame = fit_detail::pelvis_frame(source_rest);
   for (Eigen::Index t = 0; t < S.rows(); ++t) {
-    KeypointMatrix P;
-    for (int k = 0; k < kNumKeypoints; ++k) P.row(k) = keypoint(t, k);
+    const KeypointMatrix P = turned(keypoint_frame(S, t));
     KeypointMatrix Q;
     Q.row(0) = target_rest.row(0) + ratio * (P.row(0) - source_rest.row(0));
     bone_turn[0] = fit_detail::pelvis_frame(P) * rest_frame.transpose();  // the hips' and spine's turn, twist included
