@@ -14,6 +14,12 @@ struct ImplicitBody {
   struct Capsule {  // segment a-b with radius ra at a and rb at b
     Eigen::Vector3d a, b;
     double ra, rb;
+    // A sphere holding the capsule: the field is never below |p - centre| - reach (made by the
+    // constructor; set a, b, ra, rb through it).
+    Eigen::Vector3d centre;
+    double reach;
+    Capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb)
+        : a(a), b(b), ra(ra), rb(rb), centre(0.5 * (a + b)), reach(0.5 * (b - a).norm() + std::max(ra, rb)) {}
   };
   struct Ellipsoid {  // axis-aligned
     Eigen::Vector3d centre, radii;
@@ -31,7 +37,8 @@ struct ImplicitBody {
   double operator()(const Eigen::Vector3d& p) const {
     double d = 1e30;
     for (const auto& e : ellipsoids) d = smooth_min(d, ellipsoid(p, e), blend);
-    for (const auto& c : capsules) d = smooth_min(d, capsule(p, c), blend);
+    for (const auto& c : capsules)
+      if (!beyond_blend(p, c, d)) d = smooth_min(d, capsule(p, c), blend);
     for (const auto& h : holes) {
       const Eigen::Vector3d q = p - h.centre;
       const double dc = (q - q.dot(h.axis) * h.axis).norm() - h.radius;
@@ -78,6 +85,13 @@ struct ImplicitBody {
     box.min().array() -= pad + blend;
     box.max().array() += pad + blend;
     return box;
+  }
+
+  // True when capsule c lies a blend radius beyond the field d at p, so that smooth_min(d, it)
+  // is d exactly (its polynomial term is zero): skipping it changes no bit of the field.
+  bool beyond_blend(const Eigen::Vector3d& p, const Capsule& c, double d) const {
+    const double bound = d + blend * (1 + 1e-6) + c.reach;  // the margin covers rounding
+    return bound <= 0 || (p - c.centre).squaredNorm() >= bound * bound;
   }
 
   static double smooth_min(double a, double b, double k) {
