@@ -18,6 +18,7 @@
 #include "smf/data/dataset/dataset_loader.hpp"
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/data/formats/md2.hpp"
+#include "smf/data/keypoints/keypoint_skinning.hpp"  // KeypointMatrix
 #include "smf/data/synth/character.hpp"
 #include "smf/data/synth/motion.hpp"
 #include "smf/eval/evaluation_sets.hpp"

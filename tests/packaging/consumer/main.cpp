@@ -1,5 +1,9 @@
 // A user's program: one include, one gradient.
+#ifdef SMF_CONSUMER_ONE_LAYER
+#include <smf/tensor.hpp>  // one layer, as a user may include it (the find_package test compiles all of smf)
+#else
 #include <smf/smf.hpp>
+#endif
 #include <cstdio>
 
 int main() {
