@@ -7,6 +7,7 @@
 #include <string>
 
 #include "smf/data/synth/character.hpp"
+#include "smf/data/synth/rest_pose.hpp"
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/primitives.hpp"
@@ -128,6 +129,31 @@ TEST_CASE("auto annotation refuses what is not a standing humanoid, naming the k
   CHECK(sphere.find("keypoint '") != std::string::npos);
   const Mesh ring = torus(0.6, 0.2, 40, 16);
   CHECK(refusal(ring).find("keypoint '") != std::string::npos);
+  // A human lying down (Z up): refused, and told why.
+  const Mesh upright = human(12, 1500).rest;
+  Mesh lying = upright;
+  lying.V = (lying.V * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix().transpose()).eval();
+  const std::string down = refusal(lying);
+  INFO(down);
+  CHECK(down.find("is it lying down? Y must be up") != std::string::npos);
+  CHECK(refusal(upright).empty());
+}
+
+TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming the elbow, not annotated wrongly") {
+  // Idle rest pose 57: the left arm hangs along the body and meets it near the hand. Annotated
+  // anyway (no confidence threshold) its keypoints are 10 cm off on average and up to 26.
+  const Character ch = posed_at_rest(human(57, 2000), sample_rest_pose(BodyKind::Human, 57));
+  AutoAnnotationOptions anyway;
+  anyway.min_confidence = 0;
+  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F, anyway);
+  CHECK(a.confidence[size_t(keypoint_index("left_elbow"))] < 0.5);
+  CHECK(keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation).mean() > 8);
+  const std::string why = refusal(ch.rest);
+  INFO(why);
+  CHECK(why.find("keypoint 'left_elbow': the upper arm found is") != std::string::npos);
+  // Another idle pose whose arms hang free is annotated (seed 58: mean 2.6 cm).
+  const Character free_arms = posed_at_rest(human(58, 2000), sample_rest_pose(BodyKind::Human, 58));
+  check_found(free_arms.rest, character_annotation(free_arms), 3.0, 10.0);
 }
 
 TEST_CASE("auto annotation: bad input is an error, not a crash") {

@@ -419,6 +419,20 @@ TEST_CASE("streaming inference: keypoints in other units than metres are refused
     CHECK_THROWS_WITH_AS(inf.run(g, none.sink()), doctest::Contains("keypoints must be in metres"), std::invalid_argument);
     CHECK(none.frames.empty());
   }
+  // A target lying down (flat along Y) is scaled by its Y extent; the refusal says so.
+  Tensor<double> g = gamma;
+  for (int64_t i = 0; i < g.numel(); ++i) g[i] *= 40;
+  Collect none;
+  try {
+    inf.run(g, none.sink());
+    FAIL("a motion 40 x too large was accepted");
+  } catch (const std::invalid_argument& e) {
+    CHECK(std::string(e.what()).find("lies down") == std::string::npos);  // an upright target: no such hint
+  }
+  Mesh lying = mesh;
+  lying.V.col(1) *= 0.2;
+  StreamingInference<double> flat(model, lying, test::spread_annotation(int(lying.F.rows()), 5));
+  CHECK_THROWS_WITH_AS(flat.run(g, none.sink()), doctest::Contains("if it lies down, rotate it so that Y is up"), std::invalid_argument);
 }
 
 TEST_CASE("streaming inference: an OBJ's annotation means the file's faces, degenerate ones included") {

@@ -1,6 +1,7 @@
 #pragma once
 // A triangle mesh: the one geometry type every layer shares.
 #include <Eigen/Core>
+#include <algorithm>
 
 namespace smf {
 
@@ -17,5 +18,16 @@ template <class Derived>
 double mesh_height(const Eigen::MatrixBase<Derived>& P) {
   return P.rows() == 0 ? 0.0 : P.col(1).maxCoeff() - P.col(1).minCoeff();
 }
+
+// How tall points P (#P by 3) are along Y for their width across X and Z; below kLyingDown a mesh
+// lies down (Z up, as some tools export) rather than stands; 1 for no points or no width.
+template <class Derived>
+double upright_ratio(const Eigen::MatrixBase<Derived>& P) {
+  if (P.rows() == 0) return 1.0;
+  const Eigen::RowVector3d extent = P.colwise().maxCoeff() - P.colwise().minCoeff();
+  const double across = std::max(extent.x(), extent.z());
+  return across > 0 ? extent.y() / across : 1.0;
+}
+constexpr double kLyingDown = 0.5;
 
 }  // namespace smf

@@ -354,10 +354,16 @@ class StreamingInference {
       for (int64_t d = 0; d < s[2]; ++d)
         lo[d] = std::min(lo[d], double(gamma[k * s[2] + d])), hi[d] = std::max(hi[d], double(gamma[k * s[2] + d]));
     const double span = (hi - lo).norm(), factor = span / c.character_height;
-    if (!std::isfinite(span) || factor > 5 || factor < 0.1)
+    if (!std::isfinite(span) || factor > 5 || factor < 0.1) {
+      // A target lying down is scaled by its Y extent: say so.
+      const double upright = upright_ratio(target_.rest.V);
+      const std::string lying = upright < kLyingDown ? "; the target mesh is " + std::to_string(int(std::lround(100 * upright))) +
+                                                           "% as tall along Y as it is wide: if it lies down, rotate it so that Y is up"
+                                                     : "";
       throw std::invalid_argument("StreamingInference: the motion's frame 0 keypoints span " + std::to_string(span) +
                                   " (diagonal), " + std::to_string(factor) + " x the model's " + std::to_string(c.character_height) +
-                                  " m figure: keypoints must be in metres, Y up (a .bvh is scaled to the figure; scale .npy keypoints)");
+                                  " m figure: keypoints must be in metres, Y up (a .bvh is scaled to the figure; scale .npy keypoints)" + lying);
+    }
   }
 
   const SmfModel<T>& model_;

@@ -25,7 +25,8 @@
 //     horizontal slices of the trunk (arms and legs masked out); head above the neck; collars
 //     between neck and shoulders.
 // A keypoint's confidence is the weakest of the cues it rests on (0..1): the crotch's height in
-// the human range, how clearly the feet point one way (facing, left and right), the armpit found.
+// the human range, how clearly the feet point one way (facing, left and right), the armpit found
+// and the upper arm's length.
 // The fractions follow the project's skeleton (data/synth/skeleton.hpp) and were tuned on generated
 // characters of seeds 1-8 (eval/annotation/README.md measures others, genus-1 ones, sydney.md2).
 #include <Eigen/Core>
@@ -85,6 +86,7 @@ namespace auto_annotation_detail {
 constexpr double kHeight = 1.7;       // the working frame's height
 constexpr double kSpineBehind = 0.006;  // the spine lies this far behind the trunk section's centre
 constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
+constexpr double kShortUpperArm = 0.135;  // an upper arm (shoulder to elbow) this short has confidence 0.5
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
 
@@ -163,9 +165,15 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
   const int iHead = 0;
   if (order.size() < 4) throw AutoAnnotationRefused(kLWrist, "fewer than five extremities (a head, two hands, two feet)");
   const int iFa = order[0], iFb = order[1];
-  if (tipy(iFb) > 0.15 * kHeight)
+  if (tipy(iFb) > 0.15 * kHeight) {
+    // A mesh lying down is lower along Y than across: say so (U's unused rows sit inside its box).
+    const double upright = upright_ratio(U);
+    const std::string lying = upright < kLyingDown ? " (the mesh is " + std::to_string(int(std::lround(100 * upright))) +
+                                                         "% as tall along Y as it is wide: is it lying down? Y must be up)"
+                                                   : "";
     throw AutoAnnotationRefused(kLFoot, "two extremities should be feet at the bottom of the mesh; the second lowest is at " +
-                                            std::to_string(int(100 * tipy(iFb) / kHeight)) + "% of the height");
+                                            std::to_string(int(100 * tipy(iFb) / kHeight)) + "% of the height" + lying);
+  }
   if (dist[size_t(iFa)][tip[size_t(iFb)]] < 0.3)
     throw AutoAnnotationRefused(kRFoot, "the two lowest extremities are on one foot: the mesh has one leg");
   // a third low extremity far from both feet is a third leg
@@ -353,6 +361,16 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
     J.row(kLWrist + side) = wrist;
     J.row(kLShoulder + side) = at(t_sh);
     J.row(kLElbow + side) = at(t_w + 0.47 * (t_sh - t_w));
+    // An arm hanging against the trunk, or bent across it, meets it near the hand: the rings then
+    // find the armpit early and shoulder, elbow and wrist run together (upper arms found in idle
+    // poses: 15-33 cm where the annotation held, 8-12 cm where it did not; T-poses 22-30 cm).
+    const double upper_arm = (J.row(kLShoulder + side) - J.row(kLElbow + side)).norm();
+    c_arm[size_t(side)] = std::min(c_arm[size_t(side)], clamp01((upper_arm - kShortUpperArm) / 0.035 + 0.5));
+    if (c_arm[size_t(side)] < opt.min_confidence)
+      throw AutoAnnotationRefused(kLElbow + side, "the upper arm found is " + std::to_string(int(std::lround(100 * upper_arm))) +
+                                                      " cm long at 1.7 m (shoulder to elbow; want " +
+                                                      std::to_string(int(std::lround(100 * kShortUpperArm))) +
+                                                      " cm or more): the arm meets the trunk near the hand, as one hanging against it");
     sh_y += 0.5 * J(kLShoulder + side, 1);
     for (int k : {kLShoulder, kLElbow, kLWrist}) conf[size_t(k + side)] = std::min({c_ext, c_facing, c_arm[size_t(side)]});
   }
