@@ -3,7 +3,7 @@
 //         [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]
 //         [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]
 //         [--no-temporal] [--keypoint-dim 2] [--prior rest|skinning] [--rest-every N] [--seed S]
-//         [--sw-steps N] [--sw-lr LR] [--sw-edge-weight W] [--sw-folds K]
+//         [--sw-steps N] [--sw-lr LR] [--sw-edge-weight W] [--sw-folds K] [--annotation-variants N [--annotation-jitter CM]]
 //   train --plot-log OUT/train_log.csv --png OUT.png     redraws a log's loss curves
 // --config is a JSON file (or inline JSON) of SmfConfig fields over the preset ({"skinning_weights":
 // "learned"} adds the skinning-weights stage, --sw-steps full-batch steps at --sw-lr, its loss the mean
@@ -93,6 +93,12 @@ int main(int argc, char** argv) {
   app.add_option("--sw-steps", o.sw_steps, "skinning-weights full-batch steps");
   app.add_option("--sw-lr", o.sw_lr, "skinning-weights learning rate");
   app.add_option("--sw-edge-weight", o.sw_edge_weight, "weight of the mean squared edge-vector error in the skinning-weights loss");
+  app.add_option("--annotation-variants", o.annotation_variants,
+                 "N: each training character annotated N times more (its keypoints moved by --annotation-jitter, faces chosen again), "
+                 "its sequences again with each: a model that does not depend on where one annotator put the keypoints")
+      ->check(smf_examples::non_negative());
+  app.add_option("--annotation-jitter", o.annotation_jitter, "CM: how far --annotation-variants move each keypoint, per axis at 1.7 m (default 2)")
+      ->check(smf_examples::non_negative());
   app.add_option("--sw-folds", o.sw_folds, "K >= 2: the training characters' skinning priors cross-fitted over K folds (each from a net that did not see it)")
       ->check(smf_examples::non_negative());
   app.add_option("--window-count", o.window_count, "windows per sequence and step");

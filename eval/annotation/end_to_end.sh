@@ -10,12 +10,15 @@
 # meshes through it), the cost of where the keypoints sit apart from their disagreement with the
 # motion's; and turned bone by bone from the motion's rest keypoints onto the annotation's
 # (evaluate --fit-relative, with --annotations), which needs the motion's rest pose.
-#   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR]
+#   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR [NAME=MODEL.smfc ...]]
+#   (further models beside the bundled SMF (3D), each a row of the table)
 #   (defaults build, /work/data/smf_v2 (bodies in the T-pose, which --auto reads: on smf_v4 it
 #   refuses 22 of the 60 humans in idle poses), eval/annotation/end_to_end; about 10 minutes on two cores)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build}" data="${2:-/work/data/smf_v2}" out="${3:-eval/annotation/end_to_end}"
+models=(--model "SMF (3D)=models/smf_3d.smfc")
+for m in "${@:4}"; do models+=(--model "$m"); done
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$out" "$tmp/auto" "$tmp/annotations"
@@ -50,7 +53,7 @@ run() {  # which: exact|auto[_fitted|_own|_relative]
   local which=$1 src="$data" opts=()
   case "$which" in auto_relative) opts=(--annotations "$tmp/annotations") ;; auto*) src="$tmp/auto" ;; esac
   case "$which" in *_fitted) opts=(--fit-motion) ;; *_own) opts=(--keypoints-from-truth) ;; *_relative) opts+=(--fit-relative) ;; esac
-  OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$src" --model "SMF (3D)=models/smf_3d.smfc" --keypoint-skinning \
+  OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$src" "${models[@]}" --keypoint-skinning \
     --no-codes --max-sequences 8 --wks-cache "$tmp/wks_$which" "${opts[@]}" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
   cp "$tmp/$which/metrics.csv" "$out/metrics_$which.csv"
 }

@@ -257,6 +257,36 @@ TEST_CASE("cross-fitted skinning priors: each training character's from a net th
   CHECK_THROWS_WITH_AS(Trainer(c, o).run(), doctest::Contains("began with sw_folds 2, resumed with 3"), std::runtime_error);
 }
 
+TEST_CASE("annotation variants: each training character annotated again, its sequences again in the new keypoints; validation as it was") {
+  const std::string data = blob_dataset("variants", {moving_blob("a", 12, 0.8, 0.2, 1.0, 0.1), moving_blob("b", 12, -0.5, 0.3, 1.0, 0.4)},
+                                        {moving_blob("c", 12, 0.3, 0.4, 2.0, 0.0)});
+  TrainerOptions o = quick_options(data, temp_dir("variants_run"), 0, 0);
+  const Trainer plain(small_config(), o);
+  o.annotation_variants = 2, o.annotation_jitter = 5;
+  const Trainer t(small_config(), o);
+  const TrainingData& d = t.data();
+  REQUIRE(plain.train_set().size() == 2);
+  REQUIRE(t.train_set().size() == 6);
+  CHECK(t.val_motion_set() == plain.val_motion_set());
+  REQUIRE(d.num_characters() == 3);
+  for (size_t j = 2; j < 6; ++j) {
+    const int i = t.train_set()[j];
+    const TrainingSequence& s = d.sequence(i);
+    CHECK(s.character > 0);
+    CHECK(s.name == d.sequence(t.train_set()[(j - 2) / 2]).name);
+    const TrainingCharacter& ch = d.character(s.character);
+    CHECK(ch.annotation.faces != d.character(0).annotation.faces);
+    CHECK((ch.rest_keypoints - d.character(0).rest_keypoints).rowwise().norm().mean() > 0.005);
+    const Eigen::MatrixXd expected = keypoint_sequence(d.frames(i, 0, s.frames), ch.inputs.rest.F, ch.annotation);
+    CHECK((s.keypoints3d - expected).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((s.keypoints3d - d.sequence(t.train_set()[(j - 2) / 2]).keypoints3d).cwiseAbs().maxCoeff() > 1e-3);
+  }
+  o.sw_folds = 2;
+  SmfConfig learned = small_config();
+  learned.deformation_prior = "skinning", learned.skinning_weights = "learned";
+  CHECK_THROWS_WITH_AS(Trainer(learned, o), doctest::Contains("annotation_variants with sw_folds"), std::invalid_argument);
+}
+
 TEST_CASE("a non-finite gradient or loss stops training naming the step and the module; the last checkpoint stays") {
   const std::string data = blob_dataset("nan", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1)}, {});
   SmfConfig c = SmfConfig::preset("tiny");

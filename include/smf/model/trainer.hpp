@@ -63,6 +63,8 @@ struct TrainerOptions {
   int max_val_sequences = 8;           // per validation set, spread over it
   int rest_every = 0;                  // > 0: one motion-field step in rest_every (drawn) trains on a
                                        // character's rest pose held still (TrainingData::rest_window)
+  int annotation_variants = 0;         // > 0: each training character annotated that many times more
+  double annotation_jitter = 2;        // (TrainingData::add_annotation_variants; keypoints moved by this, cm per axis)
   uint64_t seed = 1;
   bool resume = false;
   bool verbose = true;                 // progress lines on stderr
@@ -167,6 +169,8 @@ class Trainer {
     if (options_.out.empty()) throw std::invalid_argument("Trainer: no output folder");
     if (options_.window_count < 1) throw std::invalid_argument("Trainer: window_count must be >= 1");
     if (options_.sw_folds < 0) throw std::invalid_argument("Trainer: sw_folds must be >= 0");
+    if (options_.annotation_variants > 0 && options_.sw_folds >= 2)
+      throw std::invalid_argument("Trainer: annotation_variants with sw_folds would cross-fit a character against its own variants");
     if (options_.sw_folds >= 2 && !model_->skin_weights)
       throw std::invalid_argument("Trainer: sw_folds cross-fits learned skinning weights; this config has none (skinning_weights \"learned\")");
     if (!model_->codes) options_.kc_steps = 0;
@@ -196,6 +200,9 @@ class Trainer {
         all.push_back(s);
       }
     data_ = std::make_unique<TrainingData>(loader_, all, config, options_.out + "/wks_cache");
+    if (options_.annotation_variants > 0)
+      for (int i : data_->add_annotation_variants(train_, options_.annotation_variants, options_.annotation_jitter, options_.seed + 7))
+        train_.push_back(i);
     data_->compute_codes(*model_);
   }
 

@@ -11,6 +11,9 @@
 //                                     streamed from frames.npy (only those rows are read)
 //   data.prior(i, t0, n)              the skinning prior's Jacobians [n, F, 9] of those frames
 //                                     (undefined for the rest prior)
+//   data.add_annotation_variants(sequences, count, sigma_cm, seed)
+//                                     count other annotations of their characters (annotation_jitter.hpp),
+//                                     each a character of its own, and the sequences again with each
 // Every character is scaled to config.character_height (its rest bounding-box height along y),
 // with its frames and keypoints, so the network sees one scale and errors are in the metric's
 // 1.7 m convention. A non-finite frame or keypoint is reported naming the sequence and frame.
@@ -19,6 +22,7 @@
 #include <vector>
 
 #include "smf/data/dataset/dataset_loader.hpp"
+#include "smf/data/keypoints/annotation_jitter.hpp"
 #include "smf/data/keypoints/projection.hpp"
 #include "smf/geom/mesh_hash.hpp"
 #include "smf/geom/wks.hpp"
@@ -32,6 +36,7 @@ struct TrainingCharacter {
   double scale = 1;            // applied to the rest mesh, frames and keypoints
   MeshInputs<float> inputs;    // of the scaled rest mesh
   KeypointMatrix rest_keypoints;   // of the scaled rest mesh (its annotation)
+  KeypointAnnotation annotation;
 };
 
 struct TrainingSequence {
@@ -60,7 +65,7 @@ class TrainingData {
  public:
   TrainingData(const DatasetLoader& loader, const std::vector<std::string>& names, const SmfConfig& config,
                const std::string& wks_cache_dir = "")
-      : loader_(loader), config_(config) {
+      : loader_(loader), config_(config), wks_cache_dir_(wks_cache_dir) {
     std::map<uint64_t, int> by_hash;
     for (const std::string& name : names) {
       const std::string where = loader.root() + "/" + name;
@@ -85,15 +90,49 @@ class TrainingData {
       for (Eigen::Index t = 0; t < S.rows(); ++t)
         if (!S.row(t).allFinite())
           throw std::runtime_error(where + "/keypoints.npy: frame " + std::to_string(t) + " holds NaN or Inf");
-      S *= scale;
-      s.keypoints3d = S;
-      if (config.keypoint_dim == 2) S = project_orthographic(S);
-      if (config.num_keypoints * config.keypoint_dim != S.cols())
-        throw std::runtime_error(where + ": " + std::to_string(S.cols()) + " keypoint values per frame, the model takes " +
-                                 std::to_string(config.motion_dim()));
-      s.gamma = to_tensor<float>(S, {S.rows(), config.num_keypoints, config.keypoint_dim});
+      set_keypoints(s, S * scale, where);
       sequences_.push_back(std::move(s));
     }
+  }
+
+  // count other annotations of the characters of sequences `of` (jittered_annotation, sigma_cm per
+  // axis at 1.7 m; drawn from seed), each a character of its own, and each of those sequences again
+  // with each of them, its keypoints taken from its frames through it: a model trained on them does
+  // not depend on where exactly one annotator put the keypoints. Call before compute_codes.
+  // Returns the new sequences' indices.
+  std::vector<int> add_annotation_variants(const std::vector<int>& of, int count, double sigma_cm, uint64_t seed) {
+    if (count < 0 || !(sigma_cm >= 0) || !std::isfinite(sigma_cm))
+      throw std::invalid_argument("add_annotation_variants: count " + std::to_string(count) + " and sigma " + std::to_string(sigma_cm) +
+                                  " cm must be >= 0");
+    std::mt19937_64 rng(seed);
+    std::map<int, std::vector<int>> variants;  // character -> its variants
+    std::vector<int> added;
+    for (int i : of) {
+      const TrainingSequence s = sequence(i);  // a copy: sequences_ grows
+      const std::string where = loader_.root() + "/" + s.name;
+      auto it = variants.find(s.character);
+      if (it == variants.end()) {
+        it = variants.emplace(s.character, std::vector<int>()).first;
+        const std::string name = character(s.character).name;  // copies: characters_ grows
+        const KeypointAnnotation own = character(s.character).annotation;
+        const Mesh rest = loader_.rest(s.name);
+        const double sigma = sigma_cm / 170 * config_.character_height / character(s.character).scale;  // mesh units
+        for (int v = 0; v < count; ++v) {
+          const KeypointAnnotation a = jittered_annotation(rest.V, rest.F, own, sigma, rng);
+          it->second.push_back(int(characters_.size()));
+          characters_.push_back(make_character(name + "~" + std::to_string(v + 1), rest, a, wks_cache_dir_, where));
+        }
+      }
+      const std::vector<Eigen::MatrixXd> X = frames(i, 0, s.frames);  // scaled
+      for (int c : it->second) {
+        TrainingSequence t;
+        t.name = s.name, t.character = c, t.frames = s.frames;
+        set_keypoints(t, keypoint_sequence(X, character(c).inputs.rest.F, character(c).annotation), where);
+        added.push_back(int(sequences_.size()));
+        sequences_.push_back(std::move(t));
+      }
+    }
+    return added;
   }
 
   int size() const { return int(sequences_.size()); }
@@ -189,6 +228,7 @@ class TrainingData {
     }
     rest.V *= ch.scale;
     ch.rest_keypoints = keypoint_positions(rest, a);
+    ch.annotation = a;
     WksOptions wo;
     wo.k = config_.wks_eigenpairs;
     wo.energies = config_.wks_energies;
@@ -198,8 +238,19 @@ class TrainingData {
     return ch;
   }
 
+  // s's keypoints from S (T by 66, scaled): gamma projected for a 2D model.
+  void set_keypoints(TrainingSequence& s, Eigen::MatrixXd S, const std::string& where) const {
+    s.keypoints3d = S;
+    if (config_.keypoint_dim == 2) S = project_orthographic(S);
+    if (config_.num_keypoints * config_.keypoint_dim != S.cols())
+      throw std::runtime_error(where + ": " + std::to_string(S.cols()) + " keypoint values per frame, the model takes " +
+                               std::to_string(config_.motion_dim()));
+    s.gamma = to_tensor<float>(S, {S.rows(), config_.num_keypoints, config_.keypoint_dim});
+  }
+
   DatasetLoader loader_;
   SmfConfig config_;
+  std::string wks_cache_dir_;
   std::vector<TrainingCharacter> characters_;
   std::vector<TrainingSequence> sequences_;
 };
