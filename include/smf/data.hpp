@@ -15,6 +15,7 @@
 #ifdef SMF_HAVE_ASSIMP
 #include "smf/data/formats/assimp_scene.hpp"
 #endif
+#include "smf/data/keypoints/annotation_jitter.hpp"
 #include "smf/data/keypoints/annotation_transfer.hpp"
 #include "smf/data/keypoints/auto_annotation.hpp"
 #include "smf/data/keypoints/bvh_keypoints.hpp"
