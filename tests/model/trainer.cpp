@@ -281,7 +281,12 @@ TEST_CASE("annotation variants: each training character annotated again, its seq
     CHECK((s.keypoints3d - expected).cwiseAbs().maxCoeff() < 1e-12);
     CHECK((s.keypoints3d - d.sequence(t.train_set()[(j - 2) / 2]).keypoints3d).cwiseAbs().maxCoeff() > 1e-3);
   }
-  o.sw_folds = 2;
+  // Resumed with other variants: refused, naming both.
+  o.steps = 1;
+  Trainer(small_config(), o).run();
+  o.resume = true, o.annotation_variants = 1;
+  CHECK_THROWS_WITH_AS(Trainer(small_config(), o).run(), doctest::Contains("began with annotation_variants 2"), std::runtime_error);
+  o.resume = false, o.sw_folds = 2;
   SmfConfig learned = small_config();
   learned.deformation_prior = "skinning", learned.skinning_weights = "learned";
   CHECK_THROWS_WITH_AS(Trainer(learned, o), doctest::Contains("annotation_variants with sw_folds"), std::invalid_argument);

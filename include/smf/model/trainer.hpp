@@ -7,6 +7,8 @@
 // squared vertex error (cm^2) and, as val_*_cm, its root. It takes no step of the step count and
 // is checkpointed at its end (a minute or two): a run stopped inside it starts afresh. With
 // sw_folds >= 2 the training characters' priors are cross-fitted (cross_fit_skinning_weights).
+// With annotation_variants > 0 every training character is annotated that many times more and its
+// sequences are trained again in those keypoints (TrainingData::add_annotation_variants).
 // Stage 1 trains the Kinetic Codes alone on the training sequences' keypoints (random crops of up
 // to kc_chunk frames, kc_batch per step), validated on the held-out sequences. Stage 2 freezes
 // them, caches every sequence's codes, and trains PointNet + f_D + the temporal module end to end
@@ -237,6 +239,12 @@ class Trainer {
       if (st.value("sw_folds", 0) != options_.sw_folds)
         throw std::runtime_error(checkpoint_path() + ": the run began with sw_folds " + std::to_string(st.value("sw_folds", 0)) +
                                  ", resumed with " + std::to_string(options_.sw_folds));
+      const int variants = st.value("annotation_variants", 0);
+      const double jitter = st.value("annotation_jitter", options_.annotation_jitter);
+      if (variants != options_.annotation_variants || (variants > 0 && jitter != options_.annotation_jitter))
+        throw std::runtime_error(checkpoint_path() + ": the run began with annotation_variants " + std::to_string(variants) + " (jitter " +
+                                 std::to_string(jitter) + " cm), resumed with " + std::to_string(options_.annotation_variants) + " (" +
+                                 std::to_string(options_.annotation_jitter) + " cm)");
       data_->apply_skinning_weights(*model_);
       if (model_->skin_weights) cross_fit_skinning_weights(true);
     } else if (model_->skin_weights) {
@@ -566,7 +574,8 @@ class Trainer {
                                {"loss_sum", loss_sum}, {"loss_count", loss_count},
                                {"kc_steps", options_.kc_steps}, {"steps", options_.steps},
                                {"window_count", options_.window_count}, {"rest_every", options_.rest_every},
-                               {"sw_folds", options_.sw_folds}, {"log", log}};
+                               {"sw_folds", options_.sw_folds}, {"annotation_variants", options_.annotation_variants},
+                               {"annotation_jitter", options_.annotation_jitter}, {"log", log}};
     save_model_checkpoint(checkpoint_path(), *model_, st, adam);
   }
 
