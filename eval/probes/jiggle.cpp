@@ -89,9 +89,10 @@ int main(int argc, char** argv) {
   po.max_sequences = 8;
   po.sets.erase("md2");
   const EvaluationPlan plan = plan_evaluation(loader, po);
+  const double fps = loader.meta(plan.info.begin()->first).value("fps", 30.0);  // the data set's (evaluate generates S4 at it)
   for (const EvaluationJob& job : plan.jobs) {
     const EvaluationTarget& t = plan.targets[size_t(job.target)];
-    test.push_back(clip_of(prepare_predictor(p, t, io), t, evaluation_frames(plan, loader, job), job.set, 30.0));
+    test.push_back(clip_of(prepare_predictor(p, t, io), t, evaluation_frames(plan, loader, job), job.set, fps));
   }
   std::fprintf(stderr, "%zu fitting clips, %zu test clips\n", fit.size(), test.size());
 
