@@ -1,4 +1,5 @@
-// How much of a generated human's extremities decimation wears away: make_character at several
+// How much of a generated human's extremities decimation gives up (it wore them away before the
+// lost-extent bound of geom/decimate.hpp, eval/probes/README.md): make_character at several
 // face counts (seed 1's x and y extents), and the bodies of human seeds 1-8 meshed at a grid of
 // 1.2% of their height (as make_character meshes them, unrotated) then decimated to 1500 faces:
 // the extent lost at each of the four extremes (x min/max: the hands; y min/max: soles, crown),

@@ -62,8 +62,8 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
     Eigen::Index worst = 0;
     e.maxCoeff(&worst);
     INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff() << " cm at " << keypoint_names()[size_t(worst)]);
-    CHECK(e.mean() <= 3.5);      // measured 3.3
-    CHECK(e.maxCoeff() <= 9.0);  // measured 8.4 (the head)
+    CHECK(e.mean() <= 4.0);      // measured 3.7 (3.3 before decimation kept the hands)
+    CHECK(e.maxCoeff() <= 9.5);  // measured 9.2 (the right wrist)
     for (int k = 0; k < kNumKeypoints; ++k) CHECK(t.confidence[size_t(k)] >= 0.5);
     // left is +X on the generated characters: every left keypoint lies left of its right twin
     const Eigen::MatrixXd P = keypoint_positions(dst.mesh, t.annotation);
@@ -82,8 +82,8 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
     const AnnotationTransfer t = propagate(src, m);
     const Eigen::ArrayXd e = errors_cm(dst, m, t.annotation);
     INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
-    CHECK(e.mean() <= 3.5);      // measured 3.3
-    CHECK(e.maxCoeff() <= 9.0);  // measured 8.4
+    CHECK(e.mean() <= 4.0);      // measured 3.7
+    CHECK(e.maxCoeff() <= 9.5);  // measured 9.2
     const Eigen::MatrixXd P = keypoint_positions(m, t.annotation);
     CHECK(P(16, 0) < P(17, 0));  // left shoulder at -X now
     CHECK(P(1, 0) < P(2, 0));    // left hip
@@ -92,13 +92,15 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
 
 TEST_CASE("annotation transfer: a genus-1 target, and a quadruped to a quadruped") {
   SUBCASE("genus 1") {
-    // a heavy build worn down by decimation: its right hip is refused (11 cm off); forced here
     const Annotated src = generated(BodyKind::Human, 9, 1500), dst = generated(BodyKind::HumanWithHole, 10, 2000);
-    const AnnotationTransfer t = propagate(src, dst.mesh, 0);
+    const AnnotationTransfer t = propagate(src, dst.mesh);
     const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);
     INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
-    CHECK(e.mean() <= 5.5);  // measured 4.7 (front and back swapped: 40)
-    CHECK(t.confidence[2] < 0.5);  // right_hip, 11 cm off
+    CHECK(e.mean() <= 4.5);  // measured 4.0 (front and back swapped: 40)
+    // the least confident keypoint is the one furthest off (right_hip, 9.3 cm, confidence 0.66)
+    Eigen::Index worst = 0;
+    e.maxCoeff(&worst);
+    CHECK(std::min_element(t.confidence.begin(), t.confidence.end()) - t.confidence.begin() == worst);
     CHECK(std::abs(t.heading_degrees) < 10);
   }
   SUBCASE("quadruped") {

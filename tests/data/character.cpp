@@ -64,8 +64,21 @@ TEST_CASE("make_character: the same seed gives the same character with every com
   const Character ch = make_character(sample_body_shape(BodyKind::Human, 3), {1500, 3, true});
   REQUIRE(ch.rest.num_vertices() == 752);
   const std::pair<double, double> sums = smf::test::vertex_sums(ch.rest.V);
-  CHECK(sums.first == doctest::Approx(692.534570898).epsilon(1e-10));
-  CHECK(sums.second == doctest::Approx(260594.681707030).epsilon(1e-10));
+  CHECK(sums.first == doctest::Approx(739.995796807).epsilon(1e-10));
+  CHECK(sums.second == doctest::Approx(283715.913703191).epsilon(1e-10));
+}
+
+TEST_CASE("make_character: a coarse character keeps its hands, feet and crown") {
+  // Decimation once wore thin parts away below ~2000 faces: seed 1 at 1200 faces had 17 cm of its
+  // left hand gone and the soles 4 cm up (eval/probes/decimation_tips.cpp).
+  for (int seed : {1, 4, 8}) {
+    const BodyShape s = sample_body_shape(BodyKind::Human, uint64_t(seed));
+    const Mesh fine = make_character(s, {6000, uint64_t(seed), false}).rest, coarse = make_character(s, {1200, uint64_t(seed), false}).rest;
+    const Eigen::RowVector3d lost_min = coarse.V.colwise().minCoeff() - fine.V.colwise().minCoeff();
+    const Eigen::RowVector3d lost_max = fine.V.colwise().maxCoeff() - coarse.V.colwise().maxCoeff();
+    INFO("seed " << seed << ": lost at the minima " << lost_min << ", at the maxima " << lost_max << " m");
+    CHECK(std::max(lost_min.maxCoeff(), lost_max.maxCoeff()) < 0.015 * s.height / 1.7);
+  }
 }
 
 TEST_CASE("skinning weights follow the bones") {

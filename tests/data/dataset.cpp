@@ -64,8 +64,8 @@ TEST_CASE("make_dataset: splits, byte-identical per seed, streamed back by the l
   const Mesh first = read_obj((a.path / "c0_human-kicks" / "rest.obj").string());
   REQUIRE(first.num_vertices() == 395);
   const std::pair<double, double> sums = smf::test::vertex_sums(first.V);
-  CHECK(sums.first == doctest::Approx(339.359244379).epsilon(1e-10));
-  CHECK(sums.second == doctest::Approx(68052.763580853).epsilon(1e-10));
+  CHECK(sums.first == doctest::Approx(368.277801675).epsilon(1e-10));
+  CHECK(sums.second == doctest::Approx(74568.796337999).epsilon(1e-10));
 
   DatasetLoader loader(a.path.string());
   for (const std::string by : {"motion", "character"}) {

@@ -1,7 +1,9 @@
 #pragma once
 // Edge-collapse decimation of a closed manifold mesh, cheapest edges first: cost = quadric error
-// of the collapsed point (Garland-Heckbert, unit face planes: keeps tips and thin parts) plus a
-// randomly weighted squared length (keeps triangles regular, and varies the triangulation).
+// of the collapsed point (Garland-Heckbert, unit face planes) plus a randomly weighted squared
+// length (keeps triangles regular, and varies the triangulation). A collapse may not give up more
+// than a bound of the surface's extent (the input vertices merged into its two ends, their
+// distance to the faces around the new point), which keeps tips and thin parts.
 // A collapse is done only when it keeps the mesh manifold (the link condition), flips no face
 // and makes none degenerate, so a watertight manifold input stays one. Randomizing the order
 // gives irregular, per-character triangulations.
@@ -11,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <queue>
 #include <stdexcept>
 #include <vector>
@@ -18,6 +21,7 @@
 #include "smf/io/rng.hpp"
 #include "smf/geom/mesh.hpp"
 #include "smf/geom/mesh_of_faces.hpp"
+#include "smf/geom/point_triangle_distance.hpp"
 
 namespace smf {
 
@@ -57,6 +61,31 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
     const Eigen::Vector4d h(p.x(), p.y(), p.z(), 1.0);
     return std::max(0.0, h.dot((Q[size_t(a)] + Q[size_t(b)]) * h));
   };
+  // The input vertices each vertex stands for, and the largest squared distance of those of a
+  // and b to the faces around p after collapsing (a, b) to p: the extent the collapse gives up.
+  std::vector<std::vector<int>> members(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v) members[size_t(v)] = {v};
+  auto lost_extent = [&](int a, int b, const Eigen::Vector3d& p) {
+    std::vector<std::array<Eigen::Vector3d, 3>> around;
+    for (int v : {a, b})
+      for (int f : vf[size_t(v)]) {
+        if (!face_alive[size_t(f)]) continue;
+        const auto& t = F[size_t(f)];
+        if (std::count(t.begin(), t.end(), a) && std::count(t.begin(), t.end(), b)) continue;  // removed by the collapse
+        std::array<Eigen::Vector3d, 3> q;
+        for (int c = 0; c < 3; ++c) q[size_t(c)] = t[size_t(c)] == a || t[size_t(c)] == b ? p : X[size_t(t[size_t(c)])];
+        around.push_back(q);
+      }
+    double worst = 0;
+    for (int v : {a, b})
+      for (int m : members[size_t(v)]) {
+        const Eigen::Vector3d x = mesh.V.row(m).transpose();
+        double best = (x - p).squaredNorm();
+        for (const auto& q : around) best = std::min(best, point_triangle_squared_distance(x, q[0], q[1], q[2]));
+        worst = std::max(worst, best);
+      }
+    return worst;
+  };
   Rng rng(seed);
   struct Item {
     double cost;
@@ -78,10 +107,16 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
     }
   };
   // Quality thresholds, relaxed pass by pass when the strict ones stall above the target:
-  // minimum cosine between a face's normal before and after, minimum area / longest edge^2.
-  const double min_cos[3] = {0.5, 0.2, 0.0}, min_shape[3] = {0.05, 0.02, 0.005};
+  // minimum cosine between a face's normal before and after, minimum area / longest edge^2, and
+  // the most extent a collapse may give up (of the mesh's largest side). Without the last, a thin
+  // part's tip is among the cheapest collapses once the mesh is coarse (its few unit planes cost
+  // little) and hands and feet wear away: 2.6 cm of each extremity of a 1.7 m human at 1500 faces
+  // on average, 8.6 at worst (eval/probes/decimation_tips.cpp; with it 0.1 and 0.7).
+  const double min_cos[4] = {0.5, 0.2, 0.0, 0.0}, min_shape[4] = {0.05, 0.02, 0.005, 0.005};
+  const double size = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).maxCoeff();
+  const double max_extent[4] = {0.005 * size, 0.01 * size, 0.02 * size, std::numeric_limits<double>::infinity()};
   int faces_left = nf;
-  for (int pass = 0; pass < 3 && faces_left > target_faces; ++pass) {
+  for (int pass = 0; pass < 4 && faces_left > target_faces; ++pass) {
   heap = {};
   for (int v = 0; v < nv; ++v)
     if (vert_alive[size_t(v)]) push_edges_of(v);
@@ -144,7 +179,7 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
         if (l1 < min_shape[pass] * e2) ok = false;
       }
     }
-    if (!ok) continue;
+    if (!ok || lost_extent(a, b, p) > max_extent[pass] * max_extent[pass]) continue;
     // Collapse b into a.
     for (int f : shared) face_alive[size_t(f)] = 0;
     faces_left -= 2;
@@ -156,6 +191,7 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
     }
     vert_alive[size_t(b)] = 0;
     Q[size_t(a)] += Q[size_t(b)];
+    members[size_t(a)].insert(members[size_t(a)].end(), members[size_t(b)].begin(), members[size_t(b)].end());
     X[size_t(a)] = p;
     vf[size_t(a)].erase(std::remove_if(vf[size_t(a)].begin(), vf[size_t(a)].end(), [&](int f) { return !face_alive[size_t(f)]; }),
                         vf[size_t(a)].end());

@@ -50,8 +50,9 @@ namespace smf {
 // Thrown when the mesh cannot be read as a humanoid; `keypoint` is the one that failed.
 struct AutoAnnotationRefused : std::runtime_error {
   int keypoint;
-  AutoAnnotationRefused(int k, const std::string& why)
-      : std::runtime_error("cannot annotate as a humanoid: keypoint '" + keypoint_names()[size_t(k)] + "': " + why), keypoint(k) {}
+  std::string why;
+  AutoAnnotationRefused(int k, const std::string& why_)
+      : std::runtime_error("cannot annotate as a humanoid: keypoint '" + keypoint_names()[size_t(k)] + "': " + why_), keypoint(k), why(why_) {}
 };
 
 // What the landmarks measured, in the working frame (1.7 m tall, soles at y = 0, metres), for
@@ -98,12 +99,28 @@ std::vector<char> face_mask(const Eigen::MatrixXi& F, Pred pred) {
   return m;
 }
 
+inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt);
+
 }  // namespace auto_annotation_detail
 
 // V  #V by 3 vertices (Y up, standing), F  #F by 3 faces
 inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                              const AutoAnnotationOptions& opt = {}) {
-  using namespace auto_annotation_detail;
+  try {
+    return auto_annotation_detail::annotate_standing(V, F, opt);
+  } catch (const AutoAnnotationRefused& e) {
+    // A mesh lying down (Z up, as some tools export) fails wherever its extremities first look
+    // wrong: every refusal of one says why.
+    const double upright = upright_ratio(V);
+    if (upright >= kLyingDown) throw;
+    throw AutoAnnotationRefused(e.keypoint, e.why + " (the mesh is " + std::to_string(int(std::lround(100 * upright))) +
+                                                "% as tall along Y as it is wide: is it lying down? Y must be up)");
+  }
+}
+
+namespace auto_annotation_detail {
+
+inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt) {
   const int nv = int(V.rows());
   if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument("auto_annotate_humanoid: V and F must have 3 columns");
   if (F.rows() < 20) throw std::invalid_argument("auto_annotate_humanoid: the mesh has " + std::to_string(F.rows()) + " faces; too few for a body");
@@ -165,15 +182,9 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
   const int iHead = 0;
   if (order.size() < 4) throw AutoAnnotationRefused(kLWrist, "fewer than five extremities (a head, two hands, two feet)");
   const int iFa = order[0], iFb = order[1];
-  if (tipy(iFb) > 0.15 * kHeight) {
-    // A mesh lying down is lower along Y than across: say so (U's unused rows sit inside its box).
-    const double upright = upright_ratio(U);
-    const std::string lying = upright < kLyingDown ? " (the mesh is " + std::to_string(int(std::lround(100 * upright))) +
-                                                         "% as tall along Y as it is wide: is it lying down? Y must be up)"
-                                                   : "";
+  if (tipy(iFb) > 0.15 * kHeight)
     throw AutoAnnotationRefused(kLFoot, "two extremities should be feet at the bottom of the mesh; the second lowest is at " +
-                                            std::to_string(int(100 * tipy(iFb) / kHeight)) + "% of the height" + lying);
-  }
+                                            std::to_string(int(100 * tipy(iFb) / kHeight)) + "% of the height");
   if (dist[size_t(iFa)][tip[size_t(iFb)]] < 0.3)
     throw AutoAnnotationRefused(kRFoot, "the two lowest extremities are on one foot: the mesh has one leg");
   // a third low extremity far from both feet is a third leg
@@ -417,5 +428,7 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
   out.annotation = annotation_from_joints(V, F, out.joints, radii);
   return out;
 }
+
+}  // namespace auto_annotation_detail
 
 }  // namespace smf
