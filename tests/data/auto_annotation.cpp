@@ -156,6 +156,20 @@ TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming 
   check_found(free_arms.rest, character_annotation(free_arms), 3.0, 10.0);
 }
 
+TEST_CASE("auto annotation: an arm lost before its shoulder is refused, naming the elbow") {
+  // Idle rest pose 107: the right forearm held forward; the rings from the finger tip lose the arm
+  // and find its upper arm half as long as the left's. Annotated anyway: the right elbow 28 cm off.
+  const Character ch = posed_at_rest(human(107, 2000), sample_rest_pose(BodyKind::Human, 107));
+  AutoAnnotationOptions anyway;
+  anyway.min_confidence = 0;
+  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F, anyway);
+  CHECK(a.confidence[size_t(keypoint_index("right_elbow"))] < 0.5);
+  CHECK(keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation).maxCoeff() > 20);
+  const std::string why = refusal(ch.rest);
+  INFO(why);
+  CHECK(why.find("keypoint 'right_elbow': the upper arm found is 14 cm long at 1.7 m, the other 29 cm") != std::string::npos);
+}
+
 TEST_CASE("auto annotation: bad input is an error, not a crash") {
   Mesh m = icosphere(1);
   CHECK_THROWS_AS(auto_annotate_humanoid(m.V, Eigen::MatrixXi(0, 3)), std::invalid_argument);

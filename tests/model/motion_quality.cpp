@@ -136,9 +136,10 @@ TEST_CASE("motion quality: on an unseen character and motion the bundled 3D mode
   }
 }
 
-// Measured with the models of 2026-12-22 (a quarter of the correction): punches 0.846, arm raises
-// 0.255 cm against keypoint skinning's 0.907 / 0.258 (a 1% margin there); the models of 2026-12-18
-// failed it (arm raises 0.317).
+// Measured with the models of 2026-12-24 (trained on characters whose hands decimation kept):
+// punches 0.865, arm raises 0.207 cm against keypoint skinning's 0.870 / 0.226 (a 0.5% margin on
+// punches); those of 2026-12-22 0.846 / 0.255 against 0.907 / 0.258 (on the character of the
+// generator of then); those of 2026-12-18 failed it (arm raises 0.317).
 TEST_CASE("motion quality: on an unseen character's held-out motions the bundled 3D model beats keypoint skinning") {
   double model = 0, skinned = 0;
   for (const HeldOutErrors& e : held_out_errors()) {

@@ -88,6 +88,7 @@ constexpr double kHeight = 1.7;       // the working frame's height
 constexpr double kSpineBehind = 0.006;  // the spine lies this far behind the trunk section's centre
 constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
 constexpr double kShortUpperArm = 0.135;  // an upper arm (shoulder to elbow) this short has confidence 0.5
+constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other's length has confidence 0.5
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
 
@@ -410,6 +411,17 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   }
   const double c_trunk = std::min({c_ext, c_crotch, c_arm[0], c_arm[1]});
   for (int k : {kSpine1, kSpine2, kSpine3, kNeck, kHead, kLCollar, kRCollar}) conf[size_t(k)] = c_trunk;
+  // The two upper arms are about as long: a ring walk that lost one arm (a forearm held forward)
+  // finds it short, though not below kShortUpperArm (idle poses of seeds 41-80: where the
+  // annotation held the shorter at 0.83-0.99 of the other, where it did not 0.25-0.39).
+  const double upper[2] = {(J.row(kLShoulder) - J.row(kLElbow)).norm(), (J.row(kRShoulder) - J.row(kRElbow)).norm()};
+  const int shorter = upper[0] < upper[1] ? 0 : 1;
+  const double c_sym = clamp01((upper[shorter] / upper[1 - shorter] - kArmSymmetry) / 0.2 + 0.5);
+  for (int k : {kLShoulder, kLElbow, kLWrist}) conf[size_t(k + shorter)] = std::min(conf[size_t(k + shorter)], c_sym);
+  if (c_sym < opt.min_confidence)
+    throw AutoAnnotationRefused(kLElbow + shorter, "the upper arm found is " + std::to_string(int(std::lround(100 * upper[shorter]))) +
+                                                       " cm long at 1.7 m, the other " + std::to_string(int(std::lround(100 * upper[1 - shorter]))) +
+                                                       " cm: the rings from the finger tip lost this arm before its shoulder");
 
   // --- back to mesh coordinates; the keypoint faces.
   tr.joints = J;
