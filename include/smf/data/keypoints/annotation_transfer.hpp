@@ -315,8 +315,8 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   // among turns that fit within 15% of the best, one pointing the source's front away from the
   // target's is not taken (a human's front and back fit about equally well, 4-8% apart, a
   // quadruped's head and tail 25%; the toes tell a human's apart): the front of each mesh along
-  // its footprint's minor axis, where the toes tell (|reach| > 3 cm: generated humans 5-16 cm,
-  // 1.4 cm where decimation wore the feet to points)
+  // its footprint's minor axis, where the toes tell (|reach| > 3 cm: generated humans 5-16 cm;
+  // 1.4 cm on one whose feet decimation wore to points, before it kept them)
   auto front = [](const Working& W, double a) {
     const Eigen::RowVector3d minor = (turn(a + 0.5 * M_PI) * Eigen::Vector3d::UnitX()).transpose();
     const double t = toes_along(W.U, W.F, W.area, minor);
