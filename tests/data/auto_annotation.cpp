@@ -45,6 +45,13 @@ void check_found(const Mesh& m, const KeypointAnnotation& exact, double mean_cm,
   for (int k = 0; k < kNumKeypoints; ++k) CHECK(a.confidence[size_t(k)] >= 0.5);
 }
 
+// Annotated with no confidence threshold: what a refused mesh would have been given.
+AutoAnnotation forced(const Mesh& m) {
+  AutoAnnotationOptions anyway;
+  anyway.min_confidence = 0;
+  return auto_annotate_humanoid(m.V, m.F, anyway);
+}
+
 std::string refusal(const Mesh& m) {
   try {
     auto_annotate_humanoid(m.V, m.F);
@@ -143,9 +150,7 @@ TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming 
   // Idle rest pose 57: the left arm hangs along the body and meets it near the hand. Annotated
   // anyway (no confidence threshold) its keypoints are 10 cm off on average and up to 26.
   const Character ch = posed_at_rest(human(57, 2000), sample_rest_pose(BodyKind::Human, 57));
-  AutoAnnotationOptions anyway;
-  anyway.min_confidence = 0;
-  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F, anyway);
+  const AutoAnnotation a = forced(ch.rest);
   CHECK(a.confidence[size_t(keypoint_index("left_elbow"))] < 0.5);
   CHECK(keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation).mean() > 8);
   const std::string why = refusal(ch.rest);
@@ -160,9 +165,7 @@ TEST_CASE("auto annotation: an arm lost before its shoulder is refused, naming t
   // Idle rest pose 107: the right forearm held forward; the rings from the finger tip lose the arm
   // and find its upper arm half as long as the left's. Annotated anyway: the right elbow 28 cm off.
   const Character ch = posed_at_rest(human(107, 2000), sample_rest_pose(BodyKind::Human, 107));
-  AutoAnnotationOptions anyway;
-  anyway.min_confidence = 0;
-  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F, anyway);
+  const AutoAnnotation a = forced(ch.rest);
   CHECK(a.confidence[size_t(keypoint_index("right_elbow"))] < 0.5);
   CHECK(keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation).maxCoeff() > 20);
   const std::string why = refusal(ch.rest);

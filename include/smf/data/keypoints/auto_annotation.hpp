@@ -322,7 +322,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
 
   // --- 4. arms: rings at distance t from the finger tip.
   double sh_y = 0;
-  std::array<double, 2> c_arm{};
+  std::array<double, 2> c_arm{}, upper_arm{};  // upper_arm: shoulder to elbow
   for (int side = 0; side < 2; ++side) {
     const Eigen::VectorXd& d = side == 0 ? dLH : dRH;
     const double step = 0.01;
@@ -376,10 +376,10 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     // An arm hanging against the trunk, or bent across it, meets it near the hand: the rings then
     // find the armpit early and shoulder, elbow and wrist run together (upper arms found in idle
     // poses: 15-33 cm where the annotation held, 8-12 cm where it did not; T-poses 22-30 cm).
-    const double upper_arm = (J.row(kLShoulder + side) - J.row(kLElbow + side)).norm();
-    c_arm[size_t(side)] = std::min(c_arm[size_t(side)], clamp01((upper_arm - kShortUpperArm) / 0.035 + 0.5));
+    const double upper = upper_arm[size_t(side)] = (J.row(kLShoulder + side) - J.row(kLElbow + side)).norm();
+    c_arm[size_t(side)] = std::min(c_arm[size_t(side)], clamp01((upper - kShortUpperArm) / 0.035 + 0.5));
     if (c_arm[size_t(side)] < opt.min_confidence)
-      throw AutoAnnotationRefused(kLElbow + side, "the upper arm found is " + std::to_string(int(std::lround(100 * upper_arm))) +
+      throw AutoAnnotationRefused(kLElbow + side, "the upper arm found is " + std::to_string(int(std::lround(100 * upper))) +
                                                       " cm long at 1.7 m (shoulder to elbow; want " +
                                                       std::to_string(int(std::lround(100 * kShortUpperArm))) +
                                                       " cm or more): the arm meets the trunk near the hand, as one hanging against it");
@@ -414,13 +414,13 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   // The two upper arms are about as long: a ring walk that lost one arm (a forearm held forward)
   // finds it short, though not below kShortUpperArm (idle poses of seeds 41-80: where the
   // annotation held the shorter at 0.83-0.99 of the other, where it did not 0.25-0.39).
-  const double upper[2] = {(J.row(kLShoulder) - J.row(kLElbow)).norm(), (J.row(kRShoulder) - J.row(kRElbow)).norm()};
-  const int shorter = upper[0] < upper[1] ? 0 : 1;
-  const double c_sym = clamp01((upper[shorter] / upper[1 - shorter] - kArmSymmetry) / 0.2 + 0.5);
+  const int shorter = upper_arm[0] < upper_arm[1] ? 0 : 1;
+  const double shorter_cm = 100 * upper_arm[size_t(shorter)], longer_cm = 100 * upper_arm[size_t(1 - shorter)];
+  const double c_sym = clamp01((shorter_cm / longer_cm - kArmSymmetry) / 0.2 + 0.5);
   for (int k : {kLShoulder, kLElbow, kLWrist}) conf[size_t(k + shorter)] = std::min(conf[size_t(k + shorter)], c_sym);
   if (c_sym < opt.min_confidence)
-    throw AutoAnnotationRefused(kLElbow + shorter, "the upper arm found is " + std::to_string(int(std::lround(100 * upper[shorter]))) +
-                                                       " cm long at 1.7 m, the other " + std::to_string(int(std::lround(100 * upper[1 - shorter]))) +
+    throw AutoAnnotationRefused(kLElbow + shorter, "the upper arm found is " + std::to_string(int(std::lround(shorter_cm))) +
+                                                       " cm long at 1.7 m, the other " + std::to_string(int(std::lround(longer_cm))) +
                                                        " cm: the rings from the finger tip lost this arm before its shoulder");
 
   // --- back to mesh coordinates; the keypoint faces.
