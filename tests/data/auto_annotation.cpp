@@ -87,6 +87,14 @@ TEST_CASE("auto annotation: a generated human not used for tuning is within the 
   check_found(ch.rest, character_annotation(ch), 3.0, 8.0);
 }
 
+TEST_CASE("auto annotation: a bellied human's lower spine lies near the back, not at the trunk's centre") {
+  // Seed 17: the trunk 33 cm deep at spine1, its joint 4 cm behind the section's centroid (the
+  // centroid rule put spine1's keypoint 12.5 cm off; eval/probes/spine_depth.cpp).
+  const Character ch = human(17, 2000);
+  REQUIRE(ch.skeleton.shape.belly > 0.5);
+  check_found(ch.rest, character_annotation(ch), 3.0, 8.0);
+}
+
 TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached part") {
   const Character ch = human(14, 3000);
   const KeypointAnnotation exact = character_annotation(ch);
@@ -103,7 +111,7 @@ TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached pa
     opt.target_faces = 1200;
     opt.seed = 99;
     const Character coarse = make_character(ch.skeleton.shape, opt);
-    check_found(coarse.rest, character_annotation(coarse), 3.5, 10.0);
+    check_found(coarse.rest, character_annotation(coarse), 3.0, 8.0);
   }
   SUBCASE("a detached part (a hat floating above the head)") {
     Mesh hat = icosphere(1);
@@ -122,7 +130,7 @@ TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached pa
 
 TEST_CASE("auto annotation: a genus-1 human") {
   const Character ch = human(14, 2000, BodyKind::HumanWithHole);
-  check_found(ch.rest, character_annotation(ch), 3.0, 10.0);
+  check_found(ch.rest, character_annotation(ch), 3.0, 8.0);
 }
 
 TEST_CASE("auto annotation refuses what is not a standing humanoid, naming the keypoint") {
@@ -170,7 +178,7 @@ TEST_CASE("auto annotation: an arm lost before its shoulder is refused, naming t
   CHECK(keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation).maxCoeff() > 20);
   const std::string why = refusal(ch.rest);
   INFO(why);
-  CHECK(why.find("keypoint 'right_elbow': the upper arm found is 14 cm long at 1.7 m, the other 29 cm") != std::string::npos);
+  CHECK(why.find("keypoint 'right_elbow': the upper arm found is 15 cm long at 1.7 m, the other 30 cm") != std::string::npos);
 }
 
 TEST_CASE("auto annotation: bad input is an error, not a crash") {

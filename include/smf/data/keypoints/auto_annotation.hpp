@@ -22,13 +22,15 @@
 //     torso (the armpit): shoulder there, wrist a hand's length from the tip, elbow between.
 //  5. Trunk: pelvis above the hips; spine1-3 and neck at fixed fractions from the pelvis to the
 //     neck (the neck as far above the pelvis as the shoulders are over 0.9), on the centres of
-//     horizontal slices of the trunk (arms and legs masked out); head above the neck; collars
+//     horizontal slices of the trunk (arms and legs masked out; spine1 and spine2 at a fraction of
+//     the slice's depth and width in front of the back, which a belly leaves); head above the neck; collars
 //     between neck and shoulders.
 // A keypoint's confidence is the weakest of the cues it rests on (0..1): the crotch's height in
 // the human range, how clearly the feet point one way (facing, left and right), the armpit found
 // and the upper arm's length.
 // The fractions follow the project's skeleton (data/synth/skeleton.hpp) and were tuned on generated
-// characters of seeds 1-8 (eval/annotation/README.md measures others, genus-1 ones, sydney.md2).
+// characters of seeds 1-8, the offsets re-tuned on seeds 1-8 and 41-80 (eval/probes/joint_bias.cpp;
+// eval/annotation/README.md measures others, genus-1 ones, sydney.md2).
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -86,6 +88,10 @@ namespace auto_annotation_detail {
 
 constexpr double kHeight = 1.7;       // the working frame's height
 constexpr double kSpineBehind = 0.006;  // the spine lies this far behind the trunk section's centre
+// The lower spine (spine1, spine2) lies in front of the back by these fractions of the section's depth
+// and width: a belly deepens the section in front only (set on seeds 1-8 and 41-80,
+// eval/probes/spine_depth.cpp: 0.3 / 1.0 cm off mean / worst there, the centroid rule 1.1 / 3.9).
+constexpr double kLowerSpineDepth = 0.126, kLowerSpineWidth = 0.256;
 constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
 constexpr double kShortUpperArm = 0.135;  // an upper arm (shoulder to elbow) this short has confidence 0.5
 constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other's length has confidence 0.5
@@ -293,12 +299,14 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     if (thigh.length == 0) throw AutoAnnotationRefused(kLHip + side, "no cross-section of the thigh below the crotch");
     const double thigh_r = thigh.length / (2 * M_PI);
     note(side == 0 ? "left_thigh_r" : "right_thigh_r", thigh_r);
-    // the hip 10.5 cm above the crotch, within the heights humans have (legs fused by a coarse
+    // the hip 9.5 cm above the crotch, within the heights humans have (legs fused by a coarse
     // tessellation put the crotch too low)
-    const double hy = std::clamp(crotch_y + 0.105, 0.49 * kHeight, 0.57 * kHeight);
+    const double hy = std::clamp(crotch_y + 0.095, 0.49 * kHeight, 0.57 * kHeight);
     hip_y += 0.5 * hy;
-    J.row(kLHip + side) << thigh.centroid.x(), hy, thigh.centroid.z();
-    const double ankle_y = 0.064, knee_y = ankle_y + 0.47 * (hy - ankle_y);
+    // the hip joint 0.7 cm behind the thigh's centre, the ankle 8 cm above the sole (the mean
+    // offsets on the tuning bodies: eval/probes/joint_bias.cpp)
+    J.row(kLHip + side) << thigh.centroid.x(), hy, thigh.centroid.z() - 0.007;
+    const double ankle_y = 0.080, knee_y = ankle_y + 0.47 * (hy - ankle_y);
     const Contour knee = cslice(knee_y);
     if (knee.length == 0) throw AutoAnnotationRefused(kLKnee + side, "no cross-section of the leg at knee height");
     J.row(kLKnee + side) << knee.centroid.x(), knee_y, knee.centroid.z();
@@ -306,13 +314,13 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.centroid.x(), shin_y, shin.centroid.z());
     const double t = (ankle_y - knee_y) / (shin_y - knee_y);
     J.row(kLAnkle + side) = k3 + t * (s3 - k3);
-    // foot: 75% of the way from the ankle to the toes' front, low in the foot
+    // foot: 62% of the way from the ankle to the toes' front, low in the foot
     double front = C(toe, 2);
     for (int v = 0; v < nv; ++v)
       if ((side == 0 ? dLF[v] < dRF[v] : dRF[v] < dLF[v]) && C(v, 1) < 0.1) front = std::max(front, C(v, 2));
     Eigen::RowVector3d foot = J.row(kLAnkle + side);
-    foot.z() += 0.75 * (front - foot.z());
-    foot.y() = 0.014;
+    foot.z() += 0.62 * (front - foot.z());
+    foot.y() = 0.029;
     J.row(kLFoot + side) = foot;
     for (int k : {kLHip, kLKnee, kLAnkle, kLFoot}) conf[size_t(k + side)] = std::min({c_ext, c_crotch, c_facing});
   }
@@ -371,7 +379,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     if (t_pit < 0) throw AutoAnnotationRefused(kLShoulder + side, "the arm never meets the trunk (no armpit along it)");
     const double t_sh = t_pit - 0.025;
     J.row(kLWrist + side) = wrist;
-    J.row(kLShoulder + side) = at(t_sh);
+    J.row(kLShoulder + side) = at(t_sh) + Eigen::RowVector3d(0, 0.011, 0);  // the joint above the arm's axis
     J.row(kLElbow + side) = at(t_w + 0.47 * (t_sh - t_w));
     // An arm hanging against the trunk, or bent across it, meets it near the hand: the rings then
     // find the armpit early and shoulder, elbow and wrist run together (upper arms found in idle
@@ -398,7 +406,10 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   auto trunk_at = [&](double y, int k) {
     Contour c = contour_centroid(C, F, Yc, y, trunk);
     if (c.length == 0) throw AutoAnnotationRefused(k, "no cross-section of the trunk at its height");
-    return Eigen::RowVector3d(c.centroid.x(), y, c.centroid.z() - kSpineBehind);
+    const double z = k == kSpine1 || k == kSpine2
+                         ? c.lo.z() + kLowerSpineDepth * (c.hi.z() - c.lo.z()) + kLowerSpineWidth * (c.hi.x() - c.lo.x())
+                         : c.centroid.z() - kSpineBehind;
+    return Eigen::RowVector3d(c.centroid.x(), y, z);
   };
   const double frac[3] = {0.26, 0.5, 0.74};
   const int spine[3] = {kSpine1, kSpine2, kSpine3};
