@@ -403,19 +403,22 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   const std::vector<char> trunk = face_mask(F, [&](int v) {
     return Yc[v] > crotch_y && dLH[v] > 0.5 * dLH[crotch] && dRH[v] > 0.5 * dRH[crotch];
   });
-  auto trunk_at = [&](double y, int k) {
+  auto trunk_at = [&](double y, int k, double behind = kSpineBehind) {
     Contour c = contour_centroid(C, F, Yc, y, trunk);
     if (c.length == 0) throw AutoAnnotationRefused(k, "no cross-section of the trunk at its height");
     const double z = k == kSpine1 || k == kSpine2
                          ? c.lo.z() + kLowerSpineDepth * (c.hi.z() - c.lo.z()) + kLowerSpineWidth * (c.hi.x() - c.lo.x())
-                         : c.centroid.z() - kSpineBehind;
+                         : c.centroid.z() - behind;
     return Eigen::RowVector3d(c.centroid.x(), y, z);
   };
   const double frac[3] = {0.26, 0.5, 0.74};
   const int spine[3] = {kSpine1, kSpine2, kSpine3};
   for (int i = 0; i < 3; ++i) J.row(spine[i]) = trunk_at(pelvis_y + frac[i] * (neck_y - pelvis_y), spine[i]);
-  J.row(kNeck) = trunk_at(neck_y, kNeck);
-  J.row(kHead) = trunk_at(neck_y + 0.101, kHead);
+  // neck and head behind their slices' centres by their mean offsets on the tuning bodies; the
+  // neck's slice takes in the roots of the shoulders unevenly, so its x is the head's
+  J.row(kHead) = trunk_at(neck_y + 0.101, kHead, 0.013);
+  J.row(kNeck) = trunk_at(neck_y, kNeck, 0.002);
+  J(kNeck, 0) = J(kHead, 0);
   for (int side = 0; side < 2; ++side) {
     const double sx = side == 0 ? 1 : -1;
     J.row(kLCollar + side) << J(kNeck, 0) + sx * 0.0595, sh_y + 0.017, J(kLShoulder + side, 2);
