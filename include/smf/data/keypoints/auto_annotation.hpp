@@ -95,6 +95,10 @@ constexpr double kLowerSpineDepth = 0.126, kLowerSpineWidth = 0.256;
 constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
 constexpr double kShortUpperArm = 0.135;  // an upper arm (shoulder to elbow) this short has confidence 0.5
 constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other's length has confidence 0.5
+// A level arm's shoulder lies kShoulderOut + kShoulderOfChest x the chest's half-width out from the
+// midline, searched for up to kShoulderSearch inside the armpit ring (set on seeds 1-8 and 41-80:
+// 0.9 / 2.6 cm off in x, mean / worst; eval/probes/shoulder_width.cpp)
+constexpr double kShoulderOut = 0.112, kShoulderOfChest = 0.40, kShoulderSearch = 0.10;
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
 
@@ -328,6 +332,12 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   J(kPelvis, 1) = hip_y + 0.051;
   conf[kPelvis] = std::min(c_ext, c_crotch);
 
+  // the trunk: faces above the crotch and away from the hands (the slices of steps 4 and 5)
+  const Eigen::VectorXd Yc = C.col(1);
+  const std::vector<char> trunk = face_mask(F, [&](int v) {
+    return Yc[v] > crotch_y && dLH[v] > 0.5 * dLH[crotch] && dRH[v] > 0.5 * dRH[crotch];
+  });
+
   // --- 4. arms: rings at distance t from the finger tip.
   double sh_y = 0;
   std::array<double, 2> c_arm{}, upper_arm{};  // upper_arm: shoulder to elbow
@@ -377,9 +387,20 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     note(side == 0 ? "left_forearm_ring" : "right_forearm_ring", l_fore);
     for (const Contour& c : ring) tr.arm_axis[size_t(side)].push_back(c.centroid);
     if (t_pit < 0) throw AutoAnnotationRefused(kLShoulder + side, "the arm never meets the trunk (no armpit along it)");
-    const double t_sh = t_pit - 0.025;
+    // the shoulder: where a level arm's axis (a T-pose) lies kShoulderOut + kShoulderOfChest x the
+    // chest's half-width (12 cm below) out from the midline; else 2.5 cm inside the armpit ring
+    double t_sh = t_pit - 0.025;
+    const Contour chest = contour_centroid(C, F, Yc, at(t_pit).y() - 0.12, trunk);
+    const Eigen::RowVector3d in = at(t_pit), out = at(t_pit - kShoulderSearch);
+    if (chest.length > 0 && std::abs(in.x() - out.x()) > 2 * std::abs(in.y() - out.y())) {
+      const double want = J(kPelvis, 0) + (side == 0 ? 1 : -1) * (kShoulderOut + kShoulderOfChest * 0.5 * (chest.hi.x() - chest.lo.x()));
+      for (double t = t_pit - kShoulderSearch; t <= t_pit + 1e-9; t += step)
+        if (std::abs(at(t).x() - want) < std::abs(at(t_sh).x() - want)) t_sh = t;
+    }
+    note(side == 0 ? "left_shoulder_t" : "right_shoulder_t", t_sh);
     J.row(kLWrist + side) = wrist;
-    J.row(kLShoulder + side) = at(t_sh) + Eigen::RowVector3d(0, 0.011, 0);  // the joint above the arm's axis
+    J.row(kLShoulder + side) = at(t_sh);
+    J(kLShoulder + side, 1) = at(t_pit - 0.025).y() + 0.011;  // the height at the armpit ring's, the joint above the arm's axis
     J.row(kLElbow + side) = at(t_w + 0.47 * (t_sh - t_w));
     // An arm hanging against the trunk, or bent across it, meets it near the hand: the rings then
     // find the armpit early and shoulder, elbow and wrist run together (upper arms found in idle
@@ -399,10 +420,6 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   const double pelvis_y = J(kPelvis, 1);
   if (!(sh_y > pelvis_y + 0.15)) throw AutoAnnotationRefused(kSpine3, "the shoulders are not above the pelvis");
   const double neck_y = pelvis_y + (sh_y - pelvis_y) / 0.9;
-  const Eigen::VectorXd Yc = C.col(1);
-  const std::vector<char> trunk = face_mask(F, [&](int v) {
-    return Yc[v] > crotch_y && dLH[v] > 0.5 * dLH[crotch] && dRH[v] > 0.5 * dRH[crotch];
-  });
   auto trunk_at = [&](double y, int k, double behind = kSpineBehind) {
     Contour c = contour_centroid(C, F, Yc, y, trunk);
     if (c.length == 0) throw AutoAnnotationRefused(k, "no cross-section of the trunk at its height");
