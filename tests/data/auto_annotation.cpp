@@ -82,9 +82,9 @@ TEST_CASE("vertex_graph distances: a straight path on a grid, components joined"
   CHECK(std::isinf(graph_distances(vertex_graph(both.V, both.F, false), {int(top)}).tail(b.V.rows()).minCoeff()));
 }
 
-TEST_CASE("auto annotation: a generated human not used for tuning is within the target") {
+TEST_CASE("auto annotation: a generated human not used for tuning is within the target (mean 2 cm here, worst 8)") {
   const Character ch = human(13, 2000);
-  check_found(ch.rest, character_annotation(ch), 3.0, 8.0);
+  check_found(ch.rest, character_annotation(ch), 2.0, 8.0);
 }
 
 TEST_CASE("auto annotation: a bellied human's lower spine lies near the back, not at the trunk's centre") {
@@ -92,7 +92,7 @@ TEST_CASE("auto annotation: a bellied human's lower spine lies near the back, no
   // centroid rule put spine1's keypoint 12.5 cm off; eval/probes/spine_depth.cpp).
   const Character ch = human(17, 2000);
   REQUIRE(ch.skeleton.shape.belly > 0.5);
-  check_found(ch.rest, character_annotation(ch), 3.0, 8.0);
+  check_found(ch.rest, character_annotation(ch), 2.0, 8.0);
 }
 
 TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached part") {
@@ -104,14 +104,14 @@ TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached pa
     m.V = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(5, -2, 1);
     const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
     CHECK((a.facing - R * Eigen::Vector3d::UnitZ()).norm() < 0.2);
-    check_found(m, exact, 3.0, 8.0);
+    check_found(m, exact, 2.0, 8.0);
   }
   SUBCASE("another tessellation of the same body") {
     CharacterOptions opt;
     opt.target_faces = 1200;
     opt.seed = 99;
     const Character coarse = make_character(ch.skeleton.shape, opt);
-    check_found(coarse.rest, character_annotation(coarse), 3.0, 8.0);
+    check_found(coarse.rest, character_annotation(coarse), 2.0, 8.0);
   }
   SUBCASE("a detached part (a hat floating above the head)") {
     Mesh hat = icosphere(1);
@@ -130,7 +130,7 @@ TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached pa
 
 TEST_CASE("auto annotation: a genus-1 human") {
   const Character ch = human(14, 2000, BodyKind::HumanWithHole);
-  check_found(ch.rest, character_annotation(ch), 3.0, 8.0);
+  check_found(ch.rest, character_annotation(ch), 2.0, 8.0);
 }
 
 TEST_CASE("auto annotation refuses what is not a standing humanoid, naming the keypoint") {
