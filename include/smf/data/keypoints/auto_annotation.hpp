@@ -19,7 +19,8 @@
 //     fixed heights above the sole, on the shin's line and towards the toe.
 //  4. Arms: rings at growing distance t from each finger tip (contour_centroid of the distance
 //     field): their centres are the arm's axis; the ring's length jumps where it reaches the
-//     torso (the armpit): shoulder there, wrist a hand's length from the tip, elbow between.
+//     torso (the armpit): shoulder there (a level arm's where the axis reaches a width set by the
+//     chest's), wrist a hand's length from the tip, elbow between.
 //  5. Trunk: pelvis above the hips; spine1-3 and neck at fixed fractions from the pelvis to the
 //     neck (the neck as far above the pelvis as the shoulders are over 0.9), on the centres of
 //     horizontal slices of the trunk (arms and legs masked out; spine1 and spine2 at a fraction of
