@@ -150,7 +150,7 @@ TEST_CASE("auto annotation refuses what is not a standing humanoid, naming the k
   lying.V = (lying.V * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix().transpose()).eval();
   const std::string down = refusal(lying);
   INFO(down);
-  CHECK(down.find("is it lying down? Y must be up") != std::string::npos);
+  CHECK(down.find("is it lying down? Rotate it so that Y is up") != std::string::npos);
   CHECK(refusal(upright).empty());
 }
 

@@ -18,6 +18,8 @@ TEST_CASE("mesh_height and upright_ratio: a standing box, the same box lying dow
   CHECK(mesh_height(lying) == doctest::Approx(2));
   CHECK(upright_ratio(lying) == doctest::Approx(1.0 / 3));
   CHECK(upright_ratio(lying) < kLyingDown);
+  CHECK(lying_down_note(box.V).empty());
+  CHECK(lying_down_note(lying, "the box") == "the box is 33% as tall along Y as it is wide: is it lying down? Rotate it so that Y is up");
   CHECK(mesh_height(Eigen::MatrixXd(0, 3)) == 0);
   CHECK(upright_ratio(Eigen::MatrixXd(0, 3)) == 1);
 }

@@ -427,12 +427,12 @@ TEST_CASE("streaming inference: keypoints in other units than metres are refused
     inf.run(g, none.sink());
     FAIL("a motion 40 x too large was accepted");
   } catch (const std::invalid_argument& e) {
-    CHECK(std::string(e.what()).find("lies down") == std::string::npos);  // an upright target: no such hint
+    CHECK(std::string(e.what()).find("lying down") == std::string::npos);  // an upright target: no such hint
   }
   Mesh lying = mesh;
   lying.V.col(1) *= 0.2;
   StreamingInference<double> flat(model, lying, test::spread_annotation(int(lying.F.rows()), 5));
-  CHECK_THROWS_WITH_AS(flat.run(g, none.sink()), doctest::Contains("if it lies down, rotate it so that Y is up"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(flat.run(g, none.sink()), doctest::Contains("; the target mesh is 34% as tall along Y as it is wide: is it lying down? Rotate it so that Y is up"), std::invalid_argument);
 }
 
 TEST_CASE("streaming inference: an OBJ's annotation means the file's faces, degenerate ones included") {

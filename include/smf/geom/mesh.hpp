@@ -2,6 +2,8 @@
 // A triangle mesh: the one geometry type every layer shares.
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 namespace smf {
 
@@ -29,5 +31,15 @@ double upright_ratio(const Eigen::MatrixBase<Derived>& P) {
   return across > 0 ? extent.y() / across : 1.0;
 }
 constexpr double kLyingDown = 0.5;
+
+// For an error message about points P: "" where they stand, else e.g. "the mesh is 33% as tall
+// along Y as it is wide: is it lying down? Rotate it so that Y is up" (`what` names them).
+template <class Derived>
+std::string lying_down_note(const Eigen::MatrixBase<Derived>& P, const std::string& what = "the mesh") {
+  const double upright = upright_ratio(P);
+  if (upright >= kLyingDown) return "";
+  return what + " is " + std::to_string(int(std::lround(100 * upright))) +
+         "% as tall along Y as it is wide: is it lying down? Rotate it so that Y is up";
+}
 
 }  // namespace smf

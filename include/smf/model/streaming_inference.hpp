@@ -356,13 +356,11 @@ class StreamingInference {
     const double span = (hi - lo).norm(), factor = span / c.character_height;
     if (!std::isfinite(span) || factor > 5 || factor < 0.1) {
       // A target lying down is scaled by its Y extent: say so.
-      const double upright = upright_ratio(target_.rest.V);
-      const std::string lying = upright < kLyingDown ? "; the target mesh is " + std::to_string(int(std::lround(100 * upright))) +
-                                                           "% as tall along Y as it is wide: if it lies down, rotate it so that Y is up"
-                                                     : "";
+      const std::string lying = lying_down_note(target_.rest.V, "the target mesh");
       throw std::invalid_argument("StreamingInference: the motion's frame 0 keypoints span " + std::to_string(span) +
                                   " (diagonal), " + std::to_string(factor) + " x the model's " + std::to_string(c.character_height) +
-                                  " m figure: keypoints must be in metres, Y up (a .bvh is scaled to the figure; scale .npy keypoints)" + lying);
+                                  " m figure: keypoints must be in metres, Y up (a .bvh is scaled to the figure; scale .npy keypoints)" +
+                                  (lying.empty() ? "" : "; " + lying));
     }
   }
 

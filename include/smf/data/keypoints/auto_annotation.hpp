@@ -123,10 +123,9 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
   } catch (const AutoAnnotationRefused& e) {
     // A mesh lying down (Z up, as some tools export) fails wherever its extremities first look
     // wrong: every refusal of one says why.
-    const double upright = upright_ratio(V);
-    if (upright >= kLyingDown) throw;
-    throw AutoAnnotationRefused(e.keypoint, e.why + " (the mesh is " + std::to_string(int(std::lround(100 * upright))) +
-                                                "% as tall along Y as it is wide: is it lying down? Y must be up)");
+    const std::string lying = lying_down_note(V);
+    if (lying.empty()) throw;
+    throw AutoAnnotationRefused(e.keypoint, e.why + " (" + lying + ")");
   }
 }
 
