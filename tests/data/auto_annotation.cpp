@@ -61,6 +61,17 @@ std::string refusal(const Mesh& m) {
   return "";
 }
 
+// An idle rest pose the annotation should refuse at `keypoint`: annotated anyway, that keypoint's
+// confidence is below 0.5; returns the keypoint errors (cm) of that forced annotation and, in
+// `why`, the refusal's message.
+Eigen::ArrayXd forced_idle_pose(uint64_t seed, const std::string& keypoint, std::string& why) {
+  const Character ch = posed_at_rest(human(seed, 2000), sample_rest_pose(BodyKind::Human, seed));
+  const AutoAnnotation a = forced(ch.rest);
+  CHECK(a.confidence[size_t(keypoint_index(keypoint))] < 0.5);
+  why = refusal(ch.rest);
+  return keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation);
+}
+
 }  // namespace
 
 TEST_CASE("vertex_graph distances: a straight path on a grid, components joined") {
@@ -157,11 +168,8 @@ TEST_CASE("auto annotation refuses what is not a standing humanoid, naming the k
 TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming the elbow, not annotated wrongly") {
   // Idle rest pose 57: the left arm hangs along the body and meets it near the hand. Annotated
   // anyway (no confidence threshold) its keypoints are 10 cm off on average and up to 26.
-  const Character ch = posed_at_rest(human(57, 2000), sample_rest_pose(BodyKind::Human, 57));
-  const AutoAnnotation a = forced(ch.rest);
-  CHECK(a.confidence[size_t(keypoint_index("left_elbow"))] < 0.5);
-  CHECK(keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation).mean() > 8);
-  const std::string why = refusal(ch.rest);
+  std::string why;
+  CHECK(forced_idle_pose(57, "left_elbow", why).mean() > 8);
   INFO(why);
   CHECK(why.find("keypoint 'left_elbow': the upper arm found is") != std::string::npos);
   // Another idle pose whose arms hang free is annotated (seed 58: mean 2.6 cm).
@@ -172,11 +180,8 @@ TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming 
 TEST_CASE("auto annotation: an arm lost before its shoulder is refused, naming the elbow") {
   // Idle rest pose 107: the right forearm held forward; the rings from the finger tip lose the arm
   // and find its upper arm half as long as the left's. Annotated anyway: the right elbow 28 cm off.
-  const Character ch = posed_at_rest(human(107, 2000), sample_rest_pose(BodyKind::Human, 107));
-  const AutoAnnotation a = forced(ch.rest);
-  CHECK(a.confidence[size_t(keypoint_index("right_elbow"))] < 0.5);
-  CHECK(keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation).maxCoeff() > 20);
-  const std::string why = refusal(ch.rest);
+  std::string why;
+  CHECK(forced_idle_pose(107, "right_elbow", why).maxCoeff() > 20);
   INFO(why);
   CHECK(why.find("keypoint 'right_elbow': the upper arm found is 1") != std::string::npos);  // 14-15 cm, the other 30
   CHECK(why.find("the rings from the finger tip lost this arm before its shoulder") != std::string::npos);

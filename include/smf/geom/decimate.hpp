@@ -65,8 +65,9 @@ inline Mesh decimate(const Mesh& mesh, int target_faces, uint64_t seed, double j
   // and b to the faces around p after collapsing (a, b) to p: the extent the collapse gives up.
   std::vector<std::vector<int>> members(static_cast<size_t>(nv));
   for (int v = 0; v < nv; ++v) members[size_t(v)] = {v};
+  std::vector<std::array<Eigen::Vector3d, 3>> around;  // reused by every candidate collapse
   auto lost_extent = [&](int a, int b, const Eigen::Vector3d& p) {
-    std::vector<std::array<Eigen::Vector3d, 3>> around;
+    around.clear();
     for (int v : {a, b})
       for (int f : vf[size_t(v)]) {
         if (!face_alive[size_t(f)]) continue;

@@ -389,18 +389,20 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     if (t_pit < 0) throw AutoAnnotationRefused(kLShoulder + side, "the arm never meets the trunk (no armpit along it)");
     // the shoulder: where a level arm's axis (a T-pose) lies kShoulderOut + kShoulderOfChest x the
     // chest's half-width (12 cm below) out from the midline; else 2.5 cm inside the armpit ring
-    double t_sh = t_pit - 0.025;
-    const Contour chest = contour_centroid(C, F, Yc, at(t_pit).y() - 0.12, trunk);
-    const Eigen::RowVector3d in = at(t_pit), out = at(t_pit - kShoulderSearch);
-    if (chest.length > 0 && std::abs(in.x() - out.x()) > 2 * std::abs(in.y() - out.y())) {
+    const double t_ring = t_pit - 0.025;
+    double t_sh = t_ring;
+    const Eigen::RowVector3d pit = at(t_pit), out = at(t_pit - kShoulderSearch);
+    if (std::abs(pit.x() - out.x()) > 2 * std::abs(pit.y() - out.y())) {
+      const Contour chest = contour_centroid(C, F, Yc, pit.y() - 0.12, trunk);
       const double want = J(kPelvis, 0) + (side == 0 ? 1 : -1) * (kShoulderOut + kShoulderOfChest * 0.5 * (chest.hi.x() - chest.lo.x()));
-      for (double t = t_pit - kShoulderSearch; t <= t_pit + 1e-9; t += step)
-        if (std::abs(at(t).x() - want) < std::abs(at(t_sh).x() - want)) t_sh = t;
+      if (chest.length > 0)
+        for (double t = t_pit - kShoulderSearch; t <= t_pit + 1e-9; t += step)
+          if (std::abs(at(t).x() - want) < std::abs(at(t_sh).x() - want)) t_sh = t;
     }
     note(side == 0 ? "left_shoulder_t" : "right_shoulder_t", t_sh);
     J.row(kLWrist + side) = wrist;
     J.row(kLShoulder + side) = at(t_sh);
-    J(kLShoulder + side, 1) = at(t_pit - 0.025).y() + 0.011;  // the height at the armpit ring's, the joint above the arm's axis
+    J(kLShoulder + side, 1) = at(t_ring).y() + 0.011;  // the height at the armpit ring's, the joint above the arm's axis
     J.row(kLElbow + side) = at(t_w + 0.47 * (t_sh - t_w));
     // An arm hanging against the trunk, or bent across it, meets it near the hand: the rings then
     // find the armpit early and shoulder, elbow and wrist run together (upper arms found in idle
