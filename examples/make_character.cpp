@@ -1,7 +1,7 @@
 // Writes one procedural character: its rest mesh (OBJ) and its keypoint annotation (JSON), ready
 // for `transfer`. The build can be pushed away from what the bundled model was trained on.
 //   make_character OUT_DIR [--kind human|holed|quadruped] [--seed N] [--faces N]
-//                  [--height M] [--girth X] [--belly X] [--legs X] [--arms X] [--rest-pose SEED]
+//                  [--height M] [--girth X] [--belly X] [--legs X] [--arms X] [--rest-pose SEED | --a-pose SEED]
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   int faces = 1500;
   double height = -1, girth = -1, belly = -1, legs = -1, arms = -1;
-  int64_t rest_pose = -1;
+  int64_t rest_pose = -1, a_pose = -1;
   CLI::App app{"Writes a procedural character's rest mesh (OUT_DIR/rest.obj) and keypoint annotation (OUT_DIR/annotation.json).",
                "make_character"};
   app.add_option("OUT_DIR", out, "output folder")->required();
@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.add_option("--arms", arms, "arm length factor");
   app.add_option("--rest-pose", rest_pose, "stand in an idle pose drawn from this seed (arms down, elbows and knees bent) rather than the T-pose")
       ->check(CLI::Range(int64_t(0), int64_t(1000000000)));
+  app.add_option("--a-pose", a_pose, "stand in an A-pose drawn from this seed (arms 35-55 degrees down, elbows almost straight; humans)")
+      ->check(CLI::Range(int64_t(0), int64_t(1000000000)))
+      ->excludes("--rest-pose");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   const BodyKind kind = kind_name == "human" ? BodyKind::Human : kind_name == "holed" ? BodyKind::HumanWithHole : BodyKind::Quadruped;
   try {
@@ -48,6 +51,10 @@ int main(int argc, char** argv) {
     opt.seed = seed;
     Character ch = make_character(shape, opt, "character");
     if (rest_pose >= 0) ch = posed_at_rest(std::move(ch), sample_rest_pose(kind, uint64_t(rest_pose)));
+    if (a_pose >= 0) {
+      if (kind == BodyKind::Quadruped) throw std::invalid_argument("--a-pose: a quadruped has no A-pose (use --rest-pose)");
+      ch = posed_at_rest(std::move(ch), sample_a_pose(uint64_t(a_pose)));
+    }
     std::filesystem::create_directories(out);
     write_obj((std::filesystem::path(out) / "rest.obj").string(), ch.rest);
     write_keypoint_annotation((std::filesystem::path(out) / "annotation.json").string(), character_annotation(ch));

@@ -2,17 +2,18 @@
 # Keypoint error of the automatic humanoid annotation (annotate --auto) against the exact one, in
 # cm with the mesh scaled to 1.7 m: generated humans of seeds and tessellations not used to tune it
 # (tuning used seeds 1-8 at 1500 faces; the upper arm's length check idle poses of seeds 41-80),
-# genus-1 ones, humans in idle rest poses, and sydney.md2 against its hand annotation.
+# genus-1 ones, humans in A-poses and in idle rest poses, and sydney.md2 against its hand annotation.
 # The exact annotation of a generated character is the generator's own (make_character's
 # annotation.json: what the model is trained and evaluated with).
 #   bash eval/annotation/run.sh [BUILD_DIR]      (default build; needs make_character and annotate)
 # Prints the markdown table of eval/annotation/README.md.
 source "$(dirname "$0")/common.sh" "$@"
-# name|kind|faces|seeds|pose (t: the T-pose; idle: an idle rest pose of the seed's, arms down)
+# name|kind|faces|seeds|pose (t: the T-pose; a: an A-pose of the seed's; idle: an idle rest pose of the seed's, arms down)
 SETS=("humans 2000 faces|human|2000|$(seq -s' ' 11 20)|t"
       "humans 1200 faces|human|1200|$(seq -s' ' 21 30)|t"
       "humans 6000 faces|human|6000|$(seq -s' ' 31 35)|t"
       "genus 1, 2000 faces|holed|2000|$(seq -s' ' 11 18)|t"
+      "A-poses, 2000 faces|human|2000|$(seq -s' ' 81 120)|a"
       "idle poses, 2000 faces|human|2000|$(seq -s' ' 81 120)|idle")
 run_one() {  # set_index mesh exact label
   record "$1" "$4" "$BUILD/examples/annotate" --auto "$2" "$tmp/auto.json" --against "$3"
@@ -24,6 +25,7 @@ for i in "${!SETS[@]}"; do
   for s in $seeds; do
     posing=()
     [ "$pose" = idle ] && posing=(--rest-pose "$s")
+    [ "$pose" = a ] && posing=(--a-pose "$s")
     "$BUILD/examples/make_character" "$tmp/c" --kind "$kind" --seed "$s" --faces "$faces" "${posing[@]}" > /dev/null
     run_one "$i" "$tmp/c/rest.obj" "$tmp/c/annotation.json" "$name, seed $s"
   done

@@ -106,6 +106,13 @@ TEST_CASE("auto annotation: a bellied human's lower spine lies near the back, no
   check_found(ch.rest, character_annotation(ch), 2.0, 8.0);
 }
 
+TEST_CASE("auto annotation: an A-pose human, the hanging arms kept out of the trunk's slices") {
+  // Seed 82's A-pose: its upper arms cross the slice at spine2's height beside the trunk; taken
+  // into the section they widened it and put spine2's keypoint 19 cm off (trunk_section).
+  const Character ch = posed_at_rest(human(82, 2000), sample_a_pose(82));
+  check_found(ch.rest, character_annotation(ch), 2.5, 8.0);
+}
+
 TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached part") {
   const Character ch = human(14, 3000);
   const KeypointAnnotation exact = character_annotation(ch);

@@ -51,6 +51,29 @@ TEST_CASE("posed_at_rest: the T-pose changes nothing; an idle pose lowers the ar
   CHECK(max_elbow > 160);
 }
 
+TEST_CASE("sample_a_pose: arms 35-55 degrees below the T-pose's, elbows and knees almost straight") {
+  const Character ch = make_character(sample_body_shape(BodyKind::Human, 3), {1200, 3, true}, "h");
+  const double pi = 3.14159265358979323846;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    INFO("seed " << seed);
+    const Character posed = posed_at_rest(ch, sample_a_pose(seed));
+    const auto& J = posed.rest_joints;
+    for (int side = 0; side < 2; ++side) {
+      // the upper arm's drop below the T-pose's (whose arms are level), degrees
+      const Eigen::RowVector3d arm = J.row(18 + side) - J.row(16 + side), bind = ch.skeleton.joints.row(18 + side) - ch.skeleton.joints.row(16 + side);
+      const double drop = (std::asin(-arm.y() / arm.norm()) - std::asin(-bind.y() / bind.norm())) * 180 / pi;
+      CHECK(drop >= 34.9);
+      CHECK(drop <= 55.1);
+      const double straight = angle(ch.skeleton.joints, 16 + side, 18 + side, 20 + side);
+      CHECK(angle(J, 16 + side, 18 + side, 20 + side) >= straight - 20.1);  // elbows bent 0-20 degrees
+      CHECK(angle(J, 1 + side, 4 + side, 7 + side) == doctest::Approx(angle(ch.skeleton.joints, 1 + side, 4 + side, 7 + side)));
+    }
+    const auto r = smf::test::check_mesh(posed.rest);
+    CHECK(r.edges_ok);
+    CHECK(r.degenerate == 0);
+  }
+}
+
 TEST_CASE("posed_at_rest: a motion poses the bind skeleton, so the rest pose as a motion frame returns the rest surface") {
   const Character ch = make_character(sample_body_shape(BodyKind::Human, 5), {900, 5, true}, "h");
   const Pose p = sample_rest_pose(BodyKind::Human, 8);

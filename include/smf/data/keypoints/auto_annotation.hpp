@@ -100,6 +100,7 @@ constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other
 // midline, searched for up to kShoulderSearch inside the armpit ring (set on seeds 1-8 and 41-80:
 // 0.9 / 2.6 cm off in x, mean / worst; eval/probes/shoulder_width.cpp)
 constexpr double kShoulderOut = 0.112, kShoulderOfChest = 0.40, kShoulderSearch = 0.10;
+constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
 
@@ -109,6 +110,26 @@ std::vector<char> face_mask(const Eigen::MatrixXi& F, Pred pred) {
   std::vector<char> m(size_t(F.rows()), 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f) m[size_t(f)] = int(pred(F(f, 0))) + int(pred(F(f, 1))) + int(pred(F(f, 2))) >= 2;
   return m;
+}
+
+// The trunk's horizontal slice at height y: the slice's loops of kTrunkLoop x the longest's length
+// or more (an arm hanging beside the trunk, as in an A-pose, is a shorter loop of its own: A-poses
+// of seeds 41-80, spine2 / spine3 3.5 / 17.9, 3.9 / 11.6 -> 2.9 / 9.8, 3.0 / 7.0 cm; a hole through the
+// trunk leaves two loops of about one length, both kept).
+inline Contour trunk_section(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F, const Eigen::VectorXd& Y, double y,
+                             const std::vector<char>& trunk) {
+  const std::vector<Contour> loops = contour_loops(C, F, Y, y, trunk);
+  double longest = 0;
+  for (const Contour& l : loops) longest = std::max(longest, l.length);
+  Contour c;
+  for (const Contour& l : loops)
+    if (l.length >= kTrunkLoop * longest && l.length > 0) {
+      c.lo = c.segments ? Eigen::RowVector3d(c.lo.cwiseMin(l.lo)) : l.lo;
+      c.hi = c.segments ? Eigen::RowVector3d(c.hi.cwiseMax(l.hi)) : l.hi;
+      c.segments += l.segments, c.length += l.length, c.centroid += l.length * l.centroid;
+    }
+  c.finish();
+  return c;
 }
 
 inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt);
@@ -423,7 +444,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   if (!(sh_y > pelvis_y + 0.15)) throw AutoAnnotationRefused(kSpine3, "the shoulders are not above the pelvis");
   const double neck_y = pelvis_y + (sh_y - pelvis_y) / 0.9;
   auto trunk_at = [&](double y, int k, double behind = kSpineBehind) {
-    Contour c = contour_centroid(C, F, Yc, y, trunk);
+    const Contour c = trunk_section(C, F, Yc, y, trunk);
     if (c.length == 0) throw AutoAnnotationRefused(k, "no cross-section of the trunk at its height");
     const double z = k == kSpine1 || k == kSpine2
                          ? c.lo.z() + kLowerSpineDepth * (c.hi.z() - c.lo.z()) + kLowerSpineWidth * (c.hi.x() - c.lo.x())

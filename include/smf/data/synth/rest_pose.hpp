@@ -9,6 +9,7 @@
 //   Character posed = posed_at_rest(make_character(shape, options), p);
 //   posed.rest         the surface in pose p (vertex and face order of ch.bind)
 //   posed.rest_joints  the joints of pose p (character_annotation places the keypoints there)
+//   sample_a_pose(seed)  a human's A-pose, the bind pose many artist meshes ship in
 #include <Eigen/Geometry>
 #include <cstdint>
 
@@ -49,6 +50,23 @@ inline Pose sample_rest_pose(BodyKind kind, uint64_t seed) {
   const double lean = rng.uniform(-6.0, 6.0), turn = rng.uniform(-20.0, 20.0);
   p.rotation[3] = rot_x(lean);
   p.rotation[15] = rot_y(turn);
+  return p;
+}
+
+// A human's A-pose drawn from seed: arms lowered 35-55 degrees from the T-pose and swung 0..10
+// forward, elbows bent 0-20 (each side its own), legs spread 0..5 degrees, knees straight, head
+// and spine upright. The idle poses above are its harder superset (elbows up to 145, hands on hips).
+inline Pose sample_a_pose(uint64_t seed) {
+  Rng rng(seed);
+  Pose p;
+  for (int side = 0; side < 2; ++side) {  // one draw per statement, as above
+    const double s = side == 0 ? 1.0 : -1.0;  // left: +X
+    const double down = rng.uniform(35.0, 55.0), forward = rng.uniform(0.0, 10.0), elbow = rng.uniform(0.0, 20.0);
+    p.rotation[size_t(16 + side)] = rot_y(-s * forward) * rot_z(-s * down);
+    p.rotation[size_t(18 + side)] = rot_y(-s * elbow);
+    const double spread = rng.uniform(0.0, 5.0);
+    p.rotation[size_t(1 + side)] = rot_z(s * spread);
+  }
   return p;
 }
 
