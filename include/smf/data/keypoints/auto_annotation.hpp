@@ -19,11 +19,12 @@
 //     fixed heights above the sole, on the shin's line and towards the toe.
 //  4. Arms: rings at growing distance t from each finger tip (contour_centroid of the distance
 //     field): their centres are the arm's axis; the ring's length jumps where it reaches the
-//     torso (the armpit): shoulder there (a level arm's where the axis reaches a width set by the
-//     chest's), wrist a hand's length from the tip, elbow between.
+//     torso (the armpit): shoulder there (a level arm's, T- or A-pose, where the axis reaches a width
+//     set by the chest's), wrist a hand's length from the tip, elbow between.
 //  5. Trunk: pelvis above the hips; spine1-3 and neck at fixed fractions from the pelvis to the
 //     neck (the neck as far above the pelvis as the shoulders are over 0.9), on the centres of
-//     horizontal slices of the trunk (arms and legs masked out; spine1 and spine2 at a fraction of
+//     horizontal slices of the trunk (arms and legs masked out, and an arm hanging beside the
+//     trunk left out as a loop of its own; spine1 and spine2 at a fraction of
 //     the slice's depth and width in front of the back, which a belly leaves); head above the neck; collars
 //     between neck and shoulders.
 // A keypoint's confidence is the weakest of the cues it rests on (0..1): the crotch's height in
@@ -98,8 +99,13 @@ constexpr double kShortUpperArm = 0.135;  // an upper arm (shoulder to elbow) th
 constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other's length has confidence 0.5
 // A level arm's shoulder lies kShoulderOut + kShoulderOfChest x the chest's half-width out from the
 // midline, searched for up to kShoulderSearch inside the armpit ring (set on seeds 1-8 and 41-80:
-// 0.9 / 2.6 cm off in x, mean / worst; eval/probes/shoulder_width.cpp)
+// 0.9 / 2.6 cm off in x, mean / worst; eval/probes/shoulder_width.cpp). An arm is level where its
+// axis over those kShoulderSearch runs kLevelArm times as far across as up or more (a T- or an
+// A-pose: 45 degrees. A-poses of seeds 41-80, left / right shoulder 2.4 / 8.1, 2.4 / 7.1 -> 2.3 / 9.9,
+// 2.1 / 6.9 cm, elbows 1.6 / 8.0, 1.3 / 3.9 -> 1.3 / 8.0, 1.0 / 3.6 against the factor 2 that left
+// A-poses to the armpit rule; 0.3-1.0 alike there, 1.0 the better on idle poses and sydney.md2)
 constexpr double kShoulderOut = 0.112, kShoulderOfChest = 0.40, kShoulderSearch = 0.10;
+constexpr double kLevelArm = 1.0;
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
@@ -408,13 +414,13 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     note(side == 0 ? "left_forearm_ring" : "right_forearm_ring", l_fore);
     for (const Contour& c : ring) tr.arm_axis[size_t(side)].push_back(c.centroid);
     if (t_pit < 0) throw AutoAnnotationRefused(kLShoulder + side, "the arm never meets the trunk (no armpit along it)");
-    // the shoulder: where a level arm's axis (a T-pose) lies kShoulderOut + kShoulderOfChest x the
-    // chest's half-width (12 cm below) out from the midline; else 2.5 cm inside the armpit ring
+    // the shoulder: where a level arm's axis (a T- or A-pose) lies kShoulderOut + kShoulderOfChest x
+    // the chest's half-width (12 cm below) out from the midline; else 2.5 cm inside the armpit ring
     const double t_ring = t_pit - 0.025;
     double t_sh = t_ring;
     const Eigen::RowVector3d pit = at(t_pit), out = at(t_pit - kShoulderSearch);
-    if (std::abs(pit.x() - out.x()) > 2 * std::abs(pit.y() - out.y())) {
-      const Contour chest = contour_centroid(C, F, Yc, pit.y() - 0.12, trunk);
+    if (std::abs(pit.x() - out.x()) > kLevelArm * std::abs(pit.y() - out.y())) {
+      const Contour chest = trunk_section(C, F, Yc, pit.y() - 0.12, trunk);
       const double want = J(kPelvis, 0) + (side == 0 ? 1 : -1) * (kShoulderOut + kShoulderOfChest * 0.5 * (chest.hi.x() - chest.lo.x()));
       if (chest.length > 0)
         for (double t = t_pit - kShoulderSearch; t <= t_pit + 1e-9; t += step)
