@@ -1,12 +1,12 @@
 // How far `annotate --auto`'s joints lie from a generated human's own (auto - exact), per joint:
 // the mean offset (x left, y up, z front) and its spread over the seeds, and the mean and worst
-// distance, cm at 1.7 m; T-pose (or, as human-a, each seed's A-pose: rest_pose.hpp sample_a_pose),
-// 2000 faces. The constants of auto_annotation.hpp (hip above the
+// distance, cm at 1.7 m; T-pose (or, as human-a, each seed's A-pose: rest_pose.hpp sample_a_pose;
+// as human-idle, its idle rest pose: sample_rest_pose), 2000 faces. The constants of auto_annotation.hpp (hip above the
 // crotch, hips behind the thigh's centre, ankle and foot heights, foot along the toes, shoulder
 // above the arm's axis) were set from its means on the tuning seeds 1-8 and 41-80.
 //   g++ -std=c++17 -O2 -march=native -DNDEBUG -fopenmp -Iinclude -I/usr/include/eigen3 \
 //       eval/probes/joint_bias.cpp -o build/joint_bias -lassimp -ltinyobjloader
-//   ./build/joint_bias human|human-a|holed FIRST LAST [FIRST LAST ...]       (e.g. human 1 8 41 80)
+//   ./build/joint_bias human|human-a|human-idle|holed FIRST LAST [FIRST LAST ...]       (e.g. human 1 8 41 80)
 #include <cstdio>
 #include <string>
 #include "smf/data/keypoints/auto_annotation.hpp"
@@ -14,9 +14,9 @@
 #include "smf/data/synth/rest_pose.hpp"
 using namespace smf;
 int main(int argc, char** argv) {
-  if (argc < 4 || argc % 2) return std::fprintf(stderr, "usage: joint_bias human|human-a|holed FIRST LAST [FIRST LAST ...]\n"), 2;
+  if (argc < 4 || argc % 2) return std::fprintf(stderr, "usage: joint_bias human|human-a|human-idle|holed FIRST LAST [FIRST LAST ...]\n"), 2;
   const BodyKind kind = std::string(argv[1]) == "holed" ? BodyKind::HumanWithHole : BodyKind::Human;
-  const bool a_pose = std::string(argv[1]) == "human-a";
+  const bool a_pose = std::string(argv[1]) == "human-a", idle = std::string(argv[1]) == "human-idle";
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(kNumKeypoints, 3), sq = sum;
   Eigen::VectorXd dist = Eigen::VectorXd::Zero(kNumKeypoints), worst = dist;
   int n = 0;
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     for (int seed = atoi(argv[a]); seed <= atoi(argv[a + 1]); ++seed) {
       Character ch = make_character(sample_body_shape(kind, seed), {2000, uint64_t(seed), false});
       if (a_pose) ch = posed_at_rest(std::move(ch), sample_a_pose(uint64_t(seed)));
+      if (idle) ch = posed_at_rest(std::move(ch), sample_rest_pose(BodyKind::Human, uint64_t(seed)));
       AutoAnnotation auto_;
       try {
         auto_ = auto_annotate_humanoid(ch.rest.V, ch.rest.F);

@@ -172,25 +172,41 @@ TEST_CASE("auto annotation refuses what is not a standing humanoid, naming the k
   CHECK(refusal(upright).empty());
 }
 
+TEST_CASE("auto annotation: the hands are the two extremities farthest apart along the surface") {
+  // Idle rest pose 57: the left arm hangs in front of the thigh, the right elbow is held out and
+  // back. Taken by their spread across the floor the hands were the left hand and the right
+  // elbow, and the left arm was refused as one hanging against the trunk; along the surface
+  // hand to hand runs over both arms.
+  const Character ch = posed_at_rest(human(57, 2000), sample_rest_pose(BodyKind::Human, 57));
+  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F);
+  const Eigen::ArrayXd e = keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation);
+  INFO("wrists " << e[keypoint_index("left_wrist")] << ", " << e[keypoint_index("right_wrist")] << " cm; mean " << e.mean());
+  CHECK(e[keypoint_index("left_wrist")] < 3);
+  CHECK(e[keypoint_index("right_wrist")] < 3);
+  CHECK(e.mean() < 4);
+}
+
 TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming the elbow, not annotated wrongly") {
-  // Idle rest pose 57: the left arm hangs along the body and meets it near the hand. Annotated
-  // anyway (no confidence threshold) its keypoints are 10 cm off on average and up to 26.
+  // Idle rest pose 48: the right arm meets the trunk near the hand, so shoulder, elbow and
+  // wrist run together (an upper arm of 7 cm). Annotated anyway (no confidence threshold) a
+  // keypoint is 28 cm off.
   std::string why;
-  CHECK(forced_idle_pose(57, "left_elbow", why).mean() > 8);
+  CHECK(forced_idle_pose(48, "right_elbow", why).maxCoeff() > 20);
   INFO(why);
-  CHECK(why.find("keypoint 'left_elbow': the upper arm found is") != std::string::npos);
+  CHECK(why.find("keypoint 'right_elbow': the upper arm found is") != std::string::npos);
+  CHECK(why.find("want 14 cm or more") != std::string::npos);
   // Another idle pose whose arms hang free is annotated (seed 58: mean 2.6 cm).
   const Character free_arms = posed_at_rest(human(58, 2000), sample_rest_pose(BodyKind::Human, 58));
   check_found(free_arms.rest, character_annotation(free_arms), 3.0, 10.0);
 }
 
 TEST_CASE("auto annotation: an arm lost before its shoulder is refused, naming the elbow") {
-  // Idle rest pose 107: the right forearm held forward; the rings from the finger tip lose the arm
-  // and find its upper arm half as long as the left's. Annotated anyway: the right elbow 28 cm off.
+  // Idle rest pose 75: the rings from the right finger tip lose the arm and find its upper arm
+  // half as long as the left's (14 cm, the other 29). Annotated anyway: a keypoint 26 cm off.
   std::string why;
-  CHECK(forced_idle_pose(107, "right_elbow", why).maxCoeff() > 20);
+  CHECK(forced_idle_pose(75, "right_elbow", why).maxCoeff() > 15);
   INFO(why);
-  CHECK(why.find("keypoint 'right_elbow': the upper arm found is 1") != std::string::npos);  // 14-15 cm, the other 30
+  CHECK(why.find("keypoint 'right_elbow': the upper arm found is 1") != std::string::npos);
   CHECK(why.find("the rings from the finger tip lost this arm before its shoulder") != std::string::npos);
 }
 

@@ -10,7 +10,7 @@
 // vertex_graph, components joined at their nearest vertices):
 //  1. Extremities: the head top is the highest point; six candidates by farthest-point sampling
 //     from it and the vertex nearest the surface's centroid: the two lowest are the feet, the two
-//     farthest apart of those above the knees the finger tips (refused: a third extremity as low
+//     farthest apart along the surface of those above the knees the finger tips (refused: a third extremity as low
 //     as the feet and far from both, i.e. four legs; no feet at the bottom; no hands).
 //  2. Crotch: the vertex minimising the larger of its distances to the two toes (where the legs
 //     meet). Facing: the toes point forward from the shins (horizontal slices); left is +X.
@@ -195,7 +195,9 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
 
   // --- 1. extremities: the head top is the highest point; then six candidates by farthest-point
   // sampling from it and the centre. The feet are the two lowest, the hands the two farthest apart
-  // of those above the knees (a ponytail or an elbow is nearer the middle).
+  // along the surface of those above the knees: hand to hand runs over both arms, where an elbow
+  // or a ponytail is nearer the middle (by their spread across the floor an elbow held out beat a
+  // hand hanging in front: 20 of the 40 measured idle poses were refused for it, eval/annotation/).
   int top = -1;
   for (int v = 0; v < nv; ++v)
     if (used[size_t(v)] && (top < 0 || U(v, 1) > U(top, 1))) top = v;
@@ -238,9 +240,8 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     for (size_t k = j + 1; k < order.size(); ++k) {
       const int a = order[j], b = order[k];
       if (tipy(a) < 0.3 * kHeight || tipy(b) < 0.3 * kHeight) continue;
-      Eigen::RowVector3d d = U.row(tip[size_t(a)]) - U.row(tip[size_t(b)]);
-      d.y() = 0;
-      if (d.norm() > spread) spread = d.norm(), iHa = a, iHb = b;
+      const double d = dist[size_t(a)][tip[size_t(b)]];
+      if (d > spread) spread = d, iHa = a, iHb = b;
     }
   if (iHa < 0) throw AutoAnnotationRefused(kLWrist, "no two extremities above the knees to be hands");
   if (tipy(iHead) - std::max(tipy(iHa), tipy(iHb)) < 0.02 * kHeight)
