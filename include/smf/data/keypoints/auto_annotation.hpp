@@ -120,8 +120,8 @@ std::vector<char> face_mask(const Eigen::MatrixXi& F, Pred pred) {
 
 // The trunk's horizontal slice at height y: the slice's loops of kTrunkLoop x the longest's length
 // or more (an arm hanging beside the trunk, as in an A-pose, is a shorter loop of its own: A-poses
-// of seeds 41-80, spine2 / spine3 3.5 / 17.9, 3.9 / 11.6 -> 2.9 / 9.8, 3.0 / 7.0 cm; a hole through the
-// trunk leaves two loops of about one length, both kept).
+// of seeds 41-80, spine2 / spine3 3.5 / 17.9, 3.9 / 11.6 -> 2.9 / 11.8, 2.3 / 6.9 cm; a hole through
+// the trunk leaves two loops of about one length, both kept).
 inline Contour trunk_section(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F, const Eigen::VectorXd& Y, double y,
                              const std::vector<char>& trunk) {
   const std::vector<Contour> loops = contour_loops(C, F, Y, y, trunk);
