@@ -6,6 +6,8 @@
 # The exact annotation of a generated character is the generator's own (make_character's
 # annotation.json: what the model is trained and evaluated with).
 #   bash eval/annotation/run.sh [BUILD_DIR]      (default build; needs make_character and annotate)
+#   POSED_SEEDS="$(seq -s' ' 41 80)" bash eval/annotation/run.sh   the A-pose and idle columns on the
+#                                                tuning poses instead (default seeds 81-120)
 # Prints the markdown table of eval/annotation/README.md.
 source "$(dirname "$0")/common.sh" "$@"
 # name|kind|faces|seeds|pose (t: the T-pose; a: an A-pose of the seed's; idle: an idle rest pose of the seed's, arms down)
@@ -13,8 +15,8 @@ SETS=("humans 2000 faces|human|2000|$(seq -s' ' 11 20)|t"
       "humans 1200 faces|human|1200|$(seq -s' ' 21 30)|t"
       "humans 6000 faces|human|6000|$(seq -s' ' 31 35)|t"
       "genus 1, 2000 faces|holed|2000|$(seq -s' ' 11 18)|t"
-      "A-poses, 2000 faces|human|2000|$(seq -s' ' 81 120)|a"
-      "idle poses, 2000 faces|human|2000|$(seq -s' ' 81 120)|idle")
+      "A-poses, 2000 faces|human|2000|${POSED_SEEDS:-$(seq -s' ' 81 120)}|a"
+      "idle poses, 2000 faces|human|2000|${POSED_SEEDS:-$(seq -s' ' 81 120)}|idle")
 run_one() {  # set_index mesh exact label
   record "$1" "$4" "$BUILD/examples/annotate" --auto "$2" "$tmp/auto.json" --against "$3"
 }

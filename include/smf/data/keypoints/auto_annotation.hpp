@@ -101,9 +101,10 @@ constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other
 // midline, searched for up to kShoulderSearch inside the armpit ring (set on seeds 1-8 and 41-80:
 // 0.9 / 2.6 cm off in x, mean / worst; eval/probes/shoulder_width.cpp). An arm is level where its
 // axis over those kShoulderSearch runs kLevelArm times as far across as up or more (a T- or an
-// A-pose: 45 degrees. A-poses of seeds 41-80, left / right shoulder 2.4 / 8.1, 2.4 / 7.1 -> 2.3 / 9.9,
-// 2.1 / 6.9 cm, elbows 1.6 / 8.0, 1.3 / 3.9 -> 1.3 / 8.0, 1.0 / 3.6 against the factor 2 that left
-// A-poses to the armpit rule; 0.3-1.0 alike there, 1.0 the better on idle poses and sydney.md2)
+// A-pose: 45 degrees). A-poses of seeds 41-80 (POSED_SEEDS="$(seq -s' ' 41 80)" eval/annotation/run.sh),
+// left / right shoulder 2.4 / 8.1, 2.4 / 7.1 -> 2.3 / 9.9, 2.1 / 6.9 cm, elbows 1.6 / 8.0, 1.3 / 3.9 ->
+// 1.3 / 8.0, 1.0 / 3.5 against the factor 2 that left A-poses to the armpit rule; 0.3-1.0 alike
+// there, 1.0 the better on idle poses and sydney.md2.
 constexpr double kShoulderOut = 0.112, kShoulderOfChest = 0.40, kShoulderSearch = 0.10;
 constexpr double kLevelArm = 1.0;
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
@@ -129,11 +130,7 @@ inline Contour trunk_section(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F,
   for (const Contour& l : loops) longest = std::max(longest, l.length);
   Contour c;
   for (const Contour& l : loops)
-    if (l.length >= kTrunkLoop * longest && l.length > 0) {
-      c.lo = c.segments ? Eigen::RowVector3d(c.lo.cwiseMin(l.lo)) : l.lo;
-      c.hi = c.segments ? Eigen::RowVector3d(c.hi.cwiseMax(l.hi)) : l.hi;
-      c.segments += l.segments, c.length += l.length, c.centroid += l.length * l.centroid;
-    }
+    if (l.length >= kTrunkLoop * longest && l.length > 0) c.add(l);
   c.finish();
   return c;
 }

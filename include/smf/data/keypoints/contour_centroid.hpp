@@ -21,15 +21,27 @@ struct Contour {
   Eigen::RowVector3d lo = Eigen::RowVector3d::Zero(), hi = lo;  // its bounding box (when length > 0)
   int segments = 0;                                             // one per face crossed
 
-  // Adds the segment p0-p1 (centroid holds the length-weighted sum until finish()).
+  // Adds the segment p0-p1, or a finished piece of another iso-line (centroid holds the
+  // length-weighted sum until finish()).
   void add(const Eigen::RowVector3d& p0, const Eigen::RowVector3d& p1) {
     const double l = (p1 - p0).norm();
-    lo = segments ? Eigen::RowVector3d(lo.cwiseMin(p0).cwiseMin(p1)) : Eigen::RowVector3d(p0.cwiseMin(p1));
-    hi = segments ? Eigen::RowVector3d(hi.cwiseMax(p0).cwiseMax(p1)) : Eigen::RowVector3d(p0.cwiseMax(p1));
+    grow(p0.cwiseMin(p1), p0.cwiseMax(p1));
     ++segments, length += l;
     centroid += 0.5 * l * (p0 + p1);
   }
+  void add(const Contour& piece) {
+    if (!piece.segments) return;
+    grow(piece.lo, piece.hi);
+    segments += piece.segments, length += piece.length;
+    centroid += piece.length * piece.centroid;
+  }
   void finish() { centroid = length > 0 ? Eigen::RowVector3d(centroid / length) : Eigen::RowVector3d::Zero(); }
+
+ private:
+  void grow(const Eigen::RowVector3d& box_lo, const Eigen::RowVector3d& box_hi) {
+    lo = segments ? Eigen::RowVector3d(lo.cwiseMin(box_lo)) : box_lo;
+    hi = segments ? Eigen::RowVector3d(hi.cwiseMax(box_hi)) : box_hi;
+  }
 };
 
 namespace contour_detail {
