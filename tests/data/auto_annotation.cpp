@@ -113,6 +113,24 @@ TEST_CASE("auto annotation: an A-pose human, the hanging arms kept out of the tr
   check_found(ch.rest, character_annotation(ch), 2.5, 8.0);
 }
 
+TEST_CASE("auto annotation: A-poses, the shoulders above a hanging arm's axis and spine2 by the waist's width") {
+  // Seed 73's left shoulder was 2.8 cm low (the axis at the armpit ring lies further below the joint
+  // the more the upper arm hangs): keypoint 9.9 cm off. Seed 53's spine2 was 1.7 cm behind (its
+  // section narrows as the arms come down, and the rule took its width): keypoint 11.1 cm off.
+  SUBCASE("seed 73") {
+    const Character ch = posed_at_rest(human(73, 2000), sample_a_pose(73));
+    check_found(ch.rest, character_annotation(ch), 2.5, 8.0);
+  }
+  SUBCASE("seed 53") {
+    const Character ch = posed_at_rest(human(53, 2000), sample_a_pose(53));
+    check_found(ch.rest, character_annotation(ch), 1.5, 6.0);
+  }
+  SUBCASE("seed 81: spine3 stays on the midline when its slice meets an arm") {
+    const Character ch = posed_at_rest(human(81, 2000), sample_a_pose(81));
+    check_found(ch.rest, character_annotation(ch), 2.0, 8.0);
+  }
+}
+
 TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached part") {
   const Character ch = human(14, 3000);
   const KeypointAnnotation exact = character_annotation(ch);

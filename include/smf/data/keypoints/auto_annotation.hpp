@@ -20,13 +20,14 @@
 //  4. Arms: rings at growing distance t from each finger tip (contour_centroid of the distance
 //     field): their centres are the arm's axis; the ring's length jumps where it reaches the
 //     torso (the armpit): shoulder there (a level arm's, T- or A-pose, where the axis reaches a width
-//     set by the chest's), wrist a hand's length from the tip, elbow between.
+//     set by the chest's; above the axis by more the more the upper arm hangs), wrist a hand's
+//     length from the tip, elbow between.
 //  5. Trunk: pelvis above the hips; spine1-3 and neck at fixed fractions from the pelvis to the
 //     neck (the neck as far above the pelvis as the shoulders are over 0.9), on the centres of
 //     horizontal slices of the trunk (arms and legs masked out, and an arm hanging beside the
-//     trunk left out as a loop of its own; spine1 and spine2 at a fraction of
-//     the slice's depth and width in front of the back, which a belly leaves); head above the neck; collars
-//     between neck and shoulders.
+//     trunk left out as a loop of its own; spine1 and spine2 at fractions of the slice's depth
+//     and the waist's width in front of the back, which a belly leaves; spine3 on spine2's x);
+//     head above the neck; collars between neck and shoulders.
 // A keypoint's confidence is the weakest of the cues it rests on (0..1): the crotch's height in
 // the human range, how clearly the feet point one way (facing, left and right), the armpit found
 // and the upper arm's length.
@@ -94,6 +95,11 @@ constexpr double kSpineBehind = 0.006;  // the spine lies this far behind the tr
 // and width: a belly deepens the section in front only (set on seeds 1-8 and 41-80,
 // eval/probes/spine_depth.cpp: 0.3 / 1.0 cm off mean / worst there, the centroid rule 1.1 / 3.9).
 constexpr double kLowerSpineDepth = 0.126, kLowerSpineWidth = 0.256;
+// spine2's by its section's depth and the waist's width (spine1's section): its own section's width
+// follows the arms (narrower by up to 7 cm in an A-pose than in the T-pose). Set on T-poses of seeds
+// 1-8 and 41-80 (eval/probes/trunk_trace.cpp, trunk_trace_fit.py): 0.22 / 0.67 cm off there, A-poses
+// of seeds 41-80 0.29 / 1.06, against 0.32 / 1.04 and 0.65 / 2.03 by its own section's width.
+constexpr double kSpine2Depth = 0.113, kSpine2Waist = 0.284;
 constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
 constexpr double kShortUpperArm = 0.135;  // an upper arm (shoulder to elbow) this short has confidence 0.5
 constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other's length has confidence 0.5
@@ -107,6 +113,11 @@ constexpr double kArmSymmetry = 0.6;  // an upper arm this fraction of the other
 // there, 1.0 the better on idle poses and sydney.md2.
 constexpr double kShoulderOut = 0.112, kShoulderOfChest = 0.40, kShoulderSearch = 0.10;
 constexpr double kLevelArm = 1.0;
+// The shoulder lies 1.1 cm above the arm's axis at the armpit ring, and kShoulderHang x the sine of
+// the upper arm's slope more where the arm hangs (the axis from 20 to 5 cm outside the armpit; set on
+// T-poses of seeds 1-8 and 41-80 and A-poses of 41-80, eval/probes/trunk_trace.cpp: A-poses 1.05 /
+// 3.63 -> 0.71 / 2.53 cm off in height, T-poses unchanged).
+constexpr double kShoulderHang = 0.0152;
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
@@ -427,7 +438,11 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     note(side == 0 ? "left_shoulder_t" : "right_shoulder_t", t_sh);
     J.row(kLWrist + side) = wrist;
     J.row(kLShoulder + side) = at(t_sh);
-    J(kLShoulder + side, 1) = at(t_ring).y() + 0.011;  // the height at the armpit ring's, the joint above the arm's axis
+    const Eigen::RowVector3d upper_axis = at(t_pit - 0.05) - at(t_pit - 0.20);
+    const double hang = std::max(0.0, upper_axis.y() / std::max(upper_axis.norm(), 1e-9));
+    J(kLShoulder + side, 1) = at(t_ring).y() + 0.011 + kShoulderHang * hang;  // the joint above the arm's axis
+    note(side == 0 ? "left_axis_y" : "right_axis_y", at(t_ring).y());
+    note(side == 0 ? "left_hang" : "right_hang", hang);
     J.row(kLElbow + side) = at(t_w + 0.47 * (t_sh - t_w));
     // An arm hanging against the trunk, or bent across it, meets it near the hand: the rings then
     // find the armpit early and shoulder, elbow and wrist run together (upper arms found in idle
@@ -447,17 +462,27 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   const double pelvis_y = J(kPelvis, 1);
   if (!(sh_y > pelvis_y + 0.15)) throw AutoAnnotationRefused(kSpine3, "the shoulders are not above the pelvis");
   const double neck_y = pelvis_y + (sh_y - pelvis_y) / 0.9;
+  double waist = 0;  // spine1's section's width (set first)
   auto trunk_at = [&](double y, int k, double behind = kSpineBehind) {
     const Contour c = trunk_section(C, F, Yc, y, trunk);
     if (c.length == 0) throw AutoAnnotationRefused(k, "no cross-section of the trunk at its height");
-    const double z = k == kSpine1 || k == kSpine2
-                         ? c.lo.z() + kLowerSpineDepth * (c.hi.z() - c.lo.z()) + kLowerSpineWidth * (c.hi.x() - c.lo.x())
-                         : c.centroid.z() - behind;
+    const double depth = c.hi.z() - c.lo.z();
+    if (k == kSpine1) waist = c.hi.x() - c.lo.x();
+    if (k == kSpine1 || k == kSpine2) {
+      const std::string name = keypoint_names()[size_t(k)];
+      note(name + "_back", c.lo.z()), note(name + "_depth", depth), note(name + "_width", c.hi.x() - c.lo.x());
+    }
+    const double z = k == kSpine1   ? c.lo.z() + kLowerSpineDepth * depth + kLowerSpineWidth * waist
+                     : k == kSpine2 ? c.lo.z() + kSpine2Depth * depth + kSpine2Waist * waist
+                                    : c.centroid.z() - behind;
     return Eigen::RowVector3d(c.centroid.x(), y, z);
   };
   const double frac[3] = {0.26, 0.5, 0.74};
   const int spine[3] = {kSpine1, kSpine2, kSpine3};
   for (int i = 0; i < 3; ++i) J.row(spine[i]) = trunk_at(pelvis_y + frac[i] * (neck_y - pelvis_y), spine[i]);
+  // spine3's slice runs near the armpits, where a hanging arm can join the trunk's loop on one side
+  // and pull the centroid sideways: its x is spine2's
+  J(kSpine3, 0) = J(kSpine2, 0);
   // neck and head behind their slices' centres by their mean offsets on the tuning bodies; the
   // neck's slice takes in the roots of the shoulders unevenly, so its x is the head's
   J.row(kHead) = trunk_at(neck_y + 0.101, kHead, 0.013);

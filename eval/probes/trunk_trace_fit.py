@@ -1,0 +1,40 @@
+#!/usr/bin/env python3
+# Fits two rules of auto_annotation.hpp from trunk_trace.cpp's CSVs, and reports each file's residuals
+# (cm, mean / worst) against the rule it replaced:
+#  - spine2's depth in front of its section's back from the section's depth and the waist's width
+#    (kSpine2Depth, kSpine2Waist; fitted on the spine-fit files), against spine1's rule on spine2's
+#    own width (kLowerSpineDepth, kLowerSpineWidth);
+#  - the shoulder's height above the arm's axis: 1.1 cm + kShoulderHang x the upper arm's hang
+#    (fitted on the shoulder-fit files), against 1.1 cm.
+#   python3 eval/probes/trunk_trace_fit.py SPINE_FIT.csv,... SHOULDER_FIT.csv,... REPORT.csv ...
+# e.g. spine fit t-poses (seeds 1-8, 41-80), shoulder fit t- and a-poses of those seeds.
+import csv, sys
+
+def load(path):
+    return [r for r in csv.DictReader(open(path))]
+
+def lstsq2(X, y):  # two unknowns, normal equations
+    a = sum(x[0] * x[0] for x in X); b = sum(x[0] * x[1] for x in X); d = sum(x[1] * x[1] for x in X)
+    p = sum(x[0] * t for x, t in zip(X, y)); q = sum(x[1] * t for x, t in zip(X, y))
+    det = a * d - b * b
+    return (d * p - b * q) / det, (a * q - b * p) / det
+
+num = lambda r, n: float(r[n])
+spine_fit = [r for p in sys.argv[1].split(",") for r in load(p) if r["k"] == "6"]
+shoulder_fit = [r for p in sys.argv[2].split(",") for r in load(p) if r["k"] in ("16", "17")]
+c_depth, c_waist = lstsq2([[num(r, "depth"), num(r, "waist")] for r in spine_fit], [num(r, "joint_minus_back") for r in spine_fit])
+hang = sum((num(r, "above_axis") - 1.1) * num(r, "hang") for r in shoulder_fit) / sum(num(r, "hang") ** 2 for r in shoulder_fit)
+print(f"spine2: {c_depth:.3f} x depth + {c_waist:.3f} x waist ({len(spine_fit)} rows); shoulder: 1.1 + {hang / 100:.4f} m x hang ({len(shoulder_fit)} rows)")
+
+def report(rows, predict, target):
+    e = [abs(predict(r) - num(r, target)) for r in rows]
+    return f"{sum(e) / len(e):.2f} / {max(e):.2f}" if e else "-"
+
+for path in sys.argv[3:]:
+    rows = load(path)
+    s2 = [r for r in rows if r["k"] == "6"]
+    sh = [r for r in rows if r["k"] in ("16", "17")]
+    print(f"{path}: spine2 by own width {report(s2, lambda r: 0.126 * num(r, 'depth') + 0.256 * num(r, 'width'), 'joint_minus_back')}"
+          f", by the waist {report(s2, lambda r: c_depth * num(r, 'depth') + c_waist * num(r, 'waist'), 'joint_minus_back')}"
+          f"; shoulder 1.1 cm {report(sh, lambda r: 1.1, 'above_axis')}"
+          f", with the hang {report(sh, lambda r: 1.1 + hang * num(r, 'hang'), 'above_axis')}")
