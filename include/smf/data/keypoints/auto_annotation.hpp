@@ -91,11 +91,12 @@ namespace auto_annotation_detail {
 
 constexpr double kHeight = 1.7;       // the working frame's height
 constexpr double kSpineBehind = 0.006;  // the spine lies this far behind the trunk section's centre
-// The lower spine (spine1, spine2) lies in front of the back by these fractions of the section's depth
-// and width: a belly deepens the section in front only (set on seeds 1-8 and 41-80,
-// eval/probes/spine_depth.cpp: 0.3 / 1.0 cm off mean / worst there, the centroid rule 1.1 / 3.9).
+// The lower spine lies in front of the back by fractions of the section's depth and width, not at
+// the section's centre: a belly deepens the section in front only. spine1 by these (set on seeds
+// 1-8 and 41-80 for spine1 and spine2, eval/probes/spine_depth.cpp: 0.3 / 1.0 cm off mean / worst
+// there, the centroid rule 1.1 / 3.9):
 constexpr double kLowerSpineDepth = 0.126, kLowerSpineWidth = 0.256;
-// spine2's by its section's depth and the waist's width (spine1's section): its own section's width
+// spine2 by its section's depth and the waist's width (spine1's section): its own section's width
 // follows the arms (narrower by up to 7 cm in an A-pose than in the T-pose). Set on T-poses of seeds
 // 1-8 and 41-80 (eval/probes/trunk_trace.cpp, trunk_trace_fit.py): 0.22 / 0.67 cm off there, A-poses
 // of seeds 41-80 0.29 / 1.06, against 0.32 / 1.04 and 0.65 / 2.03 by its own section's width.
