@@ -204,6 +204,19 @@ TEST_CASE("auto annotation: the hands are the two extremities farthest apart alo
   CHECK(e.mean() < 4);
 }
 
+TEST_CASE("auto annotation: a flexed hip's joint lies on the thigh's axis, behind the thigh's section") {
+  // Idle rest pose 42 stands with its hips flexed: the thigh's section below the crotch lies forward
+  // of the hip joint, and a hip placed at its centre put the pelvis's keypoint 9.0 cm off and the
+  // left hip's 9.5.
+  const Character ch = posed_at_rest(human(42, 2000), sample_rest_pose(BodyKind::Human, 42));
+  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F);
+  const Eigen::ArrayXd e = keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation);
+  for (const char* k : {"pelvis", "left_hip", "right_hip"}) {
+    INFO(std::string(k) << " " << e[keypoint_index(k)] << " cm");
+    CHECK(e[keypoint_index(k)] < 3);
+  }
+}
+
 TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming the elbow, not annotated wrongly") {
   // Idle rest pose 48: the right arm meets the trunk near the hand, so shoulder, elbow and
   // wrist run together (an upper arm of 7 cm). Annotated anyway (no confidence threshold) a

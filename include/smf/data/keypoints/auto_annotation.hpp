@@ -15,8 +15,9 @@
 //  2. Crotch: the vertex minimising the larger of its distances to the two toes (where the legs
 //     meet). Facing: the toes point forward from the shins (horizontal slices); left is +X.
 //  3. Legs: horizontal slices of each leg (the faces nearer to its toe than to the other toe): the
-//     knee and upper thigh centres; hip height = crotch + the thigh's radius; ankle and foot at
-//     fixed heights above the sole, on the shin's line and towards the toe.
+//     knee and upper thigh centres; the hip a fixed height above the crotch, on the thigh's axis
+//     (through those two centres); ankle and foot at fixed heights above the sole, on the shin's
+//     line and towards the toe.
 //  4. Arms: rings at growing distance t from each finger tip (contour_centroid of the distance
 //     field): their centres are the arm's axis; the ring's length jumps where it reaches the
 //     torso (the armpit): shoulder there (a level arm's, T- or A-pose, where the axis reaches a width
@@ -335,7 +336,8 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
       c.centroid = c.centroid * R;
       return c;
     };
-    const Contour thigh = cslice(crotch_y - 0.08);
+    const double thigh_y = crotch_y - 0.08;
+    const Contour thigh = cslice(thigh_y);
     const Contour shin = cslice(shin_y);
     if (thigh.length == 0) throw AutoAnnotationRefused(kLHip + side, "no cross-section of the thigh below the crotch");
     const double thigh_r = thigh.length / (2 * M_PI);
@@ -344,13 +346,15 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     // tessellation put the crotch too low)
     const double hy = std::clamp(crotch_y + 0.095, 0.49 * kHeight, 0.57 * kHeight);
     hip_y += 0.5 * hy;
-    // the hip joint 0.7 cm behind the thigh's centre, the ankle 8 cm above the sole (the mean
-    // offsets on the tuning bodies: eval/probes/joint_bias.cpp)
-    J.row(kLHip + side) << thigh.centroid.x(), hy, thigh.centroid.z() - 0.007;
+    // the ankle 8 cm above the sole (the mean offset on the tuning bodies: eval/probes/joint_bias.cpp)
     const double ankle_y = 0.080, knee_y = ankle_y + 0.47 * (hy - ankle_y);
     const Contour knee = cslice(knee_y);
     if (knee.length == 0) throw AutoAnnotationRefused(kLKnee + side, "no cross-section of the leg at knee height");
     J.row(kLKnee + side) << knee.centroid.x(), knee_y, knee.centroid.z();
+    // the hip joint in depth on the thigh's axis (the line through the knee's and the thigh's
+    // sections) at its height: a flexed hip leans the thigh forward of the joint
+    const double thigh_z = thigh.centroid.z() + (thigh.centroid.z() - knee.centroid.z()) * (hy - thigh_y) / (thigh_y - knee_y);
+    J.row(kLHip + side) << thigh.centroid.x(), hy, thigh_z;
     // ankle on the line knee -> shin, at the ankle's height
     const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.centroid.x(), shin_y, shin.centroid.z());
     const double t = (ankle_y - knee_y) / (shin_y - knee_y);
