@@ -204,6 +204,18 @@ TEST_CASE("auto annotation: the hands are the two extremities farthest apart alo
   CHECK(e.mean() < 4);
 }
 
+TEST_CASE("auto annotation: left to right from hip to hip, not from hand to hand") {
+  // Idle rest poses 71 and 79 (they face +Z) hold one hand forward of the other: the hands' line
+  // turned the facing 23 and 26 degrees; the hips, each on its thigh's axis, stand level.
+  for (int seed : {71, 79}) {
+    const Character ch = posed_at_rest(human(uint64_t(seed), 2000), sample_rest_pose(BodyKind::Human, uint64_t(seed)));
+    const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F);
+    const double degrees = std::atan2(a.facing.x(), a.facing.z()) * 180 / M_PI;
+    INFO("idle pose " << seed << ": facing " << degrees << " degrees off");
+    CHECK(std::abs(degrees) < 3);
+  }
+}
+
 TEST_CASE("auto annotation: a flexed hip's joint lies on the thigh's axis, behind the thigh's section") {
   // Idle rest pose 42 stands with its hips flexed: the thigh's section below the crotch lies forward
   // of the hip joint, and a hip placed at its centre put the pelvis's keypoint 9.0 cm off and the

@@ -13,7 +13,8 @@
 //     farthest apart along the surface of those above the knees the finger tips (refused: a third extremity as low
 //     as the feet and far from both, i.e. four legs; no feet at the bottom; no hands).
 //  2. Crotch: the vertex minimising the larger of its distances to the two toes (where the legs
-//     meet). Facing: the toes point forward from the shins (horizontal slices); left is +X.
+//     meet). Facing: across the line from hip to hip (each where its thigh's axis reaches the
+//     hip's height, step 3), the way the toes point from the shins (horizontal slices); left is +X.
 //  3. Legs: horizontal slices of each leg (the faces nearer to its toe than to the other toe): the
 //     knee and upper thigh centres; the hip a fixed height above the crotch, on the thigh's axis
 //     (through those two centres); ankle and foot at fixed heights above the sole, on the shin's
@@ -272,13 +273,33 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   const std::vector<char> leg_a = face_mask(F, [&](int v) { return dFa[v] < dFb[v]; });
   const std::vector<char> leg_b = face_mask(F, [&](int v) { return dFb[v] < dFa[v]; });
   auto slice = [&](const std::vector<char>& mask, double y) { return contour_centroid(U, F, Y, y, mask); };
-  const double shin_y = 0.2 * crotch_y;
-  const Contour shin_a = slice(leg_a, shin_y), shin_b = slice(leg_b, shin_y);
+  // Each leg's sections: the thigh 8 cm below the crotch, the knee and the shin at fixed heights;
+  // the hip 9.5 cm above the crotch, within the heights humans have (legs fused by a coarse
+  // tessellation put the crotch too low); the ankle 8 cm above the sole (the mean offsets on the
+  // tuning bodies: eval/probes/joint_bias.cpp).
+  const double shin_y = 0.2 * crotch_y, thigh_y = crotch_y - 0.08;
+  const double hy = std::clamp(crotch_y + 0.095, 0.49 * kHeight, 0.57 * kHeight);
+  const double ankle_y = 0.080, knee_y = ankle_y + 0.47 * (hy - ankle_y);
+  struct LegSections { Contour thigh, knee, shin; };
+  auto leg_sections = [&](const std::vector<char>& leg) { return LegSections{slice(leg, thigh_y), slice(leg, knee_y), slice(leg, shin_y)}; };
+  // where the thigh's axis (the line through the knee's and the thigh's sections) reaches the hip's
+  // height: a flexed hip leans the thigh forward of the joint
+  auto hip_on_axis = [&](const Eigen::RowVector3d& thigh, const Eigen::RowVector3d& knee) -> Eigen::RowVector3d {
+    return thigh + (thigh - knee) * (hy - thigh_y) / (thigh_y - knee_y);
+  };
+  const LegSections sec_a = leg_sections(leg_a), sec_b = leg_sections(leg_b);
+  const Contour &shin_a = sec_a.shin, &shin_b = sec_b.shin;
   if (shin_a.length == 0 || shin_b.length == 0) throw AutoAnnotationRefused(kLAnkle, "no cross-section of a shin");
-  Eigen::Vector3d lateral = (U.row(tip[size_t(iHa)]) - U.row(tip[size_t(iHb)])).transpose();
+  // Left to right: from hip to hip, each on its thigh's axis (within 1.7 degrees of the truth on
+  // T- and A-poses of seeds 41-80, 3 on most idle poses, where legs and arms stand unevenly and the
+  // hands' line was up to 32 degrees off); else the hands', else the shins'.
+  Eigen::Vector3d lateral = Eigen::Vector3d::Zero();
+  if (sec_a.thigh.length > 0 && sec_a.knee.length > 0 && sec_b.thigh.length > 0 && sec_b.knee.length > 0)
+    lateral = (hip_on_axis(sec_a.thigh.centroid, sec_a.knee.centroid) - hip_on_axis(sec_b.thigh.centroid, sec_b.knee.centroid)).transpose();
   lateral.y() = 0;
+  if (lateral.norm() < 0.05) lateral = (U.row(tip[size_t(iHa)]) - U.row(tip[size_t(iHb)])).transpose(), lateral.y() = 0;
   if (lateral.norm() < 0.15) lateral = (shin_a.centroid - shin_b.centroid).transpose(), lateral.y() = 0;
-  if (lateral.norm() < 1e-6) throw AutoAnnotationRefused(kLHip, "no left-right direction: hands and legs coincide");
+  if (lateral.norm() < 1e-6) throw AutoAnnotationRefused(kLHip, "no left-right direction: hips, hands and legs coincide");
   lateral.normalize();
   Eigen::Vector3d fwd(-lateral.z(), 0, lateral.x());
   // the feet reach further forward of the shins than back (toes against heels)
@@ -311,8 +332,6 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   const Eigen::VectorXd& dLH = a_is_left_hand ? dHa : dHb;
   const Eigen::VectorXd& dRH = a_is_left_hand ? dHb : dHa;
   const int tipLF = tip[size_t(a_is_left_foot ? iFa : iFb)], tipRF = tip[size_t(a_is_left_foot ? iFb : iFa)];
-  const std::vector<char>& legL = a_is_left_foot ? leg_a : leg_b;
-  const std::vector<char>& legR = a_is_left_foot ? leg_b : leg_a;
 
   AutoAnnotationTrace dummy;
   AutoAnnotationTrace& tr = opt.trace ? *opt.trace : dummy;
@@ -329,34 +348,17 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   // --- 3. legs.
   double hip_y = 0;
   for (int side = 0; side < 2; ++side) {
-    const std::vector<char>& leg = side == 0 ? legL : legR;
+    const LegSections& sec = (side == 0) == a_is_left_foot ? sec_a : sec_b;
     const int toe = side == 0 ? tipLF : tipRF;
-    auto cslice = [&](double y) {
-      Contour c = slice(leg, y);
-      c.centroid = c.centroid * R;
-      return c;
-    };
-    const double thigh_y = crotch_y - 0.08;
-    const Contour thigh = cslice(thigh_y);
-    const Contour shin = cslice(shin_y);
-    if (thigh.length == 0) throw AutoAnnotationRefused(kLHip + side, "no cross-section of the thigh below the crotch");
-    const double thigh_r = thigh.length / (2 * M_PI);
-    note(side == 0 ? "left_thigh_r" : "right_thigh_r", thigh_r);
-    // the hip 9.5 cm above the crotch, within the heights humans have (legs fused by a coarse
-    // tessellation put the crotch too low)
-    const double hy = std::clamp(crotch_y + 0.095, 0.49 * kHeight, 0.57 * kHeight);
+    const Eigen::RowVector3d thigh = sec.thigh.centroid * R, knee = sec.knee.centroid * R, shin = sec.shin.centroid * R;
+    if (sec.thigh.length == 0) throw AutoAnnotationRefused(kLHip + side, "no cross-section of the thigh below the crotch");
+    note(side == 0 ? "left_thigh_r" : "right_thigh_r", sec.thigh.length / (2 * M_PI));
     hip_y += 0.5 * hy;
-    // the ankle 8 cm above the sole (the mean offset on the tuning bodies: eval/probes/joint_bias.cpp)
-    const double ankle_y = 0.080, knee_y = ankle_y + 0.47 * (hy - ankle_y);
-    const Contour knee = cslice(knee_y);
-    if (knee.length == 0) throw AutoAnnotationRefused(kLKnee + side, "no cross-section of the leg at knee height");
-    J.row(kLKnee + side) << knee.centroid.x(), knee_y, knee.centroid.z();
-    // the hip joint in depth on the thigh's axis (the line through the knee's and the thigh's
-    // sections) at its height: a flexed hip leans the thigh forward of the joint
-    const double thigh_z = thigh.centroid.z() + (thigh.centroid.z() - knee.centroid.z()) * (hy - thigh_y) / (thigh_y - knee_y);
-    J.row(kLHip + side) << thigh.centroid.x(), hy, thigh_z;
+    if (sec.knee.length == 0) throw AutoAnnotationRefused(kLKnee + side, "no cross-section of the leg at knee height");
+    J.row(kLKnee + side) << knee.x(), knee_y, knee.z();
+    J.row(kLHip + side) << thigh.x(), hy, hip_on_axis(thigh, knee).z();
     // ankle on the line knee -> shin, at the ankle's height
-    const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.centroid.x(), shin_y, shin.centroid.z());
+    const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.x(), shin_y, shin.z());
     const double t = (ankle_y - knee_y) / (shin_y - knee_y);
     J.row(kLAnkle + side) = k3 + t * (s3 - k3);
     // foot: 62% of the way from the ankle to the toes' front, low in the foot
