@@ -346,14 +346,12 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   conf.fill(c_ext);
 
   // --- 3. legs.
-  double hip_y = 0;
   for (int side = 0; side < 2; ++side) {
     const LegSections& sec = (side == 0) == a_is_left_foot ? sec_a : sec_b;
     const int toe = side == 0 ? tipLF : tipRF;
     const Eigen::RowVector3d thigh = sec.thigh.centroid * R, knee = sec.knee.centroid * R, shin = sec.shin.centroid * R;
     if (sec.thigh.length == 0) throw AutoAnnotationRefused(kLHip + side, "no cross-section of the thigh below the crotch");
     note(side == 0 ? "left_thigh_r" : "right_thigh_r", sec.thigh.length / (2 * M_PI));
-    hip_y += 0.5 * hy;
     if (sec.knee.length == 0) throw AutoAnnotationRefused(kLKnee + side, "no cross-section of the leg at knee height");
     J.row(kLKnee + side) << knee.x(), knee_y, knee.z();
     J.row(kLHip + side) << thigh.x(), hy, hip_on_axis(thigh, knee).z();
@@ -372,7 +370,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     for (int k : {kLHip, kLKnee, kLAnkle, kLFoot}) conf[size_t(k + side)] = std::min({c_ext, c_crotch, c_facing});
   }
   J.row(kPelvis) = 0.5 * (J.row(kLHip) + J.row(kRHip));
-  J(kPelvis, 1) = hip_y + 0.051;
+  J(kPelvis, 1) = hy + 0.051;
   conf[kPelvis] = std::min(c_ext, c_crotch);
 
   // the trunk: faces above the crotch and away from the hands (the slices of steps 4 and 5)
