@@ -2,8 +2,9 @@
 // the mean offset (x left, y up, z front) and its spread over the seeds, and the mean and worst
 // distance, cm at 1.7 m; T-pose (or, as human-a, each seed's A-pose: rest_pose.hpp sample_a_pose;
 // as human-idle, its idle rest pose: sample_rest_pose), 2000 faces. The constants of auto_annotation.hpp (hip above the
-// crotch, hips behind the thigh's centre, ankle and foot heights, foot along the toes, shoulder
-// above the arm's axis) were set from its means on the tuning seeds 1-8 and 41-80.
+// crotch, ankle and foot heights, foot along the toes, shoulder above the arm's axis) were set
+// from its means on the tuning seeds 1-8 and 41-80 (the hips behind the thigh's centre too, until
+// the hip followed the thigh's axis). A header before a change: see facing.cpp.
 //   g++ -std=c++17 -O2 -march=native -DNDEBUG -fopenmp -Iinclude -I/usr/include/eigen3 \
 //       eval/probes/joint_bias.cpp -o build/joint_bias -lassimp -ltinyobjloader
 //   ./build/joint_bias human|human-a|human-idle|holed FIRST LAST [FIRST LAST ...]       (e.g. human 1 8 41 80)

@@ -100,8 +100,8 @@ constexpr double kSpineBehind = 0.006;  // the spine lies this far behind the tr
 constexpr double kLowerSpineDepth = 0.126, kLowerSpineWidth = 0.256;
 // spine2 by its section's depth and the waist's width (spine1's section): its own section's width
 // follows the arms (narrower by up to 7 cm in an A-pose than in the T-pose). Set on T-poses of seeds
-// 1-8 and 41-80 (eval/probes/trunk_trace.cpp, trunk_trace_fit.py): 0.22 / 0.67 cm off there, A-poses
-// of seeds 41-80 0.29 / 1.06, against 0.32 / 1.04 and 0.65 / 2.03 by its own section's width.
+// 1-8 and 41-80 (eval/probes/trunk_trace.cpp, trunk_trace_fit.py): 0.21 / 0.67 cm off there, A-poses
+// of seeds 41-80 0.27 / 1.04, against 0.32 / 1.02 and 0.65 / 1.94 by its own section's width.
 constexpr double kSpine2Depth = 0.113, kSpine2Waist = 0.284;
 constexpr double kHandLength = 0.16;  // wrist joint to finger tip (the generated characters' 0.095 x height)
 constexpr double kShortUpperArm = 0.135;  // an upper arm (shoulder to elbow) this short has confidence 0.5
