@@ -8,7 +8,9 @@
 //   g++ -std=c++17 -O2 -march=native -DNDEBUG -fopenmp -Iinclude -I/usr/include/eigen3 \
 //       eval/probes/joint_bias.cpp -o build/joint_bias -lassimp -ltinyobjloader
 //   ./build/joint_bias human|human-a|human-idle|holed FIRST LAST [FIRST LAST ...]       (e.g. human 1 8 41 80)
+//   OVER=3 ./build/joint_bias ...   also lists each seed's joints more than 3 cm off
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include "smf/data/keypoints/auto_annotation.hpp"
 #include "smf/data/synth/character.hpp"
@@ -21,6 +23,7 @@ int main(int argc, char** argv) {
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(kNumKeypoints, 3), sq = sum;
   Eigen::VectorXd dist = Eigen::VectorXd::Zero(kNumKeypoints), worst = dist;
   int n = 0;
+  const double over = std::getenv("OVER") ? std::atof(std::getenv("OVER")) : 0;  // list each joint further off than this (cm)
   for (int a = 2; a + 1 < argc; a += 2)
     for (int seed = atoi(argv[a]); seed <= atoi(argv[a + 1]); ++seed) {
       Character ch = make_character(sample_body_shape(kind, seed), {2000, uint64_t(seed), false});
@@ -35,6 +38,10 @@ int main(int argc, char** argv) {
       }
       const Eigen::MatrixXd d = (auto_.joints - ch.rest_joints) * (170 / mesh_height(ch.rest.V));  // cm at 1.7 m
       sum += d, sq += d.cwiseProduct(d), dist += d.rowwise().norm(), worst = worst.cwiseMax(d.rowwise().norm()), ++n;
+      if (over > 0)
+        for (int k = 0; k < kNumKeypoints; ++k)
+          if (d.row(k).norm() > over)
+            std::printf("seed %d %-15s off (%5.1f %5.1f %5.1f)\n", seed, keypoint_names()[size_t(k)].c_str(), d(k, 0), d(k, 1), d(k, 2));
     }
   std::printf("%d bodies; offset auto - exact (x, y, z), cm\n", n);
   for (int k = 0; k < kNumKeypoints; ++k) {

@@ -229,6 +229,37 @@ TEST_CASE("auto annotation: a flexed hip's joint lies on the thigh's axis, behin
   }
 }
 
+namespace {
+// How far (cm, the mesh scaled to 1.7 m) the automatic annotation's joint `name` lies from the
+// generator's on idle rest pose `seed`.
+double idle_joint_error_cm(uint64_t seed, const char* name) {
+  const Character ch = posed_at_rest(human(seed, 2000), sample_rest_pose(BodyKind::Human, seed));
+  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F);
+  const int k = keypoint_index(name);
+  return (a.joints.row(k) - ch.rest_joints.row(k)).norm() * 100 * 1.7 / mesh_height(ch.rest.V);
+}
+}  // namespace
+
+TEST_CASE("auto annotation: a bent knee's foot off the floor has its ankle above its own sole") {
+  // Idle rest poses 53, 60 and 67 bend one knee and lift that foot off the floor: the ankle placed
+  // 8 cm above the lower foot's sole was 8.5-11.1 cm off.
+  for (auto [seed, ankle] : {std::pair{53, "right_ankle"}, {60, "left_ankle"}, {67, "left_ankle"}}) {
+    const double e = idle_joint_error_cm(uint64_t(seed), ankle);
+    INFO("idle pose " << seed << ": " << std::string(ankle) << " " << e << " cm off");
+    CHECK(e < 2.5);
+  }
+}
+
+TEST_CASE("auto annotation: a bent elbow lies between the rings' centre and where the arm's two axes meet") {
+  // Idle rest poses 42, 53, 56 and 67 bend an elbow 85-135 degrees: the rings' centre at the bend
+  // cut its inside, 5.0-6.6 cm off the joint.
+  for (auto [seed, elbow] : {std::pair{42, "right_elbow"}, {53, "right_elbow"}, {56, "right_elbow"}, {67, "left_elbow"}}) {
+    const double e = idle_joint_error_cm(uint64_t(seed), elbow);
+    INFO("idle pose " << seed << ": " << std::string(elbow) << " " << e << " cm off");
+    CHECK(e < 3.5);
+  }
+}
+
 TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming the elbow, not annotated wrongly") {
   // Idle rest pose 48: the right arm meets the trunk near the hand, so shoulder, elbow and
   // wrist run together (an upper arm of 7 cm). Annotated anyway (no confidence threshold) a

@@ -17,13 +17,14 @@
 //     hip's height, step 3), the way the toes point from the shins (horizontal slices); left is +X.
 //  3. Legs: horizontal slices of each leg (the faces nearer to its toe than to the other toe): the
 //     knee and upper thigh centres; the hip a fixed height above the crotch, on the thigh's axis
-//     (through those two centres); ankle and foot at fixed heights above the sole, on the shin's
+//     (through those two centres); ankle and foot at fixed heights above the foot's own sole, on the shin's
 //     line and towards the toe.
 //  4. Arms: rings at growing distance t from each finger tip (contour_centroid of the distance
 //     field): their centres are the arm's axis; the ring's length jumps where it reaches the
 //     torso (the armpit): shoulder there (a level arm's, T- or A-pose, where the axis reaches a width
 //     set by the chest's; above the axis by more the more the upper arm hangs), wrist a hand's
-//     length from the tip, elbow between.
+//     length from the tip, elbow between (on a bent arm, towards where forearm and upper arm's
+//     axes meet).
 //  5. Trunk: pelvis above the hips; spine1-3 and neck at fixed fractions from the pelvis to the
 //     neck (the neck as far above the pelvis as the shoulders are over 0.9), on the centres of
 //     horizontal slices of the trunk (arms and legs masked out, and an arm hanging beside the
@@ -121,6 +122,11 @@ constexpr double kLevelArm = 1.0;
 // T-poses of seeds 1-8 and 41-80 and A-poses of 41-80, eval/probes/trunk_trace.cpp: A-poses 1.05 /
 // 3.63 -> 0.71 / 2.53 cm off in height, T-poses unchanged).
 constexpr double kShoulderHang = 0.0152;
+// A bent elbow: the axes of forearm and upper arm (each from kBendClear off the wrist's ring, 2 x
+// kBendClear off the shoulder's, to 2 x kBendClear off the elbow's ring) kBentElbow degrees apart or
+// more, meeting within kBendReach of the elbow's ring. kBendShare set on idle poses of seeds 41-80
+// (62 elbows bent 25-149 degrees; least squares: 0.68).
+constexpr double kBendClear = 0.03, kBentElbow = 25, kBendReach = 0.08, kBendShare = 0.65;
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
@@ -147,6 +153,25 @@ inline Contour trunk_section(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F,
     if (l.length >= kTrunkLoop * longest && l.length > 0) c.add(l);
   c.finish();
   return c;
+}
+
+// The elbow: 47% of the way from the wrist's ring to the shoulder's (t_w, t_sh: distances from
+// the finger tip); on a bent arm, kBendShare of the way from that ring's centre to where the
+// forearm's axis and the upper arm's come closest: the centre cuts the bend's inside, the axes
+// meet outside it (bent elbows lay 3.3 / 7.1 cm off, mean / worst, at the ring's centre, 2.3 / 4.3
+// where the axes meet, 1.8 / 4.7 between).
+template <class Axis>
+Eigen::RowVector3d elbow_at_bend(const Axis& at, double t_w, double t_sh) {
+  const double t_e = t_w + 0.47 * (t_sh - t_w);
+  const Eigen::RowVector3d e = at(t_e), f0 = at(t_w + kBendClear), f1 = at(t_e - 2 * kBendClear), u0 = at(t_e + 2 * kBendClear),
+                           u1 = at(t_sh - 2 * kBendClear);
+  const Eigen::RowVector3d df = (f1 - f0).normalized(), du = (u1 - u0).normalized();
+  const double c = df.dot(du);  // the closest points of the two lines: f0 + a df, u0 + b du
+  if (!(c < std::cos(kBentElbow * M_PI / 180))) return e;
+  const Eigen::RowVector3d w = f0 - u0;
+  const double a = (c * du.dot(w) - df.dot(w)) / (1 - c * c), b = (du.dot(w) - c * df.dot(w)) / (1 - c * c);
+  const Eigen::RowVector3d bend = 0.5 * (f0 + a * df + u0 + b * du);
+  return (bend - e).norm() < kBendReach ? Eigen::RowVector3d(e + kBendShare * (bend - e)) : e;
 }
 
 inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt);
@@ -280,14 +305,25 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   const double shin_y = 0.2 * crotch_y, thigh_y = crotch_y - 0.08;
   const double hy = std::clamp(crotch_y + 0.095, 0.49 * kHeight, 0.57 * kHeight);
   const double ankle_y = 0.080, knee_y = ankle_y + 0.47 * (hy - ankle_y);
-  struct LegSections { Contour thigh, knee, shin; };
-  auto leg_sections = [&](const std::vector<char>& leg) { return LegSections{slice(leg, thigh_y), slice(leg, knee_y), slice(leg, shin_y)}; };
+  // Each foot's own sole: a bent knee lifts its foot off the floor (idle poses: up to 8 cm), and the
+  // ankle, the foot and the shin's section follow it (ankles 4-8 cm low on such legs before).
+  auto sole_of = [&](const Eigen::VectorXd& mine, const Eigen::VectorXd& other) {
+    double y = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < nv; ++v)
+      if (used[size_t(v)] && mine[v] < other[v]) y = std::min(y, U(v, 1));
+    return std::isfinite(y) ? y : 0.0;
+  };
+  const double sole_a = sole_of(dFa, dFb), sole_b = sole_of(dFb, dFa);
+  struct LegSections { Contour thigh, knee, shin; double sole; };
+  auto leg_sections = [&](const std::vector<char>& leg, double sole) {
+    return LegSections{slice(leg, thigh_y), slice(leg, knee_y), slice(leg, sole + shin_y), sole};
+  };
   // where the thigh's axis (the line through the knee's and the thigh's sections) reaches the hip's
   // height: a flexed hip leans the thigh forward of the joint
   auto hip_on_axis = [&](const Eigen::RowVector3d& thigh, const Eigen::RowVector3d& knee) -> Eigen::RowVector3d {
     return thigh + (thigh - knee) * (hy - thigh_y) / (thigh_y - knee_y);
   };
-  const LegSections sec_a = leg_sections(leg_a), sec_b = leg_sections(leg_b);
+  const LegSections sec_a = leg_sections(leg_a, sole_a), sec_b = leg_sections(leg_b, sole_b);
   const Contour &shin_a = sec_a.shin, &shin_b = sec_b.shin;
   if (shin_a.length == 0 || shin_b.length == 0) throw AutoAnnotationRefused(kLAnkle, "no cross-section of a shin");
   // Left to right: from hip to hip, each on its thigh's axis (within 1.7 degrees of the truth on
@@ -307,9 +343,10 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   for (int side = 0; side < 2; ++side) {
     const Eigen::VectorXd &mine = side == 0 ? dFa : dFb, &other = side == 0 ? dFb : dFa;
     const Eigen::RowVector3d shin = (side == 0 ? shin_a : shin_b).centroid;
+    const double sole = side == 0 ? sole_a : sole_b;
     double ahead = 0, behind = 0;
     for (int v = 0; v < nv; ++v)
-      if (used[size_t(v)] && mine[v] < other[v] && U(v, 1) < 0.12) {
+      if (used[size_t(v)] && mine[v] < other[v] && U(v, 1) < sole + 0.12) {
         const double p = (U.row(v) - shin).dot(fwd.transpose());
         ahead = std::max(ahead, p), behind = std::max(behind, -p);
       }
@@ -356,16 +393,16 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     J.row(kLKnee + side) << knee.x(), knee_y, knee.z();
     J.row(kLHip + side) << thigh.x(), hy, hip_on_axis(thigh, knee).z();
     // ankle on the line knee -> shin, at the ankle's height
-    const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.x(), shin_y, shin.z());
-    const double t = (ankle_y - knee_y) / (shin_y - knee_y);
+    const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.x(), sec.sole + shin_y, shin.z());
+    const double t = (sec.sole + ankle_y - knee_y) / (sec.sole + shin_y - knee_y);
     J.row(kLAnkle + side) = k3 + t * (s3 - k3);
     // foot: 62% of the way from the ankle to the toes' front, low in the foot
     double front = C(toe, 2);
     for (int v = 0; v < nv; ++v)
-      if ((side == 0 ? dLF[v] < dRF[v] : dRF[v] < dLF[v]) && C(v, 1) < 0.1) front = std::max(front, C(v, 2));
+      if ((side == 0 ? dLF[v] < dRF[v] : dRF[v] < dLF[v]) && C(v, 1) < sec.sole + 0.1) front = std::max(front, C(v, 2));
     Eigen::RowVector3d foot = J.row(kLAnkle + side);
     foot.z() += 0.62 * (front - foot.z());
-    foot.y() = 0.029;
+    foot.y() = sec.sole + 0.029;
     J.row(kLFoot + side) = foot;
     for (int k : {kLHip, kLKnee, kLAnkle, kLFoot}) conf[size_t(k + side)] = std::min({c_ext, c_crotch, c_facing});
   }
@@ -448,7 +485,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     J(kLShoulder + side, 1) = at(t_ring).y() + 0.011 + kShoulderHang * hang;  // the joint above the arm's axis
     note(side == 0 ? "left_axis_y" : "right_axis_y", at(t_ring).y());
     note(side == 0 ? "left_hang" : "right_hang", hang);
-    J.row(kLElbow + side) = at(t_w + 0.47 * (t_sh - t_w));
+    J.row(kLElbow + side) = elbow_at_bend(at, t_w, t_sh);
     // An arm hanging against the trunk, or bent across it, meets it near the hand: the rings then
     // find the armpit early and shoulder, elbow and wrist run together (upper arms found in idle
     // poses: 15-33 cm where the annotation held, 8-12 cm where it did not; T-poses 22-30 cm).
