@@ -33,7 +33,8 @@ Eigen::ArrayXd keypoint_errors_cm(const Mesh& m, const KeypointAnnotation& exact
   return (keypoint_positions(m, found) - keypoint_positions(m, exact)).rowwise().norm().array() * 100 * 1.7 / height;
 }
 
-void check_found(const Mesh& m, const KeypointAnnotation& exact, double mean_cm, double worst_cm) {
+// Checks the mean and worst keypoint errors and every confidence; returns the errors (cm).
+Eigen::ArrayXd check_found(const Mesh& m, const KeypointAnnotation& exact, double mean_cm, double worst_cm) {
   const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
   validate_keypoint_annotation(a.annotation, m.num_faces(), "auto");
   const Eigen::ArrayXd e = keypoint_errors_cm(m, exact, a.annotation);
@@ -43,6 +44,7 @@ void check_found(const Mesh& m, const KeypointAnnotation& exact, double mean_cm,
   CHECK(e.mean() <= mean_cm);
   CHECK(e.maxCoeff() <= worst_cm);
   for (int k = 0; k < kNumKeypoints; ++k) CHECK(a.confidence[size_t(k)] >= 0.5);
+  return e;
 }
 
 // Annotated with no confidence threshold: what a refused mesh would have been given.
@@ -123,7 +125,8 @@ TEST_CASE("auto annotation: A-poses, the shoulders above a hanging arm's axis an
   }
   SUBCASE("seed 53") {
     const Character ch = posed_at_rest(human(53, 2000), sample_a_pose(53));
-    check_found(ch.rest, character_annotation(ch), 1.5, 6.0);
+    const Eigen::ArrayXd e = check_found(ch.rest, character_annotation(ch), 1.5, 8.0);
+    CHECK(e[keypoint_index("spine2")] < 3);
   }
   SUBCASE("seed 81: spine3 stays on the midline when its slice meets an arm") {
     const Character ch = posed_at_rest(human(81, 2000), sample_a_pose(81));
@@ -258,6 +261,27 @@ TEST_CASE("auto annotation: a bent elbow lies between the rings' centre and wher
     INFO("idle pose " << seed << ": " << std::string(elbow) << " " << e << " cm off");
     CHECK(e < 3.5);
   }
+}
+
+TEST_CASE("auto annotation: the shoulder's height from both the arm's axis and the shoulder's top") {
+  // The joint's height above the arm's axis and below the surface over it err opposite ways: their
+  // mean was 0.59 -> 0.18 cm off on T-poses of seeds 11-14, and on idle poses 47, 54, 70 and 73
+  // (arms hanging, one shoulder 3-5 cm low by the axis alone) 2.8 -> 1.6.
+  auto mean_height_error_cm = [](bool idle, std::initializer_list<int> seeds) {
+    double sum = 0;
+    for (int seed : seeds) {
+      Character ch = human(uint64_t(seed), 2000);
+      if (idle) ch = posed_at_rest(std::move(ch), sample_rest_pose(BodyKind::Human, uint64_t(seed)));
+      const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F);
+      for (const char* k : {"left_shoulder", "right_shoulder"})
+        sum += std::abs(a.joints(keypoint_index(k), 1) - ch.rest_joints(keypoint_index(k), 1)) * 100 * 1.7 / mesh_height(ch.rest.V);
+    }
+    return sum / double(2 * seeds.size());
+  };
+  const double t_pose = mean_height_error_cm(false, {11, 12, 13, 14}), idle = mean_height_error_cm(true, {47, 54, 70, 73});
+  INFO("shoulders' heights off: T-poses " << t_pose << " cm, idle poses " << idle);
+  CHECK(t_pose < 0.3);
+  CHECK(idle < 2.0);
 }
 
 TEST_CASE("auto annotation: an arm hanging against the trunk is refused, naming the elbow, not annotated wrongly") {

@@ -122,6 +122,14 @@ constexpr double kLevelArm = 1.0;
 // T-poses of seeds 1-8 and 41-80 and A-poses of 41-80, eval/probes/trunk_trace.cpp: A-poses 1.05 /
 // 3.63 -> 0.71 / 2.53 cm off in height, T-poses unchanged).
 constexpr double kShoulderHang = 0.0152;
+// ... and kShoulderTop - kShoulderTopHang x that sine below the surface above it (the first crossing
+// of the vertical line from the joint found, within kShoulderTopReach); the shoulder's height is the
+// mean of the two. Set on T-, A- and idle poses of seeds 1-8 and 41-80 (eval/probes/trunk_trace.cpp
+// and trunk_trace_fit.py, eval/probes/README.md: heights on T-poses of those seeds and A- and idle
+// poses of 41-80 0.48 / 1.59, 0.71 / 2.53, 1.32 / 7.76 cm off by the axis alone, 0.22 / 0.64, 0.53 /
+// 1.39, 0.94 / 7.35 by both; on seeds 11-35 and 81-120 0.56 / 2.19, 0.85 / 2.32, 1.32 / 5.73 -> 0.24 /
+// 0.91, 0.44 / 1.35, 0.95 / 5.07).
+constexpr double kShoulderTop = 0.0596, kShoulderTopHang = 0.0111, kShoulderTopReach = 0.15;
 // A bent elbow: the axes of forearm and upper arm (each from kBendClear off the wrist's ring, 2 x
 // kBendClear off the shoulder's, to 2 x kBendClear off the elbow's ring) kBentElbow degrees apart or
 // more, meeting within kBendReach of the elbow's ring. kBendShare set on idle poses of seeds 41-80
@@ -130,6 +138,23 @@ constexpr double kBendClear = 0.03, kBentElbow = 25, kBendReach = 0.08, kBendSha
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
+
+// The lowest point of the surface above p on the vertical line through it (+inf if none): C #V by
+// 3 vertices (y up), F #F by 3 faces.
+inline double surface_above(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F, const Eigen::RowVector3d& p) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = C.row(F(f, 0)), b = C.row(F(f, 1)), c = C.row(F(f, 2));
+    const double det = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
+    if (std::abs(det) < 1e-12) continue;  // a face seen edge-on from above
+    const double u = ((p.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (p.z() - a.z())) / det;
+    const double w = ((b.x() - a.x()) * (p.z() - a.z()) - (p.x() - a.x()) * (b.z() - a.z())) / det;
+    if (u < 0 || w < 0 || u + w > 1) continue;
+    const double y = a.y() + u * (b.y() - a.y()) + w * (c.y() - a.y());
+    if (y > p.y()) lowest = std::min(lowest, y);
+  }
+  return lowest;
+}
 
 // Faces with at least two of their vertices satisfying pred.
 template <class Pred>
@@ -483,6 +508,11 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     const Eigen::RowVector3d upper_axis = at(t_pit - 0.05) - at(t_pit - 0.20);
     const double hang = std::max(0.0, upper_axis.y() / std::max(upper_axis.norm(), 1e-9));
     J(kLShoulder + side, 1) = at(t_ring).y() + 0.011 + kShoulderHang * hang;  // the joint above the arm's axis
+    // and below the shoulder's top: the two estimates' errors run opposite ways (the mean of both)
+    const double top = surface_above(C, F, J.row(kLShoulder + side));
+    if (top - J(kLShoulder + side, 1) < kShoulderTopReach)
+      J(kLShoulder + side, 1) = 0.5 * (J(kLShoulder + side, 1) + top - (kShoulderTop - kShoulderTopHang * hang));
+    note(side == 0 ? "left_shoulder_top" : "right_shoulder_top", top);
     note(side == 0 ? "left_axis_y" : "right_axis_y", at(t_ring).y());
     note(side == 0 ? "left_hang" : "right_hang", hang);
     J.row(kLElbow + side) = elbow_at_bend(at, t_w, t_sh);
