@@ -263,6 +263,22 @@ TEST_CASE("auto annotation: a bent elbow lies between the rings' centre and wher
   }
 }
 
+TEST_CASE("auto annotation: a bent knee lies towards where the shin's axis and the thigh's meet") {
+  // Idle rest poses 57 and 96 bend both knees: the knee's height, a fixed fraction of the way from
+  // ankle to hip, put their knees 4.5-5.9 cm high.
+  for (auto [seed, knee] : {std::pair{57, "left_knee"}, {57, "right_knee"}, {96, "left_knee"}, {96, "right_knee"}}) {
+    const double e = idle_joint_error_cm(uint64_t(seed), knee);
+    INFO("idle pose " << seed << ": " << std::string(knee) << " " << e << " cm off");
+    CHECK(e < 3.5);
+  }
+}
+
+TEST_CASE("auto annotation: a hand against the thigh is left out of the leg's slices") {
+  // Idle rest pose 85 hangs its right hand against the thigh, where the thigh's slice below the
+  // crotch took it in: the hip joint 10.6 cm off, the pelvis's keypoint 13.9.
+  CHECK(idle_joint_error_cm(85, "right_hip") < 4);
+}
+
 TEST_CASE("auto annotation: the shoulder's height from both the arm's axis and the shoulder's top") {
   // The joint's height above the arm's axis and below the surface over it err opposite ways: their
   // mean was 0.59 -> 0.18 cm off on T-poses of seeds 11-14, and on idle poses 47, 54, 70 and 73

@@ -15,8 +15,9 @@
 //  2. Crotch: the vertex minimising the larger of its distances to the two toes (where the legs
 //     meet). Facing: across the line from hip to hip (each where its thigh's axis reaches the
 //     hip's height, step 3), the way the toes point from the shins (horizontal slices); left is +X.
-//  3. Legs: horizontal slices of each leg (the faces nearer to its toe than to the other toe): the
-//     knee and upper thigh centres; the hip a fixed height above the crotch, on the thigh's axis
+//  3. Legs: horizontal slices of each leg (the faces nearer to its toe than to the other toe, away
+//     from the hands): the knee and upper thigh centres (a bent knee towards where the shin's and
+//     the thigh's axes meet); the hip a fixed height above the crotch, on the thigh's axis
 //     (through those two centres); ankle and foot at fixed heights above the foot's own sole, on the shin's
 //     line and towards the toe.
 //  4. Arms: rings at growing distance t from each finger tip (contour_centroid of the distance
@@ -135,6 +136,13 @@ constexpr double kShoulderTop = 0.0596, kShoulderTopHang = 0.0111, kShoulderTopR
 // more, meeting within kBendReach of the elbow's ring. kBendShare set on idle poses of seeds 41-80
 // (62 elbows bent 25-149 degrees; least squares: 0.68).
 constexpr double kBendClear = 0.03, kBentElbow = 25, kBendReach = 0.08, kBendShare = 0.65;
+// A bent knee: the shin's axis (slices 12 and 24 cm above the sole) and the thigh's (the thigh's
+// slice and 12 cm below it) kBentKnee degrees apart or more, meeting within kKneeReach of the knee's
+// slice; the joint kKneeShare of the way there (set on idle poses of seeds 41-80, whose bent knees
+// lower the knee below the fixed fraction of the leg: knee joints 1.2 / 4.8, 1.4 / 4.6 -> 0.9 / 3.2,
+// 1.1 / 2.4 cm off there, `joint_bias human-idle 41 80`; 1.7 / 5.9, 1.5 / 6.0 -> 1.1 / 3.3, 1.1 / 2.6
+// on seeds 81-120).
+constexpr double kBentKnee = 20, kKneeReach = 0.10, kKneeShare = 0.5;
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
@@ -180,23 +188,30 @@ inline Contour trunk_section(const Eigen::MatrixXd& C, const Eigen::MatrixXi& F,
   return c;
 }
 
+// p moved `share` of the way to where the lines a0-a1 and b0-b1 come closest, where the two lie
+// min_degrees apart or more and come closest within `reach` of p; else p. A bent limb's joint: the
+// sections' centres cut the bend's inside, the two axes meet outside it.
+inline Eigen::RowVector3d toward_bend(const Eigen::RowVector3d& p, const Eigen::RowVector3d& a0, const Eigen::RowVector3d& a1,
+                                      const Eigen::RowVector3d& b0, const Eigen::RowVector3d& b1, double min_degrees, double reach,
+                                      double share) {
+  if (!((a1 - a0).norm() > 1e-9 && (b1 - b0).norm() > 1e-9)) return p;
+  const Eigen::RowVector3d da = (a1 - a0).normalized(), db = (b1 - b0).normalized();
+  const double c = da.dot(db);  // the closest points of the two lines: a0 + s da, b0 + t db
+  if (!(c < std::cos(min_degrees * M_PI / 180))) return p;
+  const Eigen::RowVector3d w = a0 - b0;
+  const double s = (c * db.dot(w) - da.dot(w)) / (1 - c * c), t = (db.dot(w) - c * da.dot(w)) / (1 - c * c);
+  const Eigen::RowVector3d bend = 0.5 * (a0 + s * da + b0 + t * db);
+  return (bend - p).norm() < reach ? Eigen::RowVector3d(p + share * (bend - p)) : p;
+}
+
 // The elbow: 47% of the way from the wrist's ring to the shoulder's (t_w, t_sh: distances from
-// the finger tip); on a bent arm, kBendShare of the way from that ring's centre to where the
-// forearm's axis and the upper arm's come closest: the centre cuts the bend's inside, the axes
-// meet outside it (bent elbows lay 3.3 / 7.1 cm off, mean / worst, at the ring's centre, 2.3 / 4.3
-// where the axes meet, 1.8 / 4.7 between).
+// the finger tip), towards the bend on a bent arm (bent elbows lay 3.3 / 7.1 cm off, mean / worst,
+// at the ring's centre, 2.3 / 4.3 where the axes meet, 1.8 / 4.7 between).
 template <class Axis>
 Eigen::RowVector3d elbow_at_bend(const Axis& at, double t_w, double t_sh) {
   const double t_e = t_w + 0.47 * (t_sh - t_w);
-  const Eigen::RowVector3d e = at(t_e), f0 = at(t_w + kBendClear), f1 = at(t_e - 2 * kBendClear), u0 = at(t_e + 2 * kBendClear),
-                           u1 = at(t_sh - 2 * kBendClear);
-  const Eigen::RowVector3d df = (f1 - f0).normalized(), du = (u1 - u0).normalized();
-  const double c = df.dot(du);  // the closest points of the two lines: f0 + a df, u0 + b du
-  if (!(c < std::cos(kBentElbow * M_PI / 180))) return e;
-  const Eigen::RowVector3d w = f0 - u0;
-  const double a = (c * du.dot(w) - df.dot(w)) / (1 - c * c), b = (du.dot(w) - c * df.dot(w)) / (1 - c * c);
-  const Eigen::RowVector3d bend = 0.5 * (f0 + a * df + u0 + b * du);
-  return (bend - e).norm() < kBendReach ? Eigen::RowVector3d(e + kBendShare * (bend - e)) : e;
+  return toward_bend(at(t_e), at(t_w + kBendClear), at(t_e - 2 * kBendClear), at(t_e + 2 * kBendClear), at(t_sh - 2 * kBendClear),
+                     kBentElbow, kBendReach, kBendShare);
 }
 
 inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt);
@@ -320,8 +335,11 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     throw AutoAnnotationRefused(kPelvis, "the legs meet at " + std::to_string(int(100 * crotch_y / kHeight)) +
                                              "% of the height (a humanoid's crotch is at 30-57%)");
   const Eigen::VectorXd Y = U.col(1);
-  const std::vector<char> leg_a = face_mask(F, [&](int v) { return dFa[v] < dFb[v]; });
-  const std::vector<char> leg_b = face_mask(F, [&](int v) { return dFb[v] < dFa[v]; });
+  // each leg: the faces nearer its toe than the other's, away from the hands (a hand hanging
+  // against the thigh crosses its slices)
+  auto off_hands = [&](int v) { return dHa[v] > 0.5 * dHa[crotch] && dHb[v] > 0.5 * dHb[crotch]; };
+  const std::vector<char> leg_a = face_mask(F, [&](int v) { return dFa[v] < dFb[v] && off_hands(v); });
+  const std::vector<char> leg_b = face_mask(F, [&](int v) { return dFb[v] < dFa[v] && off_hands(v); });
   auto slice = [&](const std::vector<char>& mask, double y) { return contour_centroid(U, F, Y, y, mask); };
   // Each leg's sections: the thigh 8 cm below the crotch, the knee and the shin at fixed heights;
   // the hip 9.5 cm above the crotch, within the heights humans have (legs fused by a coarse
@@ -339,9 +357,10 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     return std::isfinite(y) ? y : 0.0;
   };
   const double sole_a = sole_of(dFa, dFb), sole_b = sole_of(dFb, dFa);
-  struct LegSections { Contour thigh, knee, shin; double sole; };
+  struct LegSections { Contour thigh, knee, shin, lower_thigh, shin_lo, shin_hi; double sole; };
   auto leg_sections = [&](const std::vector<char>& leg, double sole) {
-    return LegSections{slice(leg, thigh_y), slice(leg, knee_y), slice(leg, sole + shin_y), sole};
+    return LegSections{slice(leg, thigh_y), slice(leg, knee_y),      slice(leg, sole + shin_y),
+                       slice(leg, thigh_y - 0.12), slice(leg, sole + 0.12), slice(leg, sole + 0.24), sole};
   };
   // where the thigh's axis (the line through the knee's and the thigh's sections) reaches the hip's
   // height: a flexed hip leans the thigh forward of the joint
@@ -421,6 +440,10 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     const Eigen::RowVector3d k3 = J.row(kLKnee + side), s3(shin.x(), sec.sole + shin_y, shin.z());
     const double t = (sec.sole + ankle_y - knee_y) / (sec.sole + shin_y - knee_y);
     J.row(kLAnkle + side) = k3 + t * (s3 - k3);
+    // a bent knee: towards where the shin's axis and the thigh's meet
+    if (sec.lower_thigh.length > 0 && sec.shin_lo.length > 0 && sec.shin_hi.length > 0)
+      J.row(kLKnee + side) = toward_bend(k3, sec.shin_lo.centroid * R, sec.shin_hi.centroid * R, sec.lower_thigh.centroid * R, thigh,
+                                         kBentKnee, kKneeReach, kKneeShare);
     // foot: 62% of the way from the ankle to the toes' front, low in the foot
     double front = C(toe, 2);
     for (int v = 0; v < nv; ++v)
