@@ -39,6 +39,10 @@ def report(rows, predict, target):
     e = [abs(predict(r) - num(r, target)) for r in rows]
     return f"{sum(e) / len(e):.2f} / {max(e):.2f}" if e else "-"
 
+# the axis rule's weight in the mean that least squares gives, with both rules' constants as they are
+axis_weight = -sum(top_rule(r) * (axis_rule(r) - top_rule(r)) for r in top_fit) / sum((axis_rule(r) - top_rule(r)) ** 2 for r in top_fit)
+print(f"the axis rule's weight in the shoulder's height: {axis_weight:.2f} by least squares on the top-fit files (0.5 used)")
+
 def report_error(rows, error):
     e = [abs(error(r)) for r in rows]
     return f"{sum(e) / len(e):.2f} / {max(e):.2f}" if e else "-"

@@ -134,7 +134,8 @@ constexpr double kShoulderTop = 0.0596, kShoulderTopHang = 0.0111, kShoulderTopR
 // A bent elbow: the axes of forearm and upper arm (each from kBendClear off the wrist's ring, 2 x
 // kBendClear off the shoulder's, to 2 x kBendClear off the elbow's ring) kBentElbow degrees apart or
 // more, meeting within kBendReach of the elbow's ring. kBendShare set on idle poses of seeds 41-80
-// (62 elbows bent 25-149 degrees; least squares: 0.68).
+// (62 elbows bent 25-149 degrees; least squares there 0.61, on seeds 81-120 0.57:
+// eval/probes/bend_share.cpp).
 constexpr double kBendClear = 0.03, kBentElbow = 25, kBendReach = 0.08, kBendShare = 0.65;
 // A bent knee: the shin's axis (slices 12 and 24 cm above the sole) and the thigh's (the thigh's
 // slice and 12 cm below it) kBentKnee degrees apart or more, meeting within kKneeReach of the knee's
@@ -205,8 +206,8 @@ inline Eigen::RowVector3d toward_bend(const Eigen::RowVector3d& p, const Eigen::
 }
 
 // The elbow: 47% of the way from the wrist's ring to the shoulder's (t_w, t_sh: distances from
-// the finger tip), towards the bend on a bent arm (bent elbows lay 3.3 / 7.1 cm off, mean / worst,
-// at the ring's centre, 2.3 / 4.3 where the axes meet, 1.8 / 4.7 between).
+// the finger tip), towards the bend on a bent arm (bent elbows of idle poses 41-80 lie 2.9 / 6.6 cm
+// off, mean / worst, at the ring's centre, 2.3 / 5.3 where the axes meet, 1.7 / 4.8 between).
 template <class Axis>
 Eigen::RowVector3d elbow_at_bend(const Axis& at, double t_w, double t_sh) {
   const double t_e = t_w + 0.47 * (t_sh - t_w);
@@ -336,7 +337,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
                                              "% of the height (a humanoid's crotch is at 30-57%)");
   const Eigen::VectorXd Y = U.col(1);
   // each leg: the faces nearer its toe than the other's, away from the hands (a hand hanging
-  // against the thigh crosses its slices)
+  // against the thigh crosses its slices; the trunk's slices leave them out alike)
   auto off_hands = [&](int v) { return dHa[v] > 0.5 * dHa[crotch] && dHb[v] > 0.5 * dHb[crotch]; };
   const std::vector<char> leg_a = face_mask(F, [&](int v) { return dFa[v] < dFb[v] && off_hands(v); });
   const std::vector<char> leg_b = face_mask(F, [&](int v) { return dFb[v] < dFa[v] && off_hands(v); });
@@ -460,9 +461,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
 
   // the trunk: faces above the crotch and away from the hands (the slices of steps 4 and 5)
   const Eigen::VectorXd Yc = C.col(1);
-  const std::vector<char> trunk = face_mask(F, [&](int v) {
-    return Yc[v] > crotch_y && dLH[v] > 0.5 * dLH[crotch] && dRH[v] > 0.5 * dRH[crotch];
-  });
+  const std::vector<char> trunk = face_mask(F, [&](int v) { return Yc[v] > crotch_y && off_hands(v); });
 
   // --- 4. arms: rings at distance t from the finger tip.
   double sh_y = 0;
