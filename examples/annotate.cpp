@@ -20,7 +20,8 @@
 // cannot read as a humanoid is refused (exit 1) with the keypoint that failed, and nothing is
 // written. --png writes front and side views with the keypoints named (left ones blue, right
 // ones orange) to check at a glance; --against prints each keypoint's distance to another
-// annotation's (cm, the mesh scaled to 1.7 m tall) and their mean and worst.
+// annotation's (cm, the mesh scaled to 1.7 m tall) and their mean and worst, and draws it in the
+// PNG: a black line from each keypoint to the other's, which ends in a cross.
 //
 // --from propagates an annotated source's keypoints to a target of the same kind (human to human,
 // quadruped to quadruped; any build, tessellation, genus or detached parts; transfer_annotation):
@@ -47,20 +48,35 @@
 namespace {
 
 // Front and side views (preview.hpp's sheet), the keypoints named beside their dots in the front view.
-void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen::MatrixXd& P, const std::string& title) {
+// With a reference (#Q = 22 rows, or empty) each keypoint is joined to the reference's by a black
+// line ending in a small black cross, in both views: what --against measures, drawn.
+void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q,
+                     const std::string& title) {
   using namespace smf::png_plot_detail;
   smf::PreviewOptions opt;
   opt.cell = 560;
   opt.title = title;
-  opt.labels = {"front and side"};
+  opt.labels = {Q.size() ? "front and side; black: the reference" : "front and side"};
   Canvas c = smf::preview_canvas(mesh.F, {mesh.V}, {0}, {P}, opt);
-  // preview_canvas's projection of the front view
+  // preview_canvas's projection of its two views (front: view 0, side: view 1)
   const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff(), mid = 0.5 * (lo + hi);
   const double scale = 0.9 * opt.cell / std::max({hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z(), 1e-9});
+  auto project = [&](const Eigen::RowVector3d& p, int view, int& x, int& y) {
+    const double u = view == 0 ? p.x() - mid.x() : -(p.z() - mid.z());
+    x = int(0.5 * opt.cell + scale * u), y = int(30 + view * opt.cell + 0.5 * opt.cell - scale * (p.y() - mid.y()));
+  };
+  for (int k = 0; k < smf::kNumKeypoints && Q.size(); ++k)
+    for (int view = 0; view < 2; ++view) {
+      int x, y, qx, qy;
+      project(P.row(k), view, x, y), project(Q.row(k), view, qx, qy);
+      c.line(x, y, qx, qy, kBlack);
+      c.line(qx - 3, qy - 3, qx + 3, qy + 3, kBlack), c.line(qx - 3, qy + 3, qx + 3, qy - 3, kBlack);
+    }
   for (int k = 0; k < smf::kNumKeypoints; ++k) {
     const std::string& name = smf::keypoint_names()[size_t(k)];
     const bool left = name.rfind("left_", 0) == 0, right = name.rfind("right_", 0) == 0;
-    const int x = int(0.5 * opt.cell + scale * (P(k, 0) - mid.x())), y = int(30 + 0.5 * opt.cell - scale * (P(k, 1) - mid.y()));
+    int x, y;
+    project(P.row(k), 0, x, y);
     const std::string label = left ? name.substr(5) : right ? name.substr(6) : name;
     // the character's left is the image's right: its labels go on that side
     const int tx = left ? x + 5 : right ? x - 5 - text_width(label, 1) : x + 5;
@@ -96,7 +112,7 @@ int report(const smf::Mesh& mesh, const std::string& mesh_path, const smf::Keypo
   smf::write_keypoint_annotation(out, annotation);
   std::cout << "wrote " << out << "\n";
   if (!png.empty()) {
-    write_check_png(png, mesh, P, title + " " + std::filesystem::path(mesh_path).filename().string());
+    write_check_png(png, mesh, P, Q, title + " " + std::filesystem::path(mesh_path).filename().string());
     std::cout << "wrote " << png << "\n";
   }
   return 0;
@@ -113,6 +129,8 @@ int run_auto(const std::string& mesh_path, const std::string& out, const std::st
   }
   std::cout << std::fixed << std::setprecision(3) << mesh.num_faces() << " faces, facing (" << a.facing.x() << ", "
             << a.facing.y() << ", " << a.facing.z() << ")\n";
+  if (!a.left_out.empty())
+    std::cout << a.left_out.size() << " faces left out of the body (parts apart from it: wings, hair, a hat; or a branch such as long hair)\n";
   return report(mesh, mesh_path, a.annotation, a.confidence, out, png, against, "annotate --auto");
 }
 

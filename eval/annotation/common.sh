@@ -1,9 +1,10 @@
 # Sourced by run.sh and propagate.sh: strict mode, BUILD (the first argument, default build), the
-# repository ROOT, sydney.md2's path and a temporary folder $tmp removed on exit.
+# repository ROOT, sydney.md2's and faerie.md2's paths and a temporary folder $tmp removed on exit.
 set -euo pipefail
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 SYDNEY=/usr/share/assimp/models/MD2/sydney.md2
+FAERIE=/usr/share/assimp/models/MD2/faerie.md2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 : > "$tmp/errors"; : > "$tmp/count"

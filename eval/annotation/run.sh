@@ -2,7 +2,8 @@
 # Keypoint error of the automatic humanoid annotation (annotate --auto) against the exact one, in
 # cm with the mesh scaled to 1.7 m: generated humans of seeds and tessellations not used to tune it
 # (tuning used seeds 1-8 at 1500 faces; the upper arm's length check idle poses of seeds 41-80),
-# genus-1 ones, humans in A-poses and in idle rest poses, and sydney.md2 against its hand annotation.
+# genus-1 ones, humans in A-poses and in idle rest poses, and sydney.md2 and faerie.md2 against their
+# hand annotations.
 # The exact annotation of a generated character is the generator's own (make_character's
 # annotation.json: what the model is trained and evaluated with).
 #   bash eval/annotation/run.sh [BUILD_DIR]      (default build; needs make_character and annotate)
@@ -33,8 +34,9 @@ for i in "${!SETS[@]}"; do
   done
 done
 n=${#SETS[@]}
-header+=" sydney.md2 |"; rule+="---|"
+header+=" sydney.md2 | faerie.md2 |"; rule+="---|---|"
 run_one "$n" "$SYDNEY" "$ROOT/data/annotations/sydney.json" sydney.md2
+run_one "$((n + 1))" "$FAERIE" "$ROOT/data/annotations/faerie.json" faerie.md2
 echo "$header"
 echo "$rule"
-awk -v nsets=$((n + 1)) -f "$ROOT/eval/annotation/table.awk" "$tmp/count" "$tmp/errors"
+awk -v nsets=$((n + 2)) -f "$ROOT/eval/annotation/table.awk" "$tmp/count" "$tmp/errors"

@@ -18,6 +18,7 @@
 #include "smf/data/keypoints/annotation_jitter.hpp"
 #include "smf/data/keypoints/annotation_transfer.hpp"
 #include "smf/data/keypoints/auto_annotation.hpp"
+#include "smf/data/keypoints/body_faces.hpp"
 #include "smf/data/keypoints/bvh_keypoints.hpp"
 #include "smf/data/keypoints/coco.hpp"
 #include "smf/data/keypoints/contour_centroid.hpp"

@@ -3,14 +3,18 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "smf/data/synth/character.hpp"
 #include "smf/data/synth/rest_pose.hpp"
 #include "smf/data/dataset/sequence.hpp"
+#include "smf/data/formats/md2.hpp"
+#include "smf/geom/connected_components.hpp"
 #include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/primitives.hpp"
+#include "support/test_models.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_auto_annotation_test {
@@ -165,6 +169,28 @@ TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached pa
     const Eigen::ArrayXd e = keypoint_errors_cm(m, exact, a.annotation);
     CHECK(e.mean() <= 4.0);
   }
+}
+
+TEST_CASE("auto annotation: faerie.md2, wings apart and hair from the head to the calves, read as a body") {
+  // Refused before: the wings' tips were taken for a head and a hand, the hair's end for a third leg.
+  const Mesh m = read_md2(assimp_model("MD2/faerie.md2")).rest();
+  const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
+  const KeypointAnnotation hand = read_keypoint_annotation(std::string(SMF_SOURCE_DIR) + "/data/annotations/faerie.json", m.num_faces());
+  const Eigen::ArrayXd e = keypoint_errors_cm(m, hand, a.annotation);
+  INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
+  CHECK(e.mean() < 7);
+  CHECK(e.maxCoeff() < 15);
+  // left out: the 12 parts apart from the body (8 wing sheets, 4 hair pieces) and the hair's branch
+  const Components c = connected_components(m.F, m.V.rows());
+  std::vector<int> apart, body_left_out;
+  for (int f : a.left_out) (c.face[f] == c.face[m.F.rows() / 2] ? body_left_out : apart).push_back(f);
+  CHECK(apart.size() == 72);
+  CHECK(body_left_out.size() > 40);
+  double lowest = 1e9;  // the hair's end is among them
+  for (int f : body_left_out) lowest = std::min(lowest, m.V(m.F(f, 0), 1));
+  CHECK(lowest < m.V.col(1).minCoeff() + 0.2 * mesh_height(m.V));
+  for (const std::vector<int>& faces : a.annotation.faces)
+    for (int f : faces) CHECK(!std::binary_search(a.left_out.begin(), a.left_out.end(), f));
 }
 
 TEST_CASE("auto annotation: a genus-1 human") {

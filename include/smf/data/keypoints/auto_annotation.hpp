@@ -8,10 +8,14 @@
 //
 // How (all in a frame scaled to 1.7 m, soles at y = 0; distances are shortest paths on
 // vertex_graph, components joined at their nearest vertices):
+//  0. The body: body_faces (the largest component and the parts of it modelled apart; wings, hair
+//     strands, a floating hat are left out, AutoAnnotation::left_out).
 //  1. Extremities: the head top is the highest point; six candidates by farthest-point sampling
 //     from it and the vertex nearest the surface's centroid: the two lowest are the feet, the two
 //     farthest apart along the surface of those above the knees the finger tips (refused: a third extremity as low
-//     as the feet and far from both, i.e. four legs; no feet at the bottom; no hands).
+//     as the feet and far from both, i.e. four legs; no feet at the bottom; no hands). A further
+//     candidate far from all five ends an appendage (long hair, a tail): its branch, up to where
+//     the ring around it widens into the body, is left out and the body read again.
 //  2. Crotch: the vertex minimising the larger of its distances to the two toes (where the legs
 //     meet). Facing: across the line from hip to hip (each where its thigh's axis reaches the
 //     hip's height, step 3), the way the toes point from the shins (horizontal slices); left is +X.
@@ -48,6 +52,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/data/keypoints/body_faces.hpp"
 #include "smf/data/keypoints/contour_centroid.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/keypoints/keypoints.hpp"
@@ -70,6 +75,7 @@ struct AutoAnnotationRefused : std::runtime_error {
 struct AutoAnnotationTrace {
   std::vector<std::pair<std::string, double>> values;
   std::array<std::vector<Eigen::RowVector3d>, 2> arm_axis;  // left, right
+  std::array<std::vector<double>, 2> arm_ring_length;      // those rings' lengths (the arm's girth)
   Eigen::MatrixXd joints;  // 22 by 3, the working frame
   std::vector<Eigen::RowVector3d> extremities;  // the five tips as found (working frame before the facing)
   Eigen::RowVector3d origin = Eigen::RowVector3d::Zero();  // working = ((mesh - origin) * scale) * rotation
@@ -89,6 +95,7 @@ struct AutoAnnotation {
   KeypointAnnotation annotation;               // the keypoint faces
   Eigen::Vector3d facing = Eigen::Vector3d::UnitZ();  // the character's front, mesh coordinates
   Eigen::Vector3d left = Eigen::Vector3d::UnitX();
+  std::vector<int> left_out;  // faces not read as the body (wings, hair strands, a branch of hair, a floating hat), ascending
 };
 
 namespace auto_annotation_detail {
@@ -144,6 +151,16 @@ constexpr double kBendClear = 0.03, kBentElbow = 25, kBendReach = 0.08, kBendSha
 // 1.1 / 2.4 cm off there, `joint_bias human-idle 41 80`; 1.7 / 5.9, 1.5 / 6.0 -> 1.1 / 3.3, 1.1 / 2.6
 // on seeds 81-120).
 constexpr double kBentKnee = 20, kKneeReach = 0.10, kKneeShare = 0.5;
+// A ring from a tip that grows to kRingJump x its length along the limb has reached the body (the
+// armpit; an appendage's root).
+constexpr double kRingJump = 2.2;
+// A third extremity within kThirdLeg x the height of the second foot's is a third leg; one higher
+// (hair to the calves: faerie.md2's at 11%) may be an appendage. A candidate kAppendageAway or
+// more from the head, the hands, the feet and the centre is one where a branch leads to it.
+constexpr double kThirdLeg = 0.06, kAppendageAway = 0.4;
+// At most kMaxAppendages are left out, each under kAppendageArea of the body's area (faerie.md2's hair: 0.33).
+constexpr int kMaxAppendages = 4;
+constexpr double kAppendageArea = 0.4;
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
@@ -215,15 +232,33 @@ Eigen::RowVector3d elbow_at_bend(const Axis& at, double t_w, double t_sh) {
                      kBentElbow, kBendReach, kBendShare);
 }
 
-inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt);
+inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt,
+                                        int appendages_left = kMaxAppendages);
 
 }  // namespace auto_annotation_detail
 
 // V  #V by 3 vertices (Y up, standing), F  #F by 3 faces
 inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                              const AutoAnnotationOptions& opt = {}) {
+  if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument("auto_annotate_humanoid: V and F must have 3 columns");
+  if (F.size() && (F.minCoeff() < 0 || F.maxCoeff() >= V.rows()))
+    throw std::invalid_argument("auto_annotate_humanoid: a face index is outside [0, " + std::to_string(V.rows()) + ")");
+  if (!V.allFinite()) throw std::invalid_argument("auto_annotate_humanoid: a vertex is not finite");
+  // the skeleton is read from the body alone: wings, hair strands, a floating hat are left out
+  const std::vector<int> body = body_faces(V, F);
+  Eigen::MatrixXi B(Eigen::Index(body.size()), 3);
+  for (size_t i = 0; i < body.size(); ++i) B.row(Eigen::Index(i)) = F.row(body[i]);
   try {
-    return auto_annotation_detail::annotate_standing(V, F, opt);
+    AutoAnnotation a = auto_annotation_detail::annotate_standing(V, B, opt);
+    for (std::vector<int>& faces : a.annotation.faces)
+      for (int& f : faces) f = body[size_t(f)];
+    for (int& f : a.left_out) f = body[size_t(f)];
+    std::vector<char> in_body(size_t(F.rows()), 0);
+    for (int f : body) in_body[size_t(f)] = 1;
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      if (!in_body[size_t(f)]) a.left_out.push_back(int(f));
+    std::sort(a.left_out.begin(), a.left_out.end());
+    return a;
   } catch (const AutoAnnotationRefused& e) {
     // A mesh lying down (Z up, as some tools export) fails wherever its extremities first look
     // wrong: every refusal of one says why.
@@ -235,13 +270,10 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
 
 namespace auto_annotation_detail {
 
-inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt) {
+inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt,
+                                        int appendages_left) {
   const int nv = int(V.rows());
-  if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument("auto_annotate_humanoid: V and F must have 3 columns");
-  if (F.rows() < 20) throw std::invalid_argument("auto_annotate_humanoid: the mesh has " + std::to_string(F.rows()) + " faces; too few for a body");
-  if (F.minCoeff() < 0 || F.maxCoeff() >= nv)
-    throw std::invalid_argument("auto_annotate_humanoid: a face index is outside [0, " + std::to_string(nv) + ")");
-  if (!V.allFinite()) throw std::invalid_argument("auto_annotate_humanoid: a vertex is not finite");
+  if (F.rows() < 20) throw std::invalid_argument("auto_annotate_humanoid: the body has " + std::to_string(F.rows()) + " faces; too few for a body");
   enum { kPelvis = 0, kLHip = 1, kRHip = 2, kSpine1 = 3, kLKnee = 4, kRKnee = 5, kSpine2 = 6, kLAnkle = 7, kRAnkle = 8,
          kSpine3 = 9, kLFoot = 10, kRFoot = 11, kNeck = 12, kLCollar = 13, kRCollar = 14, kHead = 15, kLShoulder = 16,
          kRShoulder = 17, kLElbow = 18, kRElbow = 19, kLWrist = 20, kRWrist = 21 };
@@ -280,7 +312,8 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     if (used[size_t(v)] && (top < 0 || U(v, 1) > U(top, 1))) top = v;
   std::vector<int> tip = {top};
   std::vector<Eigen::VectorXd> dist = {graph_distances(G, {top})};
-  Eigen::VectorXd dmin = graph_distances(G, {seed}).cwiseMin(dist[0]);
+  const Eigen::VectorXd from_centre = graph_distances(G, {seed});
+  Eigen::VectorXd dmin = from_centre.cwiseMin(dist[0]);
   for (int i = 0; i < 6; ++i) {
     int best = -1;
     for (int v = 0; v < nv; ++v)
@@ -307,7 +340,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   // a third low extremity far from both feet is a third leg
   for (size_t j = 2; j < order.size(); ++j) {
     const int i = order[j];
-    if (tipy(i) < 0.15 * kHeight && dist[size_t(iFa)][tip[size_t(i)]] > 0.5 && dist[size_t(iFb)][tip[size_t(i)]] > 0.5)
+    if (tipy(i) < tipy(iFb) + kThirdLeg * kHeight && dist[size_t(iFa)][tip[size_t(i)]] > 0.5 && dist[size_t(iFb)][tip[size_t(i)]] > 0.5)
       throw AutoAnnotationRefused(kLWrist, "a third extremity lies as low as the feet (at " + std::to_string(int(100 * tipy(i) / kHeight)) +
                                                "% of the height), far from both: more than two legs, not a standing humanoid");
   }
@@ -323,6 +356,47 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   if (iHa < 0) throw AutoAnnotationRefused(kLWrist, "no two extremities above the knees to be hands");
   if (tipy(iHead) - std::max(tipy(iHa), tipy(iHb)) < 0.02 * kHeight)
     throw AutoAnnotationRefused(kHead, "a hand reaches the top of the mesh: arms raised above the head are not a T- or A-pose");
+  // --- 1b. an appendage: a candidate that is none of the five and lies kAppendageAway or more from
+  // each of them and from the centre (hair down to the calves, a tail) ends a branch of its own,
+  // which joins the body where the ring at distance t from its tip first grows to kRingJump x its
+  // median length 10-30 cm from the tip (the armpit's rule, step 4). The body is read again without
+  // the branch's faces (faerie.md2: her hair, from the head to the calves behind the back and the
+  // legs, drew the trunk's and the legs' slices).
+  for (int i = 1; i < int(tip.size()) && appendages_left > 0; ++i) {
+    if (i == iFa || i == iFb || i == iHa || i == iHb) continue;
+    const int t_i = tip[size_t(i)];
+    bool away = from_centre[t_i] >= kAppendageAway;
+    for (int j : {iHead, iFa, iFb, iHa, iHb}) away = away && dist[size_t(j)][t_i] >= kAppendageAway;
+    if (!away) continue;
+    const Eigen::VectorXd& d = dist[size_t(i)];
+    auto ring = [&](int cm) { return contour_centroid(U, F, d, 0.01 * cm).length; };
+    std::vector<double> near;
+    for (int cm = 10; cm <= 30; ++cm) near.push_back(ring(cm));
+    std::nth_element(near.begin(), near.begin() + long(near.size() / 2), near.end());
+    const double usual = near[near.size() / 2];
+    int root = -1;
+    for (int cm = 31; 0.01 * cm < from_centre[t_i] - kAppendageAway && root < 0; ++cm)
+      if (ring(cm) > kRingJump * usual) root = cm;
+    if (root < 0 || !(usual > 0)) continue;
+    const std::vector<char> branch = face_mask(F, [&](int v) { return d[v] < 0.01 * root; });
+    std::vector<int> rest, cut;  // face indices into F
+    double cut_area = 0;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      (branch[size_t(f)] ? cut : rest).push_back(int(f));
+      if (branch[size_t(f)]) cut_area += A[f];
+    }
+    if (cut.empty() || cut_area > kAppendageArea * A.sum()) continue;
+    Eigen::MatrixXi without(Eigen::Index(rest.size()), 3);
+    for (size_t k = 0; k < rest.size(); ++k) without.row(Eigen::Index(k)) = F.row(rest[k]);
+    if (opt.trace) opt.trace->extremities.clear();
+    AutoAnnotation a = annotate_standing(V, without, opt, appendages_left - 1);
+    for (std::vector<int>& faces : a.annotation.faces)
+      for (int& f : faces) f = rest[size_t(f)];
+    for (int& f : a.left_out) f = rest[size_t(f)];
+    a.left_out.insert(a.left_out.end(), cut.begin(), cut.end());
+    std::sort(a.left_out.begin(), a.left_out.end());
+    return a;
+  }
   const double c_ext = 1.0;
   const Eigen::VectorXd &dFa = dist[size_t(iFa)], &dFb = dist[size_t(iFb)], &dHa = dist[size_t(iHa)], &dHb = dist[size_t(iHb)];
 
@@ -505,12 +579,12 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     double t_pit = -1;
     for (size_t i = 0; i < ring.size(); ++i) {
       const double t = step * double(i + 1);
-      if (t > t_w + 0.15 && ring[i].length > 2.2 * l_fore) { t_pit = t; break; }
+      if (t > t_w + 0.15 && ring[i].length > kRingJump * l_fore) { t_pit = t; break; }
     }
     c_arm[size_t(side)] = t_pit > 0 ? 1.0 : 0.0;
     note(side == 0 ? "left_armpit_t" : "right_armpit_t", t_pit);
     note(side == 0 ? "left_forearm_ring" : "right_forearm_ring", l_fore);
-    for (const Contour& c : ring) tr.arm_axis[size_t(side)].push_back(c.centroid);
+    for (const Contour& c : ring) tr.arm_axis[size_t(side)].push_back(c.centroid), tr.arm_ring_length[size_t(side)].push_back(c.length);
     if (t_pit < 0) throw AutoAnnotationRefused(kLShoulder + side, "the arm never meets the trunk (no armpit along it)");
     // the shoulder: where a level arm's axis (a T- or A-pose) lies kShoulderOut + kShoulderOfChest x
     // the chest's half-width (12 cm below) out from the midline; else 2.5 cm inside the armpit ring
