@@ -21,7 +21,9 @@
 // written. --png writes front and side views with the keypoints named (left ones blue, right
 // ones orange) to check at a glance; --against prints each keypoint's distance to another
 // annotation's (cm, the mesh scaled to 1.7 m tall) and their mean and worst, and draws it in the
-// PNG: a black line from each keypoint to the other's, which ends in a cross.
+// PNG: a black line from each keypoint to the other's, which ends in a cross. What --auto leaves out
+// of the body it reads (wings, hair, a hat floating apart; a branch of long hair) is printed and
+// drawn red.
 //
 // --from propagates an annotated source's keypoints to a target of the same kind (human to human,
 // quadruped to quadruped; any build, tessellation, genus or detached parts; transfer_annotation):
@@ -50,13 +52,21 @@ namespace {
 // Front and side views (preview.hpp's sheet), the keypoints named beside their dots in the front view.
 // With a reference (#Q = 22 rows, or empty) each keypoint is joined to the reference's by a black
 // line ending in a small black cross, in both views: what --against measures, drawn.
+// Faces left out of the body (`left_out`) are drawn red, the rest green.
 void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q,
-                     const std::string& title) {
+                     const std::vector<int>& left_out, const std::string& title) {
   using namespace smf::png_plot_detail;
   smf::PreviewOptions opt;
   opt.cell = 560;
   opt.title = title;
-  opt.labels = {Q.size() ? "front and side; black: the reference" : "front and side"};
+  opt.labels = {std::string("front and side") + (Q.size() ? "; black: the reference" : "") + (left_out.empty() ? "" : "; red: left out")};
+  if (!left_out.empty()) {  // on the heat ramp: 0 green, 1 red
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(mesh.V.rows());
+    for (int f : left_out)
+      for (int c = 0; c < 3; ++c) out[mesh.F(f, c)] = 1;
+    opt.vertex_errors = {out};
+    opt.error_max = 1;
+  }
   Canvas c = smf::preview_canvas(mesh.F, {mesh.V}, {0}, {P}, opt);
   // preview_canvas's projection of its two views (front: view 0, side: view 1)
   const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff(), mid = 0.5 * (lo + hi);
@@ -88,8 +98,8 @@ void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen
 // Prints each keypoint's confidence, faces and position (and its error against `against` when
 // given), writes the annotation and the check sheet.
 int report(const smf::Mesh& mesh, const std::string& mesh_path, const smf::KeypointAnnotation& annotation,
-           const std::array<double, smf::kNumKeypoints>& confidence, const std::string& out, const std::string& png,
-           const std::string& against, const std::string& title) {
+           const std::array<double, smf::kNumKeypoints>& confidence, const std::vector<int>& left_out, const std::string& out,
+           const std::string& png, const std::string& against, const std::string& title) {
   const Eigen::MatrixXd P = smf::keypoint_positions(mesh, annotation);
   Eigen::MatrixXd Q;
   const double height = smf::mesh_height(mesh.V);
@@ -112,7 +122,7 @@ int report(const smf::Mesh& mesh, const std::string& mesh_path, const smf::Keypo
   smf::write_keypoint_annotation(out, annotation);
   std::cout << "wrote " << out << "\n";
   if (!png.empty()) {
-    write_check_png(png, mesh, P, Q, title + " " + std::filesystem::path(mesh_path).filename().string());
+    write_check_png(png, mesh, P, Q, left_out, title + " " + std::filesystem::path(mesh_path).filename().string());
     std::cout << "wrote " << png << "\n";
   }
   return 0;
@@ -131,7 +141,7 @@ int run_auto(const std::string& mesh_path, const std::string& out, const std::st
             << a.facing.y() << ", " << a.facing.z() << ")\n";
   if (!a.left_out.empty())
     std::cout << a.left_out.size() << " faces left out of the body (parts apart from it: wings, hair, a hat; or a branch such as long hair)\n";
-  return report(mesh, mesh_path, a.annotation, a.confidence, out, png, against, "annotate --auto");
+  return report(mesh, mesh_path, a.annotation, a.confidence, a.left_out, out, png, against, "annotate --auto");
 }
 
 int run_from(const std::vector<std::string>& files, const std::string& png, const std::string& against, double min_confidence) {
@@ -149,7 +159,7 @@ int run_from(const std::vector<std::string>& files, const std::string& png, cons
   }
   std::cout << std::fixed << std::setprecision(1) << target.num_faces() << " faces, source turned " << t.heading_degrees
             << " degrees about Y, surfaces fitted within " << t.fit_cm << " cm (mean, at 1.7 m)\n";
-  return report(target, files[2], t.annotation, t.confidence, files[3], png, against, "annotate --from");
+  return report(target, files[2], t.annotation, t.confidence, {}, files[3], png, against, "annotate --from");
 }
 
 }  // namespace
