@@ -10,8 +10,10 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <vector>
 
 #include "smf/geom/connected_components.hpp"
@@ -37,7 +39,26 @@ inline std::vector<int> body_faces(const Eigen::MatrixXd& V, const Eigen::Matrix
   const std::vector<int>& core = members[size_t(body)];
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int v : core) lo = std::min(lo, V(v, 1)), hi = std::max(hi, V(v, 1));
-  const double height = hi - lo;
+  const double height = hi - lo, touch = std::max(kBodyTouch * height, 1e-12);
+  // the body's vertices in cells of the touching distance: a part's vertex looks in 27 cells
+  const Eigen::RowVector3d origin = V.row(core[0]);
+  auto cell = [&](const Eigen::RowVector3d& p, int dx, int dy, int dz) {
+    auto at = [&](int axis) { return (long long)std::clamp(std::floor((p[axis] - origin[axis]) / touch), -1e15, 1e15); };
+    return std::array<long long, 3>{at(0) + dx, at(1) + dy, at(2) + dz};
+  };
+  std::map<std::array<long long, 3>, std::vector<int>> grid;
+  for (int v : core) grid[cell(V.row(v), 0, 0, 0)].push_back(v);
+  auto near_body = [&](const Eigen::RowVector3d& p) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(cell(p, dx, dy, dz));
+          if (it != grid.end())
+            for (int v : it->second)
+              if ((V.row(v) - p).norm() <= touch) return true;
+        }
+    return false;
+  };
   for (int k = 0; k < c.count; ++k) {
     if (k == body || area[size_t(k)] < kBodyPartArea * area[size_t(body)]) continue;
     // its thinnest extent: along the smallest principal axis of its vertices
@@ -48,10 +69,7 @@ inline std::vector<int> body_faces(const Eigen::MatrixXd& V, const Eigen::Matrix
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Q.transpose() * Q);
     const Eigen::VectorXd along = Q * eig.eigenvectors().col(0);  // eigenvalues ascending
     if (along.maxCoeff() - along.minCoeff() < kBodyPartThickness * height) continue;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int a : mine)
-      for (int b : core) nearest = std::min(nearest, (V.row(a) - V.row(b)).squaredNorm());
-    keep[size_t(k)] = std::sqrt(nearest) <= kBodyTouch * height;
+    keep[size_t(k)] = std::any_of(mine.begin(), mine.end(), [&](int v) { return near_body(V.row(v)); });
   }
   std::vector<int> faces;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
