@@ -78,6 +78,31 @@ Eigen::ArrayXd forced_idle_pose(uint64_t seed, const std::string& keypoint, std:
   return keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation);
 }
 
+// A closed tube of radius r from a to b (n around, m along, capped): a tail.
+Mesh tube(const Eigen::RowVector3d& a, const Eigen::RowVector3d& b, double r, int n = 12, int m = 16) {
+  const Eigen::Vector3d d = (b - a).transpose().normalized(), u = d.cross(Eigen::Vector3d::UnitX()).normalized(), w = d.cross(u);
+  Mesh t;
+  t.V.resize(n * (m + 1) + 2, 3);
+  t.F.resize(2 * n * m + 2 * n, 3);
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i < n; ++i)
+      t.V.row(j * n + i) = a + (b - a) * double(j) / m + r * (std::cos(2 * M_PI * i / n) * u + std::sin(2 * M_PI * i / n) * w).transpose();
+  const int ca = n * (m + 1), cb = ca + 1;
+  t.V.row(ca) = a, t.V.row(cb) = b;
+  int f = 0;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int p = j * n + i, q = j * n + (i + 1) % n;
+      t.F.row(f++) << p, q, q + n;
+      t.F.row(f++) << p, q + n, p + n;
+    }
+  for (int i = 0; i < n; ++i) {
+    t.F.row(f++) << ca, (i + 1) % n, i;
+    t.F.row(f++) << cb, m * n + i, m * n + (i + 1) % n;
+  }
+  return t;
+}
+
 }  // namespace
 
 TEST_CASE("vertex_graph distances: a straight path on a grid, components joined") {
@@ -136,6 +161,35 @@ TEST_CASE("auto annotation: A-poses, the shoulders above a hanging arm's axis an
     const Character ch = posed_at_rest(human(81, 2000), sample_a_pose(81));
     check_found(ch.rest, character_annotation(ch), 2.0, 8.0);
   }
+}
+
+TEST_CASE("auto annotation: a tail hanging behind the legs is left out, not sliced with them") {
+  // Before the appendage rule: 2.3-4.9 cm mean, 7.9-17.9 worst on these bodies (the tail in the
+  // trunk's and the legs' slices).
+  for (const uint64_t seed : {14u, 15u, 16u})
+    for (const double end_y : {0.25, 0.45}) {
+      CAPTURE(seed);
+      CAPTURE(end_y);
+      const Character ch = human(seed, 2000);
+      // from the back at the pelvis's height, 35 cm back and down to end_y
+      Eigen::Index root = -1;
+      for (Eigen::Index v = 0; v < ch.rest.V.rows(); ++v)
+        if (std::abs(ch.rest.V(v, 1) - ch.rest_joints(0, 1)) < 0.04 && std::abs(ch.rest.V(v, 0)) < 0.05 &&
+            (root < 0 || ch.rest.V(v, 2) < ch.rest.V(root, 2)))
+          root = v;
+      REQUIRE(root >= 0);
+      const Eigen::RowVector3d a = ch.rest.V.row(root) + Eigen::RowVector3d(0, 0, 0.01);
+      const Mesh tail = tube(a, Eigen::RowVector3d(0, end_y, a.z() - 0.35), 0.03);
+      Mesh m;
+      m.V.resize(ch.rest.V.rows() + tail.V.rows(), 3);
+      m.V << ch.rest.V, tail.V;
+      m.F.resize(ch.rest.F.rows() + tail.F.rows(), 3);
+      m.F << ch.rest.F, (tail.F.array() + int(ch.rest.V.rows())).matrix();
+      check_found(m, character_annotation(ch), 1.5, 6.0);
+      const AutoAnnotation found = auto_annotate_humanoid(m.V, m.F);
+      CHECK(found.left_out.size() >= size_t(tail.F.rows()));
+      CHECK(std::binary_search(found.left_out.begin(), found.left_out.end(), int(m.F.rows()) - 1));  // the tail's end
+    }
 }
 
 TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached part") {

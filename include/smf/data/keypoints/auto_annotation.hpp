@@ -160,6 +160,7 @@ constexpr double kRingJump = 2.2;
 constexpr double kThirdLeg = 0.06, kAppendageAway = 0.4;
 // At most kMaxAppendages are left out, each under kAppendageArea of the body's area (faerie.md2's hair: 0.33).
 constexpr int kMaxAppendages = 4;
+constexpr double kBranchLength = 2;  // a branch runs kBranchLength x its ring's length or more: no bump
 constexpr double kAppendageArea = 0.4;
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
@@ -359,9 +360,11 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   // --- 1b. an appendage: a candidate that is none of the five and lies kAppendageAway or more from
   // each of them and from the centre (hair down to the calves, a tail) ends a branch of its own,
   // which joins the body where the ring at distance t from its tip first grows to kRingJump x its
-  // median length 10-30 cm from the tip (the armpit's rule, step 4). The body is read again without
-  // the branch's faces (faerie.md2: her hair, from the head to the calves behind the back and the
-  // legs, drew the trunk's and the legs' slices).
+  // median length 10-30 cm from the tip (the armpit's rule, step 4; searched up to kAppendageAway
+  // past the centre's distance: a tail's root lies by the centre), kBranchLength x that length or
+  // further from the tip (a bump's rings widen at once). The body is read again without the
+  // branch's faces (faerie.md2: her hair, from the head to the calves behind the back and the legs,
+  // drew the trunk's and the legs' slices; a tail behind the legs did alike: tests).
   for (int i = 1; i < int(tip.size()) && appendages_left > 0; ++i) {
     if (i == iFa || i == iFb || i == iHa || i == iHb) continue;
     const int t_i = tip[size_t(i)];
@@ -375,9 +378,9 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     std::nth_element(near.begin(), near.begin() + long(near.size() / 2), near.end());
     const double usual = near[near.size() / 2];
     int root = -1;
-    for (int cm = 31; 0.01 * cm < from_centre[t_i] - kAppendageAway && root < 0; ++cm)
+    for (int cm = 31; 0.01 * cm < from_centre[t_i] + kAppendageAway && root < 0; ++cm)
       if (ring(cm) > kRingJump * usual) root = cm;
-    if (root < 0 || !(usual > 0)) continue;
+    if (root < 0 || !(0.01 * root >= kBranchLength * usual)) continue;
     const std::vector<char> branch = face_mask(F, [&](int v) { return d[v] < 0.01 * root; });
     std::vector<int> rest, cut;  // face indices into F
     double cut_area = 0;
