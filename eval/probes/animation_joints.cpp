@@ -77,15 +77,14 @@ int main(int argc, char** argv) {
   struct Joint { int k; std::vector<Bone> a, b; };
   std::vector<Joint> joints;
   for (int side = 0; side < 2; ++side) {
-    const int hip = 1 + side, knee = 4 + side, ankle = 7 + side, foot = 10 + side, collar = 13 + side, shoulder = 16 + side,
-              elbow = 18 + side, wrist = 20 + side;
+    const int hip = 1 + side, knee = 4 + side, ankle = 7 + side, foot = 10 + side, shoulder = 16 + side, elbow = 18 + side,
+              wrist = 20 + side;
     joints.push_back({hip, lower_trunk, {{hip, knee, kMid0, kMid1}}});
     joints.push_back({knee, {{hip, knee, kMid0, kMid1}}, {{knee, ankle, kMid0, kMid1}}});
     joints.push_back({ankle, {{knee, ankle, kMid0, kMid1}}, {{ankle, foot, kAll0, kAll1}}});
     joints.push_back({shoulder, upper_trunk, {{shoulder, elbow, kMid0, kMid1}}});
     joints.push_back({elbow, {{shoulder, elbow, kMid0, kMid1}}, {{elbow, wrist, kMid0, kMid1}}});
     joints.push_back({wrist, {{elbow, wrist, kMid0, kMid1}}, {{elbow, wrist, 1.05, kAll1}}});
-    (void)collar;
   }
   joints.push_back({12, upper_trunk, {{12, 15, 0.3, kAll1}}});
   std::printf("%d frames; cm at 1.7 m\n%-15s %7s %9s %6s %5s %22s %6s %9s\n", md2.num_frames(), "joint", "verts", "rigid", "spread",

@@ -236,8 +236,11 @@ TEST_CASE("auto annotation: faerie.md2, wings apart and hair from the head to th
   CHECK(e.maxCoeff() < 15);
   // left out: the 12 parts apart from the body (8 wing sheets, 4 hair pieces) and the hair's branch
   const Components c = connected_components(m.F, m.V.rows());
+  std::vector<int> faces_of(size_t(c.count), 0);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) ++faces_of[size_t(c.face[f])];
+  const int body = int(std::max_element(faces_of.begin(), faces_of.end()) - faces_of.begin());
   std::vector<int> apart, body_left_out;
-  for (int f : a.left_out) (c.face[f] == c.face[m.F.rows() / 2] ? body_left_out : apart).push_back(f);
+  for (int f : a.left_out) (c.face[f] == body ? body_left_out : apart).push_back(f);
   CHECK(apart.size() == 72);
   CHECK(body_left_out.size() > 40);
   double lowest = 1e9;  // the hair's end is among them

@@ -75,7 +75,6 @@ struct AutoAnnotationRefused : std::runtime_error {
 struct AutoAnnotationTrace {
   std::vector<std::pair<std::string, double>> values;
   std::array<std::vector<Eigen::RowVector3d>, 2> arm_axis;  // left, right
-  std::array<std::vector<double>, 2> arm_ring_length;      // those rings' lengths (the arm's girth)
   Eigen::MatrixXd joints;  // 22 by 3, the working frame
   std::vector<Eigen::RowVector3d> extremities;  // the five tips as found (working frame before the facing)
   Eigen::RowVector3d origin = Eigen::RowVector3d::Zero();  // working = ((mesh - origin) * scale) * rotation
@@ -160,8 +159,8 @@ constexpr double kRingJump = 2.2;
 constexpr double kThirdLeg = 0.06, kAppendageAway = 0.4;
 // At most kMaxAppendages are left out, each under kAppendageArea of the body's area (faerie.md2's hair: 0.33).
 constexpr int kMaxAppendages = 4;
-constexpr double kBranchLength = 2;  // a branch runs kBranchLength x its ring's length or more: no bump
 constexpr double kAppendageArea = 0.4;
+constexpr double kBranchLength = 2;  // a branch runs kBranchLength x its ring's length or more: no bump
 constexpr double kTrunkLoop = 0.6;  // a trunk slice keeps its loops this long against the longest (trunk_section)
 
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
@@ -233,6 +232,23 @@ Eigen::RowVector3d elbow_at_bend(const Axis& at, double t_w, double t_sh) {
                      kBentElbow, kBendReach, kBendShare);
 }
 
+// F's rows `faces` (#faces by 3).
+inline Eigen::MatrixXi face_rows(const Eigen::MatrixXi& F, const std::vector<int>& faces) {
+  Eigen::MatrixXi out(Eigen::Index(faces.size()), 3);
+  for (size_t i = 0; i < faces.size(); ++i) out.row(Eigen::Index(i)) = F.row(faces[i]);
+  return out;
+}
+
+// a, made on face_rows(F, kept), in F's face indices, with F's faces `dropped` left out as well.
+inline AutoAnnotation on_faces_of(AutoAnnotation a, const std::vector<int>& kept, const std::vector<int>& dropped) {
+  for (std::vector<int>& faces : a.annotation.faces)
+    for (int& f : faces) f = kept[size_t(f)];
+  for (int& f : a.left_out) f = kept[size_t(f)];
+  a.left_out.insert(a.left_out.end(), dropped.begin(), dropped.end());
+  std::sort(a.left_out.begin(), a.left_out.end());
+  return a;
+}
+
 inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AutoAnnotationOptions& opt,
                                         int appendages_left = kMaxAppendages);
 
@@ -246,20 +262,14 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
     throw std::invalid_argument("auto_annotate_humanoid: a face index is outside [0, " + std::to_string(V.rows()) + ")");
   if (!V.allFinite()) throw std::invalid_argument("auto_annotate_humanoid: a vertex is not finite");
   // the skeleton is read from the body alone: wings, hair strands, a floating hat are left out
-  const std::vector<int> body = body_faces(V, F);
-  Eigen::MatrixXi B(Eigen::Index(body.size()), 3);
-  for (size_t i = 0; i < body.size(); ++i) B.row(Eigen::Index(i)) = F.row(body[i]);
+  const std::vector<int> body = body_faces(V, F);  // ascending
+  std::vector<int> apart;
+  for (int f = 0, i = 0; f < int(F.rows()); ++f)
+    if (i < int(body.size()) && body[size_t(i)] == f) ++i;
+    else apart.push_back(f);
   try {
-    AutoAnnotation a = auto_annotation_detail::annotate_standing(V, B, opt);
-    for (std::vector<int>& faces : a.annotation.faces)
-      for (int& f : faces) f = body[size_t(f)];
-    for (int& f : a.left_out) f = body[size_t(f)];
-    std::vector<char> in_body(size_t(F.rows()), 0);
-    for (int f : body) in_body[size_t(f)] = 1;
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      if (!in_body[size_t(f)]) a.left_out.push_back(int(f));
-    std::sort(a.left_out.begin(), a.left_out.end());
-    return a;
+    using namespace auto_annotation_detail;
+    return on_faces_of(annotate_standing(V, face_rows(F, body), opt), body, apart);
   } catch (const AutoAnnotationRefused& e) {
     // A mesh lying down (Z up, as some tools export) fails wherever its extremities first look
     // wrong: every refusal of one says why.
@@ -389,16 +399,8 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
       if (branch[size_t(f)]) cut_area += A[f];
     }
     if (cut.empty() || cut_area > kAppendageArea * A.sum()) continue;
-    Eigen::MatrixXi without(Eigen::Index(rest.size()), 3);
-    for (size_t k = 0; k < rest.size(); ++k) without.row(Eigen::Index(k)) = F.row(rest[k]);
     if (opt.trace) opt.trace->extremities.clear();
-    AutoAnnotation a = annotate_standing(V, without, opt, appendages_left - 1);
-    for (std::vector<int>& faces : a.annotation.faces)
-      for (int& f : faces) f = rest[size_t(f)];
-    for (int& f : a.left_out) f = rest[size_t(f)];
-    a.left_out.insert(a.left_out.end(), cut.begin(), cut.end());
-    std::sort(a.left_out.begin(), a.left_out.end());
-    return a;
+    return on_faces_of(annotate_standing(V, face_rows(F, rest), opt, appendages_left - 1), rest, cut);
   }
   const double c_ext = 1.0;
   const Eigen::VectorXd &dFa = dist[size_t(iFa)], &dFb = dist[size_t(iFb)], &dHa = dist[size_t(iHa)], &dHb = dist[size_t(iHb)];
@@ -587,7 +589,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
     c_arm[size_t(side)] = t_pit > 0 ? 1.0 : 0.0;
     note(side == 0 ? "left_armpit_t" : "right_armpit_t", t_pit);
     note(side == 0 ? "left_forearm_ring" : "right_forearm_ring", l_fore);
-    for (const Contour& c : ring) tr.arm_axis[size_t(side)].push_back(c.centroid), tr.arm_ring_length[size_t(side)].push_back(c.length);
+    for (const Contour& c : ring) tr.arm_axis[size_t(side)].push_back(c.centroid);
     if (t_pit < 0) throw AutoAnnotationRefused(kLShoulder + side, "the arm never meets the trunk (no armpit along it)");
     // the shoulder: where a level arm's axis (a T- or A-pose) lies kShoulderOut + kShoulderOfChest x
     // the chest's half-width (12 cm below) out from the midline; else 2.5 cm inside the armpit ring
