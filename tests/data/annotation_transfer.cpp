@@ -9,6 +9,8 @@
 #include "smf/data/synth/character.hpp"
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/mesh.hpp"
+#include "smf/geom/primitives.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_annotation_transfer_test {
@@ -80,7 +82,7 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
     const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
     m.V = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(3, 1, -2);
     const AnnotationTransfer t = propagate(src, m);
-    const Eigen::ArrayXd e = errors_cm(dst, m, t.annotation);
+    const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);  // its faces are the body's (above)
     INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
     CHECK(e.mean() <= 4.0);      // measured 3.7
     CHECK(e.maxCoeff() <= 9.5);  // measured 9.2
@@ -88,6 +90,31 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
     CHECK(P(16, 0) < P(17, 0));  // left shoulder at -X now
     CHECK(P(1, 0) < P(2, 0));    // left hip
   }
+}
+
+TEST_CASE("annotation transfer: a hat floating above the target's head is no keypoint's and does not pull the head") {
+  // A flat hat (a flattened sphere, 30 by 6 by 30 cm, 6% of the body's area or more) 3 cm above
+  // the head: counted as body before body_faces (a component of 5% of the area or more), it set
+  // the height, drew the head's fit up to it and took keypoint faces.
+  const Annotated src = generated(BodyKind::Human, 9, 1500), dst = generated(BodyKind::Human, 10, 3000);
+  Mesh hat = icosphere(2);
+  const double top = dst.mesh.V.col(1).maxCoeff();
+  hat.V = (hat.V * Eigen::Vector3d(0.15, 0.03, 0.15).asDiagonal()).rowwise() + Eigen::RowVector3d(0, top + 0.06, 0);
+  REQUIRE(face_areas(hat.V, hat.F).sum() > 0.06 * face_areas(dst.mesh.V, dst.mesh.F).sum());
+  const Mesh m = test::join_meshes(dst.mesh, hat);
+  const AnnotationTransfer t = propagate(src, m);
+  for (int k = 0; k < kNumKeypoints; ++k)
+    for (int f : t.annotation.faces[size_t(k)]) {
+      INFO(keypoint_names()[size_t(k)] << " has the hat's face " << f);
+      REQUIRE(f < dst.mesh.num_faces());
+    }
+  // both measured on the body alone (its faces are the body's, above; the same height)
+  const Eigen::ArrayXd alone = errors_cm(dst, dst.mesh, propagate(src, dst.mesh).annotation);
+  const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);
+  const int head = find_keypoint("head");
+  INFO("with the hat: mean " << e.mean() << " cm, head " << e[head] << "; without: mean " << alone.mean() << ", head " << alone[head]);
+  CHECK(e.mean() <= alone.mean() + 0.2);
+  CHECK(e[head] <= alone[head] + 1.0);
 }
 
 TEST_CASE("annotation transfer: a genus-1 target, and a quadruped to a quadruped") {

@@ -14,6 +14,7 @@
 #include "smf/geom/connected_components.hpp"
 #include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/primitives.hpp"
+#include "support/meshes.hpp"
 #include "support/test_models.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
@@ -108,11 +109,7 @@ Mesh tube(const Eigen::RowVector3d& a, const Eigen::RowVector3d& b, double r, in
 TEST_CASE("vertex_graph distances: a straight path on a grid, components joined") {
   Mesh a = icosphere(2), b = icosphere(2);
   b.V.col(0).array() += 3.0;  // a second sphere 1 apart from the first
-  Mesh both;
-  both.V.resize(a.V.rows() + b.V.rows(), 3);
-  both.V << a.V, b.V;
-  both.F.resize(a.F.rows() + b.F.rows(), 3);
-  both.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  Mesh both = test::join_meshes(a, b);
   const VertexGraph G = vertex_graph(both.V, both.F);
   Eigen::Index top = 0;
   both.V.col(1).head(a.V.rows()).maxCoeff(&top);
@@ -180,11 +177,7 @@ TEST_CASE("auto annotation: a tail hanging behind the legs is left out, not slic
       REQUIRE(root >= 0);
       const Eigen::RowVector3d a = ch.rest.V.row(root) + Eigen::RowVector3d(0, 0, 0.01);
       const Mesh tail = tube(a, Eigen::RowVector3d(0, end_y, a.z() - 0.35), 0.03);
-      Mesh m;
-      m.V.resize(ch.rest.V.rows() + tail.V.rows(), 3);
-      m.V << ch.rest.V, tail.V;
-      m.F.resize(ch.rest.F.rows() + tail.F.rows(), 3);
-      m.F << ch.rest.F, (tail.F.array() + int(ch.rest.V.rows())).matrix();
+      const Mesh m = test::join_meshes(ch.rest, tail);
       check_found(m, character_annotation(ch), 1.5, 6.0);
       const AutoAnnotation found = auto_annotate_humanoid(m.V, m.F);
       CHECK(found.left_out.size() >= size_t(tail.F.rows()));
@@ -213,11 +206,7 @@ TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached pa
   SUBCASE("a detached part (a hat floating above the head)") {
     Mesh hat = icosphere(1);
     hat.V = (hat.V * 0.06).rowwise() + Eigen::RowVector3d(0, ch.rest.V.col(1).maxCoeff() + 0.02, 0);
-    Mesh m;
-    m.V.resize(ch.rest.V.rows() + hat.V.rows(), 3);
-    m.V << ch.rest.V, hat.V;
-    m.F.resize(ch.rest.F.rows() + hat.F.rows(), 3);
-    m.F << ch.rest.F, (hat.F.array() + int(ch.rest.V.rows())).matrix();
+    const Mesh m = test::join_meshes(ch.rest, hat);
     const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
     // the hat's 8 cm move the scale a little: keypoints stay close
     const Eigen::ArrayXd e = keypoint_errors_cm(m, exact, a.annotation);

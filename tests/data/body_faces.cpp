@@ -8,6 +8,7 @@
 
 #include "smf/data/synth/character.hpp"
 #include "smf/geom/primitives.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_body_faces_test {
@@ -17,14 +18,7 @@ using namespace smf;
 namespace {
 
 // Appends part to m as a component of its own.
-void append(Mesh& m, const Mesh& part) {
-  Mesh out;
-  out.V.resize(m.V.rows() + part.V.rows(), 3);
-  out.V << m.V, part.V;
-  out.F.resize(m.F.rows() + part.F.rows(), 3);
-  out.F << m.F, (part.F.array() + int(m.V.rows())).matrix();
-  m = out;
-}
+void append(Mesh& m, const Mesh& part) { m = test::join_meshes(m, part); }
 
 Mesh sphere(double radius, const Eigen::RowVector3d& centre) {
   Mesh s = icosphere(2);

@@ -6,6 +6,7 @@
 #include "smf/data/synth/motion.hpp"
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/primitives.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace data_keypoint_skinning_test {
@@ -70,10 +71,10 @@ TEST_CASE("keypoint skinning, bones seen: a thigh does not follow the other thig
   const Eigen::RowVector3d a = 0.5 * (r.row(1) + r.row(4)), b = 0.5 * (r.row(2) + r.row(5));
   const double radius = 0.4 * (a - b).norm();
   const Mesh ball = icosphere(3);
-  Mesh two;
-  two.V.resize(2 * ball.V.rows(), 3), two.F.resize(2 * ball.F.rows(), 3);
-  two.V << (ball.V * radius).rowwise() + a, (ball.V * radius).rowwise() + b;
-  two.F << ball.F, ball.F.array() + int(ball.V.rows());
+  Mesh ball_a = ball, ball_b = ball;
+  ball_a.V = (ball.V * radius).rowwise() + a;
+  ball_b.V = (ball.V * radius).rowwise() + b;
+  const Mesh two = test::join_meshes(ball_a, ball_b);
   const KeypointSkinning all(two, r), seen(two, r, true);
   const Eigen::Index n = ball.V.rows();
   // joint 2 (right hip) drives the right thigh bone, joint 1 the left one

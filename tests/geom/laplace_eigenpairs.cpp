@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "smf/geom/primitives.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace geom_laplace_eigenpairs_test {
@@ -25,11 +26,9 @@ TEST_CASE("laplace_eigenpairs: unit sphere eigenvalues near l(l+1) with multipli
 }
 
 TEST_CASE("laplace_eigenpairs: every component's zero eigenvalue is skipped") {
-  smf::Mesh a = smf::icosphere(2), m;
-  m.V.resize(2 * a.V.rows(), 3);
-  m.V << a.V, (a.V.rowwise() + Eigen::RowVector3d(3, 0, 0));
-  m.F.resize(2 * a.F.rows(), 3);
-  m.F << a.F, (a.F.array() + int(a.V.rows())).matrix();
+  smf::Mesh a = smf::icosphere(2), b = a;
+  b.V.rowwise() += Eigen::RowVector3d(3, 0, 0);
+  const smf::Mesh m = smf::test::join_meshes(a, b);
   smf::Eigenpairs e = smf::laplace_eigenpairs(m.V, m.F, 6);
   // The first non-zero eigenvalue is l = 1's 2.0, three times per sphere. Lanczos from one start
   // vector finds copies of an exactly repeated eigenvalue only through round-off, so how many of the

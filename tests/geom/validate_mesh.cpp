@@ -4,6 +4,7 @@
 
 #include "smf/geom/orient_outward.hpp"
 #include "smf/geom/primitives.hpp"
+#include "support/meshes.hpp"
 
 // Its own namespace: the layer's test files are compiled together (CMake UNITY_BUILD).
 namespace geom_validate_mesh_test {
@@ -85,11 +86,7 @@ TEST_CASE("validate_mesh: a closed component wound inward is flipped, others kep
   smf::Mesh a = smf::icosphere(1), b = smf::icosphere(1);
   b.V.col(0).array() += 3;
   b.F.col(1).swap(b.F.col(2));  // wound inward
-  smf::Mesh m;
-  m.V.resize(a.V.rows() * 2, 3);
-  m.V << a.V, b.V;
-  m.F.resize(a.F.rows() * 2, 3);
-  m.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  const smf::Mesh m = smf::test::join_meshes(a, b);
   smf::MeshReport r;
   smf::Mesh c = smf::validate_mesh(m, "m", &r, quiet());
   CHECK(r.num_components == 2);

@@ -32,8 +32,9 @@
 // where the source's lands (0 at 25 cm), and the source's skeleton kept (0 when a left keypoint
 // lands right of its right twin, or its bone from its parent turns back by more than 120 degrees
 // or, a limb's (thigh, shin, upper arm, forearm), changes length more than twofold).
-// Both meshes are measured by their components of 5% of the area or more, so that detached
-// small parts (a hat, glasses) do not change the scale.
+// Both meshes are read by their body alone (body_faces: the largest component and the parts that
+// touch it), so that detached parts (a hat, glasses, wings) change neither the scale nor the fit,
+// and get no keypoint.
 // Not handled: a pose far from the source's (a raised, bent arm against a T-pose): the stiff
 // stages cannot turn a limb, and that limb's keypoints are refused (low fit).
 // Cost: O(#Vs (#Vt + #Ft)) per pass (brute-force nearest points), 34 passes: about 2 s for two
@@ -50,9 +51,9 @@
 #include <string>
 #include <vector>
 
+#include "smf/data/keypoints/body_faces.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/keypoints/keypoints.hpp"
-#include "smf/geom/connected_components.hpp"
 #include "smf/geom/cotangent_laplacian.hpp"
 #include "smf/geom/face_centroids.hpp"
 #include "smf/geom/face_normals.hpp"
@@ -88,14 +89,14 @@ constexpr double kFar = 1e6;     // added to a squared distance where normals di
 inline double clamp01(double x) { return std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 1.0); }
 
 // A mesh in the working frame: 1.7 m tall, soles at y = 0, centred in x and z (the extent of its
-// components of 5% of the area or more: a hat or glasses floating apart do not count).
+// body, body_faces: a hat or glasses floating apart, wings and capes do not count).
 struct Working {
   Eigen::MatrixXd U;                 // #V by 3
   Eigen::RowVector3d origin;         // U = (V - origin) * scale
   double scale = 1;
-  Eigen::MatrixXi F;                 // the faces of non-zero area in main components (indices into U)
+  Eigen::MatrixXi F;                 // the body's faces of non-zero area (indices into U)
   Eigen::VectorXd area;              // their areas
-  std::vector<char> main;            // per input face: in a component of 5% of the area or more
+  std::vector<char> main;            // per input face: one of the body's (body_faces)
 };
 
 inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::string& name) {
@@ -104,16 +105,10 @@ inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   if (F.rows() < 20) throw std::invalid_argument(name + ": " + std::to_string(F.rows()) + " faces; too few for a body");
   if (F.minCoeff() < 0 || F.maxCoeff() >= nv) throw std::invalid_argument(name + ": a face index is outside [0, " + std::to_string(nv) + ")");
   if (!V.allFinite()) throw std::invalid_argument(name + ": a vertex coordinate is not finite");
-  // the extent of the components with 5% of the area or more: a hat or glasses do not set the height
-  const Components comps = connected_components(F, nv);
-  const Eigen::VectorXd area = 0.5 * face_area_vectors(V, F).rowwise().norm();
-  std::vector<double> comp_area(size_t(comps.count), 0.0);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) comp_area[size_t(comps.face[f])] += area[f];
-  const double big = 0.05 * area.sum();
-  const double largest = *std::max_element(comp_area.begin(), comp_area.end());
+  // the body's extent (body_faces: a hat or glasses floating apart, wings, do not set the height)
   Working w;
-  w.main.resize(size_t(F.rows()));
-  for (Eigen::Index f = 0; f < F.rows(); ++f) w.main[size_t(f)] = comp_area[size_t(comps.face[f])] >= std::min(big, largest);
+  w.main.assign(size_t(F.rows()), 0);
+  for (int f : body_faces(V, F)) w.main[size_t(f)] = 1;
   Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     if (w.main[size_t(f)])
@@ -351,7 +346,7 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
     for (int f : source.faces[size_t(k)]) keys_of[size_t(f)].push_back(k);
   AnnotationTransfer out;
   for (Eigen::Index g = 0; g < Ft.rows(); ++g)
-    if (T.main[size_t(g)])  // a detached small part (a hat) is no keypoint's
+    if (T.main[size_t(g)])  // a part off the body (a hat) is no keypoint's
       for (int k : keys_of[size_t(land.index[g])]) out.annotation.faces[size_t(k)].push_back(int(g));
   // where each source keypoint lands (the deformed source's keypoint), and the fit of its faces
   Eigen::MatrixXd Kx(kNumKeypoints, 3);
