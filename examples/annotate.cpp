@@ -26,7 +26,8 @@
 // drawn red.
 //
 // --from propagates an annotated source's keypoints to a target of the same kind (human to human,
-// quadruped to quadruped; any build, tessellation, genus or detached parts; transfer_annotation):
+// quadruped to quadruped; any build, tessellation, genus or detached parts; transfer_annotation;
+// a humanoid target's limbs read as --auto reads them, so a T-pose source meets arms that hang):
 // it prints each keypoint's confidence, refuses (exit 1, nothing written) a target it cannot
 // match, naming the keypoint, and takes --png and --against as --auto does.
 #include <algorithm>
@@ -159,6 +160,8 @@ int run_from(const std::vector<std::string>& files, const std::string& png, cons
   }
   std::cout << std::fixed << std::setprecision(1) << target.num_faces() << " faces, source turned " << t.heading_degrees
             << " degrees about Y, surfaces fitted within " << t.fit_cm << " cm (mean, at 1.7 m)\n";
+  if (t.limbs_turned_degrees > 0)
+    std::cout << "the source's limbs turned onto the target's (read as --auto reads it) by up to " << t.limbs_turned_degrees << " degrees\n";
   return report(target, files[2], t.annotation, t.confidence, {}, files[3], png, against, "annotate --from");
 }
 

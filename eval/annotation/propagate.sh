@@ -3,8 +3,9 @@
 # against the exact ones, in cm with the target scaled to 1.7 m: generated characters of seeds and
 # tessellations not used to tune it (tuning used seeds 1-8), human to human across builds and
 # tessellations, to genus-1 humans, to humans with detached parts (a hat above the head and
-# glasses in front of the face, separate boxes appended to the OBJ), to sydney.md2 (against its
-# hand annotation data/annotations/sydney.json), and quadruped to quadruped.
+# glasses in front of the face, separate boxes appended to the OBJ), to humans standing in A-poses
+# and idle rest poses (arms down; seeds 81-88 as run.sh poses them), to sydney.md2 and faerie.md2
+# (against their hand annotations, data/annotations/), and quadruped to quadruped.
 # The exact annotation of a generated character is the generator's own (make_character's
 # annotation.json). Refused targets are listed on stderr and counted; the sydney.md2 column
 # and quadruped columns "forced" are the same runs with --min-confidence 0 (nothing refused), to
@@ -18,8 +19,11 @@ SETS=("human 2000 → human 3000|human|2000|$(seq -s' ' 11 18)|human|3000|$(seq 
       "human 6000 → human 1200|human|6000|$(seq -s' ' 36 40)|human|1200|$(seq -s' ' 31 35)"
       "human 2000 → genus 1, 2000|human|2000|$(seq -s' ' 11 18)|holed|2000|$(seq -s' ' 21 28)"
       "human 2000 → human 2000 + detached hat, glasses|human|2000|$(seq -s' ' 11 18)|detached|2000|$(seq -s' ' 21 28)"
+      "human 2000 → human 2000 in an A-pose|human|2000|$(seq -s' ' 11 18)|a-pose|2000|$(seq -s' ' 81 88)"
+      "human 2000 → human 2000 in an idle pose|human|2000|$(seq -s' ' 11 18)|idle|2000|$(seq -s' ' 81 88)"
       "human 2000 → sydney.md2|human|2000|$(seq -s' ' 11 15)|sydney|0|1 1 1 1 1"
       "human 2000 → sydney.md2, forced|human|2000|$(seq -s' ' 11 15)|sydney|0|1 1 1 1 1"
+      "human 2000 → faerie.md2|human|2000|$(seq -s' ' 11 15)|faerie|0|1 1 1 1 1"
       "quadruped 2000 → quadruped 3000|quadruped|2000|$(seq -s' ' 11 18)|quadruped|3000|$(seq -s' ' 21 28)"
       "quadruped 2000 → quadruped 3000, forced|quadruped|2000|$(seq -s' ' 11 18)|quadruped|3000|$(seq -s' ' 21 28)")
 # Appends two closed boxes (12 faces each) to a character's OBJ: a hat 2% of the height above the
@@ -56,13 +60,17 @@ for i in "${!SETS[@]}"; do
     "$BUILD/examples/make_character" "$tmp/s" --kind "$skind" --seed "${ss[$j]}" --faces "$sfaces" > /dev/null
     case $tkind in
       sydney) target=$SYDNEY; exact=$ROOT/data/annotations/sydney.json ;;
+      faerie) target=$FAERIE; exact=$ROOT/data/annotations/faerie.json ;;
+      a-pose|idle) posing=(--a-pose "${ts[$j]}"); [ "$tkind" = idle ] && posing=(--rest-pose "${ts[$j]}")
+                   "$BUILD/examples/make_character" "$tmp/t" --kind human --seed "${ts[$j]}" --faces "$tfaces" "${posing[@]}" > /dev/null
+                   target=$tmp/t/rest.obj; exact=$tmp/t/annotation.json ;;
       detached) "$BUILD/examples/make_character" "$tmp/t" --kind human --seed "${ts[$j]}" --faces "$tfaces" > /dev/null
                 add_detached_parts "$tmp/t/rest.obj" "$tmp/t/detached.obj"
                 target=$tmp/t/detached.obj; exact=$tmp/t/annotation.json ;;
       *) "$BUILD/examples/make_character" "$tmp/t" --kind "$tkind" --seed "${ts[$j]}" --faces "$tfaces" > /dev/null
          target=$tmp/t/rest.obj; exact=$tmp/t/annotation.json ;;
     esac
-    label="$name: seed ${ss[$j]} → $([[ $tkind == sydney ]] && echo sydney.md2 || echo "seed ${ts[$j]}")"
+    label="$name: seed ${ss[$j]} → $([[ $tkind == sydney || $tkind == faerie ]] && echo "$tkind.md2" || echo "seed ${ts[$j]}")"
     if [[ $name == *forced ]]; then run_one "$i" "$tmp/s/rest.obj" "$tmp/s/annotation.json" "$target" "$exact" "$label" 0
     else run_one "$i" "$tmp/s/rest.obj" "$tmp/s/annotation.json" "$target" "$exact" "$label"; fi
   done

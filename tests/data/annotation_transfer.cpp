@@ -7,6 +7,7 @@
 #include <string>
 
 #include "smf/data/synth/character.hpp"
+#include "smf/data/synth/rest_pose.hpp"
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/geom/mesh.hpp"
 #include "smf/geom/primitives.hpp"
@@ -37,9 +38,9 @@ Eigen::ArrayXd errors_cm(const Annotated& a, const Mesh& m, const KeypointAnnota
   return d.rowwise().norm().array() * (170 / mesh_height(m.V));
 }
 
-AnnotationTransfer propagate(const Annotated& src, const Mesh& target, double min_confidence = 0.5) {
+AnnotationTransfer propagate(const Annotated& src, const Mesh& target, double min_confidence = 0.5, bool pose_limbs = true) {
   AnnotationTransferOptions opt;
-  opt.min_confidence = min_confidence;
+  opt.min_confidence = min_confidence, opt.pose_limbs = pose_limbs;
   return transfer_annotation(src.mesh.V, src.mesh.F, src.exact, target.V, target.F, opt);
 }
 
@@ -115,6 +116,42 @@ TEST_CASE("annotation transfer: a hat floating above the target's head is no key
   INFO("with the hat: mean " << e.mean() << " cm, head " << e[head] << "; without: mean " << alone.mean() << ", head " << alone[head]);
   CHECK(e.mean() <= alone.mean() + 0.2);
   CHECK(e[head] <= alone[head] + 1.0);
+}
+
+TEST_CASE("annotation transfer: a T-pose source onto targets whose arms hang, its limbs turned first") {
+  // The target read by auto_annotate_humanoid; the source's limb bones turned onto its before the
+  // surface fit (step 1b). Without it (pose_limbs false: the transfer before it) the stiff stages
+  // cannot swing an arm held out down to one that hangs.
+  const Annotated src = generated(BodyKind::Human, 9, 1500);
+  auto posed = [](const Pose& p, uint64_t seed) {
+    CharacterOptions opt;
+    opt.target_faces = 2000, opt.seed = seed;
+    const Character ch = posed_at_rest(make_character(sample_body_shape(BodyKind::Human, seed), opt), p);
+    return Annotated{ch.rest, character_annotation(ch)};
+  };
+  struct Case {
+    std::string name;
+    Annotated target;
+    double mean_cm, worst_cm;  // bounds a little above the measured
+    bool better_overall;       // its mean below the one with the source's pose kept
+  };
+  // A-pose: elbows and wrists 6.1 cm on average against 8.0 with the source's pose kept, but its
+  // trunk keypoints move (mean 4.39 / worst 9.63 against 3.66 / 9.68; over propagate.sh's 8 A-pose
+  // pairs 3.8 / 23.2 -> 3.1 / 17.7). Idle pose: arms 0.9 against 10.4, mean 2.44 / 6.25 against 3.94 / 17.9.
+  for (const Case& c : {Case{"A-pose", posed(sample_a_pose(90), 90), 4.6, 10.0, false},
+                        Case{"idle pose", posed(sample_rest_pose(BodyKind::Human, 91), 91), 2.7, 6.6, true}}) {
+    const AnnotationTransfer t = propagate(src, c.target.mesh, 0), kept = propagate(src, c.target.mesh, 0, false);
+    const Eigen::ArrayXd e = errors_cm(c.target, c.target.mesh, t.annotation), e_kept = errors_cm(c.target, c.target.mesh, kept.annotation);
+    const double arms = (e[18] + e[19] + e[20] + e[21]) / 4, arms_kept = (e_kept[18] + e_kept[19] + e_kept[20] + e_kept[21]) / 4;
+    INFO(c.name << ": mean " << e.mean() << " cm, worst " << e.maxCoeff() << ", elbows and wrists " << arms
+                << "; the source's pose kept: mean " << e_kept.mean() << ", worst " << e_kept.maxCoeff() << ", elbows and wrists " << arms_kept);
+    CHECK(t.limbs_turned_degrees > 20);
+    CHECK(kept.limbs_turned_degrees == 0);
+    CHECK(e.mean() <= c.mean_cm);
+    CHECK(e.maxCoeff() <= c.worst_cm);
+    CHECK(arms < 0.8 * arms_kept);
+    if (c.better_overall) CHECK(e.mean() < 0.7 * e_kept.mean());
+  }
 }
 
 TEST_CASE("annotation transfer: a genus-1 target, and a quadruped to a quadruped") {

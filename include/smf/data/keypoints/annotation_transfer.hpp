@@ -14,6 +14,11 @@
 //     front away from the target's is not taken: each mesh's front, along its footprint's minor
 //     axis, is where its feet reach further out from the shins (toes against heels). This decides left/right and front/back once,
 //     globally, so a left keypoint cannot land on the right limb.
+//  1b. Limbs. Where the source stands upright and auto_annotate_humanoid reads the target as a
+//     humanoid, each source limb bone (thigh, shin, foot, upper arm, forearm) more than 20 degrees
+//     from the target's is turned onto its direction (keypoint skinning of the source), so a
+//     T-pose source meets a target whose arms hang, and steps 2 and 3 start from it.
+//     The target is then read by the faces --auto reads (no long hair behind the legs).
 //  2. Surface. The source's vertices are moved onto the target by non-rigid ICP: each pass pairs
 //     source vertices with their nearest target points and target points (vertices and face
 //     centroids) with their nearest source vertex, only where the normals agree and within
@@ -35,10 +40,10 @@
 // Both meshes are read by their body alone (body_faces: the largest component and the parts that
 // touch it), so that detached parts (a hat, glasses, wings) change neither the scale nor the fit,
 // and get no keypoint.
-// Not handled: a pose far from the source's (a raised, bent arm against a T-pose): the stiff
-// stages cannot turn a limb, and that limb's keypoints are refused (low fit).
+// Not handled: a quadruped (or any target --auto refuses) in a pose far from the source's: the
+// stiff stages cannot turn a limb, and that limb's keypoints are refused (low fit).
 // Cost: O(#Vs (#Vt + #Ft)) per pass (brute-force nearest points), 34 passes: about 2 s for two
-// 2000-face meshes on one core.
+// 2000-face meshes on one core, and --auto's reading of the target (about 0.5 s).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
@@ -51,7 +56,9 @@
 #include <string>
 #include <vector>
 
+#include "smf/data/keypoints/auto_annotation.hpp"
 #include "smf/data/keypoints/body_faces.hpp"
+#include "smf/data/keypoints/keypoint_skinning.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/keypoints/keypoints.hpp"
 #include "smf/geom/cotangent_laplacian.hpp"
@@ -69,6 +76,8 @@ struct AnnotationTransferRefused : std::runtime_error {
 
 struct AnnotationTransferOptions {
   double min_confidence = 0.5;      // refuse when a keypoint's confidence is below this
+  bool pose_limbs = true;           // an upright source and a target auto_annotate_humanoid reads: the
+                                    // source's limbs turned onto the target's first (step 1b)
   std::string source_name = "source", target_name = "target";  // named in error messages
 };
 
@@ -78,6 +87,7 @@ struct AnnotationTransfer {
   Eigen::MatrixXd keypoints;                       // 22 by 3: where the source's keypoints land, target coordinates
   Eigen::MatrixXd deformed_source;                 // #Vs by 3: the source fitted onto the target, target coordinates
   double heading_degrees = 0;                      // the turn about Y taking the source onto the target
+  double limbs_turned_degrees = 0;                 // the largest turn of a source limb bone in step 1b (0: not posed)
   double fit_cm = 0;                               // mean distance between the fitted surfaces (cm at 1.7 m)
 };
 
@@ -99,16 +109,21 @@ struct Working {
   std::vector<char> main;            // per input face: one of the body's (body_faces)
 };
 
-inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::string& name) {
+inline void validate_body_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::string& name) {
   const Eigen::Index nv = V.rows();
   if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument(name + ": vertices and faces must have 3 columns");
   if (F.rows() < 20) throw std::invalid_argument(name + ": " + std::to_string(F.rows()) + " faces; too few for a body");
   if (F.minCoeff() < 0 || F.maxCoeff() >= nv) throw std::invalid_argument(name + ": a face index is outside [0, " + std::to_string(nv) + ")");
   if (!V.allFinite()) throw std::invalid_argument(name + ": a vertex coordinate is not finite");
-  // the body's extent (body_faces: a hat or glasses floating apart, wings, do not set the height)
+}
+
+// body  the faces read as the body (body_faces, or those auto_annotate_humanoid read)
+inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& body, const std::string& name) {
+  validate_body_mesh(V, F, name);
+  // the body's extent (a hat or glasses floating apart, wings, do not set the height)
   Working w;
   w.main.assign(size_t(F.rows()), 0);
-  for (int f : body_faces(V, F)) w.main[size_t(f)] = 1;
+  for (int f : body) w.main[size_t(f)] = 1;
   Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     if (w.main[size_t(f)])
@@ -278,6 +293,34 @@ inline double major_axis_angle(const Eigen::MatrixXd& X, const Eigen::MatrixXi& 
   return -t;  // turn(a) takes +X to (cos a, 0, -sin a)
 }
 
+// Whether a body's keypoints stand upright: pelvis to neck within 30 degrees of +Y (a human's;
+// a quadruped's spine lies along the ground).
+inline bool upright(const Eigen::MatrixXd& K) {
+  const Eigen::RowVector3d spine = K.row(12) - K.row(0);
+  return spine.norm() > 0 && spine.y() > std::cos(M_PI / 6) * spine.norm();
+}
+
+// The source's keypoints K (22 by 3, working frame) with each limb bone (thigh, shin, foot, upper
+// arm, forearm: from a hip, knee, ankle, shoulder or elbow) that lies more than kLimbTurn degrees
+// from the target's (Kt) turned onto its direction, its length kept; the rest of the tree moves
+// with its parent. turned: the largest turn (degrees; 0 where none turned).
+constexpr double kLimbTurn = 20;
+inline Eigen::MatrixXd limbs_turned_onto(const Eigen::MatrixXd& K, const Eigen::MatrixXd& Kt, double& turned) {
+  const auto& parents = keypoint_parents();
+  Eigen::MatrixXd G = K;
+  turned = 0;
+  for (int k = 1; k < kNumKeypoints; ++k) {  // parents precede children in SMPL order
+    const int p = parents[size_t(k)];
+    const Eigen::RowVector3d bone = K.row(k) - K.row(p), target = Kt.row(k) - Kt.row(p);
+    const bool limb = p == 1 || p == 2 || p == 4 || p == 5 || p == 7 || p == 8 || p == 16 || p == 17 || p == 18 || p == 19;
+    const double angle = bone.norm() > 1e-9 && target.norm() > 1e-9
+                             ? std::acos(std::clamp(bone.normalized().dot(target.normalized()), -1.0, 1.0)) * 180 / M_PI : 0;
+    G.row(k) = G.row(p) + (limb && angle > kLimbTurn ? Eigen::RowVector3d(bone.norm() * target.normalized()) : bone);
+    if (limb && angle > kLimbTurn) turned = std::max(turned, angle);
+  }
+  return G;
+}
+
 }  // namespace annotation_transfer_detail
 
 // Vs, Fs   source vertices (#Vs by 3, Y up) and faces (#Fs by 3)
@@ -287,11 +330,28 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
                                               const Eigen::MatrixXd& Vt, const Eigen::MatrixXi& Ft,
                                               const AnnotationTransferOptions& opt = {}) {
   using namespace annotation_transfer_detail;
-  const Working S = working_frame(Vs, Fs, opt.source_name), T = working_frame(Vt, Ft, opt.target_name);
+  validate_body_mesh(Vs, Fs, opt.source_name), validate_body_mesh(Vt, Ft, opt.target_name);
+  const Working S = working_frame(Vs, Fs, body_faces(Vs, Fs), opt.source_name);
   validate_keypoint_annotation(source, int(Fs.rows()), opt.source_name + "'s annotation");
-  const Samples TS = samples_of(T.U, T.F, T.area);
   // the source's keypoints, working frame
   const Eigen::MatrixXd Ks = keypoint_positions(S.U, Fs, source);
+  // a humanoid target auto_annotate_humanoid reads (the source upright too): its keypoints turn
+  // the source's limbs in step 1b, and the faces it reads are the target's body (no long hair)
+  std::vector<int> target_body = body_faces(Vt, Ft);
+  Eigen::MatrixXd Kt_auto;  // 22 by 3, target mesh coordinates
+  if (opt.pose_limbs && upright(Ks)) try {
+      const AutoAnnotation a = auto_annotate_humanoid(Vt, Ft);
+      Kt_auto = keypoint_positions(Vt, Ft, a.annotation);
+      target_body.clear();
+      for (int f = 0, i = 0; f < int(Ft.rows()); ++f)
+        if (i < int(a.left_out.size()) && a.left_out[size_t(i)] == f) ++i;
+        else target_body.push_back(f);
+    } catch (const AutoAnnotationRefused&) {  // not read as a humanoid: no step 1b
+    } catch (const std::invalid_argument&) {   // (a flat mesh, say: working_frame names it below)
+    }
+  const Working T = working_frame(Vt, Ft, target_body, opt.target_name);
+  if (Kt_auto.size()) Kt_auto = (Kt_auto.rowwise() - T.origin) * T.scale;
+  const Samples TS = samples_of(T.U, T.F, T.area);
   const Eigen::SparseMatrix<double> L = cotangent_laplacian(S.U, S.F);
   Eigen::VectorXd M = Eigen::VectorXd::Zero(S.U.rows());
   for (Eigen::Index f = 0; f < S.F.rows(); ++f)
@@ -329,7 +389,18 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   }
   if (best < 0) best = int(std::min_element(cost.begin(), cost.end()) - cost.begin());
   const double best_turn = a_t - a_s + best * 0.5 * M_PI;
-  const Eigen::MatrixXd X0 = place(S.U, best_turn), K0 = place(Ks, best_turn);
+  Eigen::MatrixXd X0 = place(S.U, best_turn), K0 = place(Ks, best_turn);
+
+  // --- 1b. limbs: the source's limb bones turned onto the target's (keypoint skinning of the
+  // turned source), so that arms held out fit arms that hang.
+  double limbs_turned = 0;
+  if (Kt_auto.size()) {
+    const Eigen::MatrixXd G = limbs_turned_onto(K0, Kt_auto, limbs_turned);
+    if (limbs_turned > 0) {
+      X0 = KeypointSkinning(Mesh{X0, Fs}, KeypointMatrix(K0)).deform(KeypointMatrix(G));
+      K0 = keypoint_positions(X0, Fs, source);
+    }
+  }
 
   // --- 2. surface.
   const Eigen::MatrixXd X = fit_surface(X0, S.F, L, M, TS, {0.4, 0.25, 0.15, 0.1, 0.07, 0.05, 0.035, 0.025, 0.015}, 2);
@@ -340,7 +411,6 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   const Eigen::MatrixXd CsX0 = face_centroids(X0, Fs);
   const Eigen::MatrixXd Ct = face_centroids(T.U, Ft), Nt = unit_rows(face_area_vectors(T.U, Ft));
   const Nearest land = nearest(Ct, Nt, CsX, NsX);
-  std::vector<int> key_of_source_face(size_t(Fs.rows()), -1);
   std::vector<std::vector<int>> keys_of(size_t(Fs.rows()));
   for (int k = 0; k < kNumKeypoints; ++k)
     for (int f : source.faces[size_t(k)]) keys_of[size_t(f)].push_back(k);
@@ -415,6 +485,7 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   out.keypoints = (Kx / T.scale).rowwise() + T.origin;
   out.deformed_source = (X / T.scale).rowwise() + T.origin;
   out.heading_degrees = std::remainder(best_turn * 180 / M_PI, 360.0);
+  out.limbs_turned_degrees = limbs_turned;
   out.fit_cm = 100 * fit_distance(X, S.F, M, TS);
   for (int k = 0; k < kNumKeypoints; ++k) {
     const size_t i = size_t(k);
