@@ -293,6 +293,12 @@ inline double major_axis_angle(const Eigen::MatrixXd& X, const Eigen::MatrixXi& 
   return -t;  // turn(a) takes +X to (cos a, 0, -sin a)
 }
 
+// Whether a bone from joint p (SMPL order) is a limb's: a thigh, shin, upper arm or forearm (from a
+// hip, knee, shoulder or elbow), or with_feet a foot (from an ankle).
+inline bool limb_bone_from(int p, bool with_feet) {
+  return p == 1 || p == 2 || p == 4 || p == 5 || p == 16 || p == 17 || p == 18 || p == 19 || (with_feet && (p == 7 || p == 8));
+}
+
 // Whether a body's keypoints stand upright: pelvis to neck within 30 degrees of +Y (a human's;
 // a quadruped's spine lies along the ground).
 inline bool upright(const Eigen::MatrixXd& K) {
@@ -312,7 +318,7 @@ inline Eigen::MatrixXd limbs_turned_onto(const Eigen::MatrixXd& K, const Eigen::
   for (int k = 1; k < kNumKeypoints; ++k) {  // parents precede children in SMPL order
     const int p = parents[size_t(k)];
     const Eigen::RowVector3d bone = K.row(k) - K.row(p), target = Kt.row(k) - Kt.row(p);
-    const bool limb = p == 1 || p == 2 || p == 4 || p == 5 || p == 7 || p == 8 || p == 16 || p == 17 || p == 18 || p == 19;
+    const bool limb = limb_bone_from(p, true);
     const double angle = bone.norm() > 1e-9 && target.norm() > 1e-9
                              ? std::acos(std::clamp(bone.normalized().dot(target.normalized()), -1.0, 1.0)) * 180 / M_PI : 0;
     G.row(k) = G.row(p) + (limb && angle > kLimbTurn ? Eigen::RowVector3d(bone.norm() * target.normalized()) : bone);
@@ -473,10 +479,8 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
     const Eigen::RowVector3d bs = K0.row(k) - K0.row(p), bt = Kt.row(k) - Kt.row(p);
     if (bs.norm() > 0.03 && bs.dot(bt) < -0.5 * bs.norm() * bt.norm())
       c_order[size_t(k)] = 0, disorder[size_t(k)] = "its bone from '" + names[size_t(p)] + "' turns back";
-    // a limb's bone (thigh, shin, upper arm, forearm: from a hip, knee, shoulder or elbow) keeps its
-    // length within a factor 2
-    const bool limb = p == 1 || p == 2 || p == 4 || p == 5 || p == 16 || p == 17 || p == 18 || p == 19;
-    if (limb && bs.norm() > 0.05 && (bt.norm() > 2 * bs.norm() || bt.norm() < 0.5 * bs.norm()))
+    // a limb's bone (thigh, shin, upper arm, forearm) keeps its length within a factor 2
+    if (limb_bone_from(p, false) && bs.norm() > 0.05 && (bt.norm() > 2 * bs.norm() || bt.norm() < 0.5 * bs.norm()))
       c_order[size_t(k)] = 0, disorder[size_t(k)] = "its bone from '" + names[size_t(p)] + "' is " + std::to_string(int(std::lround(100 * bt.norm()))) +
                                                     " cm long where the source's is " + std::to_string(int(std::lround(100 * bs.norm())));
   }
