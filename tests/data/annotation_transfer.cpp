@@ -83,7 +83,7 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
     const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
     m.V = (m.V * R.transpose()).rowwise() + Eigen::RowVector3d(3, 1, -2);
     const AnnotationTransfer t = propagate(src, m);
-    const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);  // its faces are the body's (above)
+    const Eigen::ArrayXd e = errors_cm(dst, m, t.annotation);
     INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
     CHECK(e.mean() <= 4.0);      // measured 3.7
     CHECK(e.maxCoeff() <= 9.5);  // measured 9.2

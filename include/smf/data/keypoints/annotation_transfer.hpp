@@ -117,9 +117,9 @@ inline void validate_body_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
   if (!V.allFinite()) throw std::invalid_argument(name + ": a vertex coordinate is not finite");
 }
 
+// V, F  a mesh validate_body_mesh accepts
 // body  the faces read as the body (body_faces, or those auto_annotate_humanoid read)
 inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& body, const std::string& name) {
-  validate_body_mesh(V, F, name);
   // the body's extent (a hat or glasses floating apart, wings, do not set the height)
   Working w;
   w.main.assign(size_t(F.rows()), 0);
@@ -318,11 +318,11 @@ inline Eigen::MatrixXd limbs_turned_onto(const Eigen::MatrixXd& K, const Eigen::
   for (int k = 1; k < kNumKeypoints; ++k) {  // parents precede children in SMPL order
     const int p = parents[size_t(k)];
     const Eigen::RowVector3d bone = K.row(k) - K.row(p), target = Kt.row(k) - Kt.row(p);
-    const bool limb = limb_bone_from(p, true);
     const double angle = bone.norm() > 1e-9 && target.norm() > 1e-9
                              ? std::acos(std::clamp(bone.normalized().dot(target.normalized()), -1.0, 1.0)) * 180 / M_PI : 0;
-    G.row(k) = G.row(p) + (limb && angle > kLimbTurn ? Eigen::RowVector3d(bone.norm() * target.normalized()) : bone);
-    if (limb && angle > kLimbTurn) turned = std::max(turned, angle);
+    const bool turn = limb_bone_from(p, true) && angle > kLimbTurn;
+    G.row(k) = G.row(p) + (turn ? Eigen::RowVector3d(bone.norm() * target.normalized()) : bone);
+    if (turn) turned = std::max(turned, angle);
   }
   return G;
 }
@@ -343,18 +343,18 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   const Eigen::MatrixXd Ks = keypoint_positions(S.U, Fs, source);
   // a humanoid target auto_annotate_humanoid reads (the source upright too): its keypoints turn
   // the source's limbs in step 1b, and the faces it reads are the target's body (no long hair)
-  std::vector<int> target_body = body_faces(Vt, Ft);
-  Eigen::MatrixXd Kt_auto;  // 22 by 3, target mesh coordinates
+  std::vector<int> target_body;  // ascending
+  Eigen::MatrixXd Kt_auto;       // 22 by 3, target mesh coordinates
   if (opt.pose_limbs && upright(Ks)) try {
       const AutoAnnotation a = auto_annotate_humanoid(Vt, Ft);
       Kt_auto = keypoint_positions(Vt, Ft, a.annotation);
-      target_body.clear();
-      for (int f = 0, i = 0; f < int(Ft.rows()); ++f)
+      for (int f = 0, i = 0; f < int(Ft.rows()); ++f)  // every face but the (ascending) left out
         if (i < int(a.left_out.size()) && a.left_out[size_t(i)] == f) ++i;
         else target_body.push_back(f);
     } catch (const AutoAnnotationRefused&) {  // not read as a humanoid: no step 1b
     } catch (const std::invalid_argument&) {   // (a flat mesh, say: working_frame names it below)
     }
+  if (Kt_auto.size() == 0) target_body = body_faces(Vt, Ft);
   const Working T = working_frame(Vt, Ft, target_body, opt.target_name);
   if (Kt_auto.size()) Kt_auto = (Kt_auto.rowwise() - T.origin) * T.scale;
   const Samples TS = samples_of(T.U, T.F, T.area);
