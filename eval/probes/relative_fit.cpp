@@ -1,0 +1,48 @@
+// Where `fit_keypoints_relative` loses, keypoint by keypoint: on a data set's evaluation sets whose
+// characters carry another annotation (ANNOTATIONS/CHARACTER.json, e.g. `annotate --auto`'s), the
+// motion's keypoints (the data set's annotation) turned onto that annotation's rest keypoints,
+// against that annotation's own keypoints on the truth meshes (what the motion would be in it).
+//   g++ -std=c++17 -O2 -march=native -DNDEBUG -fopenmp -Iinclude -I/usr/include/eigen3 \
+//       eval/probes/relative_fit.cpp -o build/relative_fit -lassimp -ltinyobjloader
+//   ./build/relative_fit DATASET ANNOTATIONS [MAX_SEQUENCES]
+// Prints per motion category the mean distance in cm (characters at 1.7 m) of each keypoint.
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "smf/data/keypoints/fit_motion.hpp"
+#include "smf/eval/evaluation_plan.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 3) return std::fprintf(stderr, "usage: relative_fit DATASET ANNOTATIONS [MAX_SEQUENCES]\n"), 2;
+  const smf::DatasetLoader loader(argv[1]);
+  smf::EvaluationPlanOptions o;
+  o.sets = {"unseen_motion", "unseen_character", "unseen_both"};
+  o.max_sequences = argc > 3 ? std::stoi(argv[3]) : 8;
+  o.annotations = argv[2];
+  const smf::EvaluationPlan plan = smf::plan_evaluation(loader, o);
+  std::map<std::string, Eigen::ArrayXd> sum;  // category -> per keypoint cm summed over frames
+  std::map<std::string, double> frames;
+  for (const smf::EvaluationJob& job : plan.jobs) {
+    const smf::EvaluationTarget& target = plan.targets[size_t(job.target)];
+    const smf::EvaluationFrames f = smf::evaluation_frames(plan, loader, job);
+    const Eigen::MatrixXd own = smf::keypoint_sequence(f.truth, target.rest.F, target.annotation);
+    const smf::KeypointMatrix rest = smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation);
+    const Eigen::MatrixXd fitted = smf::fit_keypoints_relative(f.keypoints, plan.motion_rest[size_t(job.target)], rest);
+    Eigen::ArrayXd& s = sum.try_emplace(job.category, Eigen::ArrayXd::Zero(smf::kNumKeypoints)).first->second;
+    for (Eigen::Index t = 0; t < own.rows(); ++t)
+      for (int k = 0; k < smf::kNumKeypoints; ++k) s(k) += target.cm * (fitted.block<1, 3>(t, 3 * k) - own.block<1, 3>(t, 3 * k)).norm();
+    frames[job.category] += double(own.rows());
+  }
+  std::printf("%-15s", "keypoint");
+  for (const auto& [c, s] : sum) std::printf(" %14s", c.c_str());
+  std::printf("\n");
+  for (int k = 0; k < smf::kNumKeypoints; ++k) {
+    std::printf("%-15s", smf::keypoint_names()[size_t(k)].c_str());
+    for (const auto& [c, s] : sum) std::printf(" %14.2f", s(k) / frames[c]);
+    std::printf("\n");
+  }
+  std::printf("%-15s", "mean");
+  for (const auto& [c, s] : sum) std::printf(" %14.2f", s.mean() / frames[c]);
+  std::printf("\n");
+}
