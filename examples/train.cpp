@@ -3,11 +3,13 @@
 //         [--kc-batch N] [--steps N] [--window-count N] [--warmup-windows N] [--val-every N]
 //         [--ckpt-every N] [--log-every N] [--max-val N] [--resume] [--no-kinetic-codes]
 //         [--no-temporal] [--keypoint-dim 2] [--prior rest|skinning] [--rest-every N] [--seed S]
-//         [--sw-steps N] [--sw-lr LR] [--sw-edge-weight W] [--sw-folds K] [--annotation-variants N [--annotation-jitter CM]]
+//         [--sw-steps N] [--sw-lr LR] [--sw-edge-weight W] [--skin-weights-from CKPT] [--sw-folds K]
+//         [--annotation-variants N [--annotation-jitter CM]]
 //   train --plot-log OUT/train_log.csv --png OUT.png     redraws a log's loss curves
 // --config is a JSON file (or inline JSON) of SmfConfig fields over the preset ({"skinning_weights":
 // "learned"} adds the skinning-weights stage, --sw-steps full-batch steps at --sw-lr, its loss the mean
-// squared vertex error plus --sw-edge-weight times the mean squared edge-vector error). --resume continues
+// squared vertex error plus --sw-edge-weight times the mean squared edge-vector error; --skin-weights-from
+// takes that stage's net from a trained model instead, as ablations that share their prior do). --resume continues
 // OUT/model.smfc with its own config (unless --preset/--config say otherwise, which must match).
 // Writes OUT/model.smfc, OUT/train_log.csv, OUT/train_log.png and train_log_cm.png (the motion-
 // field stage's loss and validation-error curves) and prints a summary; progress goes to stderr.
@@ -99,6 +101,9 @@ int main(int argc, char** argv) {
       ->check(smf_examples::non_negative());
   app.add_option("--annotation-jitter", o.annotation_jitter, "CM: how far --annotation-variants move each keypoint, per axis at 1.7 m (default 2)")
       ->check(smf_examples::non_negative());
+  app.add_option("--skin-weights-from", o.skin_weights_from,
+                 "CKPT: the skinning weights (stage 0) taken from a trained model with the same skinning-weight settings, not trained "
+                 "again (ablations that share their prior)");
   app.add_option("--sw-folds", o.sw_folds, "K >= 2: the training characters' skinning priors cross-fitted over K folds (each from a net that did not see it)")
       ->check(smf_examples::non_negative());
   app.add_option("--window-count", o.window_count, "windows per sequence and step");

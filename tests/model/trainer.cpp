@@ -219,6 +219,60 @@ TEST_CASE("learned skinning weights: stage 0 fits them first, is checkpointed, s
   CHECK((m.skinning->weights() - m1->skin_weights->weights(m.rest, KeypointSkinning(m.rest, m.skinning->rest_keypoints()))).cwiseAbs().maxCoeff() < 1e-12);
 }
 
+TEST_CASE("stage 0 taken from a trained model: an ablation shares its prior, and a run given its own stage 0 goes on as it did") {
+  const std::string data = blob_dataset("skin_from", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1), moving_blob("b", 16, -0.5, 0.3, 1.0, 0.4)},
+                                        {moving_blob("c", 16, 0.3, -0.2, 1.0, 0.7)});
+  SmfConfig c = SmfConfig::preset("tiny");
+  c.deformation_prior = "skinning", c.skinning_weights = "learned", c.sw_hidden = {16};
+  TrainerOptions o = quick_options(data, temp_dir("skin_from_a"), 2, 3);
+  o.sw_steps = 30, o.sw_lr = 3e-3, o.val_every = 15;
+  const TrainingSummary a = Trainer(c, o).run();
+  const std::string a_ckpt = o.out + "/model.smfc";
+  auto weights = [](const std::string& path) {
+    std::vector<std::vector<float>> w;  // each parameter's values
+    for (auto& np : load_model_checkpoint(path)->skin_weights->named_parameters()) {
+      const Eigen::ArrayXf v = np.second.value().array();
+      w.emplace_back(v.data(), v.data() + v.size());
+    }
+    return w;
+  };
+  // The same run with stage 0 taken from the first: the same losses, the same log rows of stage 0.
+  TrainerOptions ob = o;
+  ob.out = temp_dir("skin_from_b"), ob.skin_weights_from = a_ckpt;
+  const TrainingSummary b = Trainer(c, ob).run();
+  CHECK(b.losses == a.losses);
+  REQUIRE(b.log.size() >= 3);
+  for (size_t i = 0; i < 3; ++i) CHECK((b.log[i].stage == "skinning_weights" && b.log[i].train == a.log[i].train));
+  CHECK(weights(ob.out + "/model.smfc") == weights(a_ckpt));
+  // The per-frame ablation: trained alone its net starts elsewhere (the temporal module draws
+  // before it) and ends elsewhere; taken from the first run it is the same net.
+  SmfConfig per_frame = c;
+  per_frame.use_temporal = false;
+  TrainerOptions oc = o;
+  oc.out = temp_dir("skin_from_c");
+  Trainer(per_frame, oc).run();
+  CHECK(weights(oc.out + "/model.smfc") != weights(a_ckpt));
+  oc.skin_weights_from = a_ckpt;
+  Trainer(per_frame, oc).run();
+  CHECK(weights(oc.out + "/model.smfc") == weights(a_ckpt));
+  // What cannot be taken: into a config without learned weights, from a file with none, or learned otherwise.
+  SmfConfig no_weights = c;
+  no_weights.skinning_weights = "keypoint";
+  CHECK_THROWS_WITH_AS(Trainer(no_weights, ob), doctest::Contains("takes stage 0 of learned skinning weights"), std::invalid_argument);
+  const std::string none = temp_dir("skin_from_none") + "/model.smfc";
+  save_model_checkpoint(none, SmfModel<float>(no_weights));
+  ob.skin_weights_from = none;
+  CHECK_THROWS_WITH_AS(Trainer(c, ob).run(), doctest::Contains("holds no learned skinning weights"), std::invalid_argument);
+  SmfConfig mirrored = c;
+  mirrored.sw_mirror = !c.sw_mirror;
+  const std::string other = temp_dir("skin_from_other") + "/model.smfc";
+  save_model_checkpoint(other, SmfModel<float>(mirrored));
+  ob.skin_weights_from = other;
+  CHECK_THROWS_WITH_AS(Trainer(c, ob).run(), doctest::Contains("other settings than this run's: sw_mirror"), std::invalid_argument);
+  ob.skin_weights_from = none + ".missing";
+  CHECK_THROWS_WITH_AS(Trainer(c, ob), doctest::Contains("no such file"), std::invalid_argument);
+}
+
 TEST_CASE("cross-fitted skinning priors: each training character's from a net that never saw it, cached for a resumed run") {
   const std::string data = blob_dataset("folds", {moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1), moving_blob("b", 16, -0.5, 0.3, 1.0, 0.4),
                                                   widened(moving_blob("a", 16, 0.8, 0.2, 1.0, 0.1), "wa"),

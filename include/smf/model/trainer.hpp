@@ -6,6 +6,8 @@
 // applies its weights to every character before the other stages; its log rows hold the mean
 // squared vertex error (cm^2) and, as val_*_cm, its root. It takes no step of the step count and
 // is checkpointed at its end (a minute or two): a run stopped inside it starts afresh. With
+// skin_weights_from it is not run: the net (frozen after stage 0) is taken from that trained
+// model, so that runs which differ in the later stages alone (an ablation) share their prior. With
 // sw_folds >= 2 the training characters' priors are cross-fitted (cross_fit_skinning_weights).
 // With annotation_variants > 0 every training character is annotated that many times more and its
 // sequences are trained again in those keypoints (TrainingData::add_annotation_variants).
@@ -57,6 +59,8 @@ struct TrainerOptions {
   double sw_lr = 1e-3;
   double sw_edge_weight = 0;           // stage 0's edge-vector term (skinning_edge_loss) next to the vertex term
   int sw_folds = 0;                    // >= 2: cross-fitted priors in training (Trainer::cross_fit_skinning_weights)
+  std::string skin_weights_from;       // a trained model's checkpoint: stage 0 taken from it, not run
+                                       // (the same skinning-weight settings; its stage-0 log rows kept)
   int kc_steps = 1000, kc_batch = 8;   // stage 1 (ignored without Kinetic Codes)
   int steps = 1000;                    // stage 2
   int window_count = 1;                // backprop horizon, in windows
@@ -175,6 +179,10 @@ class Trainer {
       throw std::invalid_argument("Trainer: annotation_variants with sw_folds would cross-fit a character against its own variants");
     if (options_.sw_folds >= 2 && !model_->skin_weights)
       throw std::invalid_argument("Trainer: sw_folds cross-fits learned skinning weights; this config has none (skinning_weights \"learned\")");
+    if (!options_.skin_weights_from.empty() && !model_->skin_weights)
+      throw std::invalid_argument("Trainer: skin_weights_from takes stage 0 of learned skinning weights; this config has none (skinning_weights \"learned\")");
+    if (!options_.skin_weights_from.empty() && !std::filesystem::is_regular_file(options_.skin_weights_from))
+      throw std::invalid_argument("Trainer: skin_weights_from " + options_.skin_weights_from + ": no such file");
     if (!model_->codes) options_.kc_steps = 0;
     std::filesystem::create_directories(options_.out);
     auto names = [&](const char* split, const char* by) { return loader_.sequences(split, by); };
@@ -248,7 +256,8 @@ class Trainer {
       data_->apply_skinning_weights(*model_);
       if (model_->skin_weights) cross_fit_skinning_weights(true);
     } else if (model_->skin_weights) {
-      train_skinning_net(*model_->skin_weights, train_, &summary.log);
+      if (options_.skin_weights_from.empty()) train_skinning_net(*model_->skin_weights, train_, &summary.log);
+      else summary.log = take_skinning_net(options_.skin_weights_from);
       data_->apply_skinning_weights(*model_);
       cross_fit_skinning_weights(false);
       save(0, "skinning_weights", nullptr, seconds(), summary.log, 0, 0);
@@ -384,6 +393,28 @@ class Trainer {
       backward(loss);
       finish_step(step, loss, adam, "skinning weights");
     }
+  }
+
+  // Stage 0 taken from the checkpoint at `path`: its skinning-weight net's parameters copied into
+  // the model's, and its log's stage-0 rows returned. Throws naming the file where it holds no such
+  // net or one trained with other settings (whose weights would mean something else here).
+  std::vector<LogRow> take_skinning_net(const std::string& path) {
+    nlohmann::json st;
+    const std::unique_ptr<SmfModel<float>> from = load_model_checkpoint(path, &st);
+    if (!from->skin_weights) throw std::invalid_argument(path + ": holds no learned skinning weights to take stage 0 from");
+    const nlohmann::json there = config_to_json(from->config), here = config_to_json(model_->config);
+    std::string differ;
+    for (const char* k : {"sw_hidden", "sw_smoothing", "sw_mirror", "skinning_bones"})
+      if (there.at(k) != here.at(k)) differ += (differ.empty() ? "" : ", ") + std::string(k) + " " + there.at(k).dump() + " there, " + here.at(k).dump() + " here";
+    if (!differ.empty()) throw std::invalid_argument(path + ": its skinning weights were learned with other settings than this run's: " + differ);
+    const auto src = from->skin_weights->named_parameters();
+    auto dst = model_->skin_weights->named_parameters();
+    for (size_t i = 0; i < dst.size(); ++i) dst[i].second.mutable_value() = src.at(i).second.value();
+    std::vector<LogRow> rows;
+    for (const LogRow& r : st.value("log", std::vector<LogRow>()))
+      if (r.stage == "skinning_weights") rows.push_back(r);
+    write_log(rows);
+    return rows;
   }
 
   // Cross-fitting (options_.sw_folds >= 2): in use the corrective meets the prior of a character the
