@@ -162,6 +162,8 @@ int run_from(const std::vector<std::string>& files, const std::string& png, cons
             << " degrees about Y, surfaces fitted within " << t.fit_cm << " cm (mean, at 1.7 m)\n";
   if (t.limbs_turned_degrees > 0)
     std::cout << "the source's limbs turned onto the target's (read as --auto reads it) by up to " << t.limbs_turned_degrees << " degrees\n";
+  if (!t.limbs_not_read.empty())  // a fit without it may miss limbs posed otherwise than the source's
+    std::cout << "the source's limbs kept as they are, the target's not read (" << t.limbs_not_read << ")\n";
   return report(target, files[2], t.annotation, t.confidence, {}, files[3], png, against, "annotate --from");
 }
 

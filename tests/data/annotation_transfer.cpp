@@ -147,11 +147,21 @@ TEST_CASE("annotation transfer: a T-pose source onto targets whose arms hang, it
                 << "; the source's pose kept: mean " << e_kept.mean() << ", worst " << e_kept.maxCoeff() << ", elbows and wrists " << arms_kept);
     CHECK(t.limbs_turned_degrees > 20);
     CHECK(kept.limbs_turned_degrees == 0);
+    CHECK(t.limbs_not_read.empty());
+    CHECK(kept.limbs_not_read.empty());  // switched off, not failed
     CHECK(e.mean() <= c.mean_cm);
     CHECK(e.maxCoeff() <= c.worst_cm);
     CHECK(arms < 0.8 * arms_kept);
     if (c.better_overall) CHECK(e.mean() < 0.7 * e_kept.mean());
   }
+  // An idle pose auto_annotate_humanoid refuses (an arm against the trunk): the limbs are kept, and
+  // the transfer says why (here in its result, forced; in its refusal otherwise).
+  const Annotated refused = posed(sample_rest_pose(BodyKind::Human, 84), 84);
+  const AnnotationTransfer t = propagate(src, refused.mesh, 0);
+  CHECK(t.limbs_turned_degrees == 0);
+  CHECK(t.limbs_not_read.find("cannot annotate as a humanoid") != std::string::npos);
+  CHECK_THROWS_WITH_AS(propagate(src, refused.mesh), doctest::Contains("the source's limbs were kept as they are: cannot annotate"),
+                       AnnotationTransferRefused);
 }
 
 TEST_CASE("annotation transfer: a genus-1 target, and a quadruped to a quadruped") {

@@ -88,6 +88,8 @@ struct AnnotationTransfer {
   Eigen::MatrixXd deformed_source;                 // #Vs by 3: the source fitted onto the target, target coordinates
   double heading_degrees = 0;                      // the turn about Y taking the source onto the target
   double limbs_turned_degrees = 0;                 // the largest turn of a source limb bone in step 1b (0: not posed)
+  std::string limbs_not_read;                      // why auto_annotate_humanoid did not read the target for step 1b,
+                                                   // the source standing upright ("": it did, or step 1b was not tried)
   double fit_cm = 0;                               // mean distance between the fitted surfaces (cm at 1.7 m)
 };
 
@@ -345,14 +347,17 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   // the source's limbs in step 1b, and the faces it reads are the target's body (no long hair)
   std::vector<int> target_body;  // ascending
   Eigen::MatrixXd Kt_auto;       // 22 by 3, target mesh coordinates
+  std::string limbs_not_read;
   if (opt.pose_limbs && upright(Ks)) try {
       const AutoAnnotation a = auto_annotate_humanoid(Vt, Ft);
       Kt_auto = keypoint_positions(Vt, Ft, a.annotation);
       for (int f = 0, i = 0; f < int(Ft.rows()); ++f)  // every face but the (ascending) left out
         if (i < int(a.left_out.size()) && a.left_out[size_t(i)] == f) ++i;
         else target_body.push_back(f);
-    } catch (const AutoAnnotationRefused&) {  // not read as a humanoid: no step 1b
-    } catch (const std::invalid_argument&) {   // (a flat mesh, say: working_frame names it below)
+    } catch (const AutoAnnotationRefused& e) {  // not read as a humanoid: no step 1b
+      limbs_not_read = e.what();
+    } catch (const std::invalid_argument& e) {  // (a flat mesh, say: working_frame names it below)
+      limbs_not_read = e.what();
     }
   if (Kt_auto.size() == 0) target_body = body_faces(Vt, Ft);
   const Working T = working_frame(Vt, Ft, target_body, opt.target_name);
@@ -490,6 +495,7 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   out.deformed_source = (X / T.scale).rowwise() + T.origin;
   out.heading_degrees = std::remainder(best_turn * 180 / M_PI, 360.0);
   out.limbs_turned_degrees = limbs_turned;
+  out.limbs_not_read = limbs_not_read;
   out.fit_cm = 100 * fit_distance(X, S.F, M, TS);
   for (int k = 0; k < kNumKeypoints; ++k) {
     const size_t i = size_t(k);
@@ -498,7 +504,8 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
                             : c_fit[i] < opt.min_confidence ? "the source's surface around it does not fit the target's (" + std::to_string(int(std::lround(plane_cm[i]))) + " cm off on average)"
                             : c_stretch[i] < opt.min_confidence ? "fitting the source stretches or shrinks its surface there more than 5.7-fold"
                                                                 : "the target faces found for it disagree with where it lands";
-    throw AnnotationTransferRefused(k, why + " (confidence " + std::to_string(out.confidence[i]) + ")");
+    const std::string unposed = limbs_not_read.empty() ? "" : "; the source's limbs were kept as they are: " + limbs_not_read;
+    throw AnnotationTransferRefused(k, why + " (confidence " + std::to_string(out.confidence[i]) + ")" + unposed);
   }
   return out;
 }
