@@ -7,7 +7,8 @@
 #    CMU 01_01; 96 frames each; 6 characters held out; seed 1; ~1 minute, 550 MB),
 # 2. trains five models, two at a time, one thread each (OpenMP's two threads gain less than two
 #    runs side by side). All use the `fast` preset, seed 1, the skinning prior with
-#    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame), 1500
+#    learned skinning weights (stage 0: SkinningWeightNet, 1000 full-batch steps on every frame, trained
+#    once as "learned weights alone" and taken by SMF 3D and its two ablations: --skin-weights-from), 1500
 #    Kinetic Codes steps, the skinning prior's vertices following the bones they see through the
 #    body (skinning_bones seen), the weight net left-right symmetric (sw_mirror; both:
 #    eval/probes/README.md, "Training bodies in idle rest poses"), the area-weighted Jacobian loss,
@@ -48,9 +49,12 @@ pair() {  # two trainings side by side (each a quoted option list); fails if eit
   wait $a || { echo "train_models: $1 failed, see $runs/${1%% *}.out" >&2; exit 1; }
   wait $b || { echo "train_models: $2 failed, see $runs/${2%% *}.out" >&2; exit 1; }
 }
-pair "smf3d --steps 2000 --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --sw-edge-weight 100 --config '{$base,\"rest_gate\":0.05}'"
-pair "perframe --no-temporal --steps 2000 --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 --config '$small_lr'"
+# Stage 0 once, the prior the 3D model and its ablations share (trained in each run, the net was
+# initialised after the other modules, whose presence moved it: eval/probes/README.md, "The ablations' shared prior")
 KC_STEPS=0 train weights_only --steps 0 --config "{$base}"
+shared="--skin-weights-from '$runs/weights_only/model.smfc'"
+pair "smf3d --steps 2000 $shared --config '$small_lr'" "smf2d --keypoint-dim 2 --steps 4000 --sw-edge-weight 100 --config '{$base,\"rest_gate\":0.05}'"
+pair "perframe --no-temporal --steps 2000 $shared --config '$small_lr'" "nokc --no-kinetic-codes --steps 2000 $shared --config '$small_lr'"
 export_to() { ./build/examples/export_model "$runs/$1/model.smfc" "$2" --window-state "$3" "${@:4}"; }
 # the models with a corrective filter it over frames (config.hpp corrective_smoothing; eval/probes/);
 # the per-frame ablation stays per frame, and learned weights alone have no corrective
