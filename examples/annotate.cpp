@@ -69,12 +69,10 @@ void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen
     opt.error_max = 1;
   }
   Canvas c = smf::preview_canvas(mesh.F, {mesh.V}, {0}, {P}, opt);
-  // preview_canvas's projection of its two views (front: view 0, side: view 1)
-  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff(), mid = 0.5 * (lo + hi);
-  const double scale = 0.9 * opt.cell / std::max({hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z(), 1e-9});
-  auto project = [&](const Eigen::RowVector3d& p, int view, int& x, int& y) {
-    const double u = view == 0 ? p.x() - mid.x() : -(p.z() - mid.z());
-    x = int(0.5 * opt.cell + scale * u), y = int(30 + view * opt.cell + 0.5 * opt.cell - scale * (p.y() - mid.y()));
+  const smf::PreviewProjection at({mesh.V}, opt);
+  auto project = [&](const Eigen::RowVector3d& p, int view, int& x, int& y) {  // front: view 0, side: view 1
+    const Eigen::Vector3d q = at(p, 0, view);
+    x = int(q.x()), y = int(q.y());
   };
   for (int k = 0; k < smf::kNumKeypoints && Q.size(); ++k)
     for (int view = 0; view < 2; ++view) {

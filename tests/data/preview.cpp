@@ -42,6 +42,23 @@ TEST_CASE("preview: each frame is drawn in its own column, where the body is") {
   CHECK((x1 - 100) - x0 == doctest::Approx(30.0).epsilon(0.05));
 }
 
+TEST_CASE("preview: PreviewProjection is where the sheet draws (a keypoint's dot, in each column and view)") {
+  const Mesh m = icosphere(2);
+  Eigen::MatrixXd moved = m.V;
+  moved.col(0).array() += 1.0;
+  PreviewOptions opt;
+  opt.cell = 100, opt.title = "with a title band";
+  const Eigen::MatrixXd P = Eigen::RowVector3d(0.3, 1.2, 0.9), Q = Eigen::RowVector3d(1.3, -1.2, 0.9);  // outside the bodies
+  const auto c = preview_canvas(m.F, {m.V, moved}, {0, 1}, {P, Q}, opt);
+  const PreviewProjection at({m.V, moved}, opt);
+  for (int column = 0; column < 2; ++column)
+    for (int view = 0; view < 2; ++view) {
+      const Eigen::Vector3d q = at((column == 0 ? P : Q).row(0), column, view);
+      INFO("column " << column << ", view " << view << ": (" << q.x() << ", " << q.y() << ")");
+      CHECK(c.px[size_t(q.y()) * size_t(c.w) + size_t(q.x())] == preview_detail::kDot);
+    }
+}
+
 TEST_CASE("preview: written as a PNG; bad input is refused") {
   smf::test::TempDir dir("preview", true);
   const Mesh m = icosphere(1);

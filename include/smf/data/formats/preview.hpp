@@ -8,6 +8,7 @@
 // 0, to red, error_max and above; lit the same way), the heat map of evaluate --render.
 //   write_preview_png(path, F, frames, frame_numbers, keypoints, options)   written atomically
 //   preview_canvas(...)  the same sheet as palette indices (preview_palette()), for tests
+//   PreviewProjection(frames, options)(p, column, view)  where the sheet draws point p (to draw on it)
 //     F          #F by 3 faces
 //     frames     N poses (#V by 3 each, Y up)
 //     keypoints  N matrices 22 by 3 (or empty: none drawn)
@@ -59,6 +60,25 @@ inline std::vector<std::array<uint8_t, 3>> preview_palette() {
   return pal;
 }
 
+// Where the sheet draws: one scale for every view (the bounding box of all frames), a title band
+// above the views; (x, y) the pixel of p in column `column`'s front (view 0) or side view (1), z its
+// depth towards the viewer.
+struct PreviewProjection {
+  PreviewProjection(const std::vector<Eigen::MatrixXd>& frames, const PreviewOptions& opt)
+      : cell(opt.cell), top(opt.title.empty() ? 8 : 30), lo(frames.at(0).colwise().minCoeff()), hi(frames[0].colwise().maxCoeff()) {
+    for (const auto& X : frames) lo = lo.cwiseMin(X.colwise().minCoeff()), hi = hi.cwiseMax(X.colwise().maxCoeff());
+    mid = 0.5 * (lo + hi);
+    scale = 0.9 * cell / std::max({hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z(), 1e-9});
+  }
+  Eigen::Vector3d operator()(const Eigen::RowVector3d& p, int column, int view) const {
+    const double u = view == 0 ? p.x() - mid.x() : -(p.z() - mid.z());
+    return {column * cell + 0.5 * cell + scale * u, (top + view * cell) + 0.5 * cell - scale * (p.y() - mid.y()), view == 0 ? p.z() : p.x()};
+  }
+  int cell, top;
+  Eigen::RowVector3d lo, hi, mid;
+  double scale;
+};
+
 inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const std::vector<Eigen::MatrixXd>& frames,
                                               const std::vector<int64_t>& frame_numbers, const std::vector<Eigen::MatrixXd>& keypoints = {},
                                               const PreviewOptions& opt = {}) {
@@ -76,26 +96,18 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
   for (const auto& X : frames)
     if (X.cols() != 3 || (F.size() && F.maxCoeff() >= X.rows()) || !X.allFinite())
       throw std::invalid_argument("write_preview_png: a frame is not a finite #V by 3 pose of the faces");
-  // One scale for every view: the bounding box of all frames.
-  Eigen::RowVector3d lo = frames[0].colwise().minCoeff(), hi = frames[0].colwise().maxCoeff();
-  for (const auto& X : frames) lo = lo.cwiseMin(X.colwise().minCoeff()), hi = hi.cwiseMax(X.colwise().maxCoeff());
-  const int cell = opt.cell, top = opt.title.empty() ? 8 : 30, label = 24;
-  const double extent = std::max({hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z(), 1e-9});
-  const double scale = 0.9 * cell / extent;
+  const PreviewProjection at(frames, opt);
+  const int cell = opt.cell, top = at.top, label = 24;
   const int n = int(frames.size());
   Canvas c(n * cell, top + 2 * cell + label);
   if (!opt.title.empty()) c.text(8, 8, opt.title, kBlack, 2);
   std::vector<float> depth(size_t(c.w) * size_t(c.h));
-  const Eigen::RowVector3d mid = 0.5 * (lo + hi);
   for (int i = 0; i < n; ++i) {
     for (int view = 0; view < 2; ++view) {
       const int ox = i * cell, oy = top + view * cell;
       auto project = [&](const Eigen::RowVector3d& p, double& sx, double& sy, double& d) {
-        const double u = view == 0 ? p.x() - mid.x() : -(p.z() - mid.z());
-        const double w = view == 0 ? p.z() : p.x();  // towards the viewer
-        sx = ox + 0.5 * cell + scale * u;
-        sy = oy + 0.5 * cell - scale * (p.y() - mid.y());
-        d = w;
+        const Eigen::Vector3d q = at(p, i, view);
+        sx = q.x(), sy = q.y(), d = q.z();
       };
       std::fill(depth.begin(), depth.end(), -std::numeric_limits<float>::infinity());
       const Eigen::MatrixXd& X = frames[size_t(i)];
@@ -133,7 +145,7 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
       }
       // The floor (the lowest point over all frames) and the keypoints.
       double fx, fy, fd;
-      project(Eigen::RowVector3d(mid.x(), lo.y(), mid.z()), fx, fy, fd);
+      project(Eigen::RowVector3d(at.mid.x(), at.lo.y(), at.mid.z()), fx, fy, fd);
       c.line(ox + 4, int(fy), ox + cell - 5, int(fy), kGrey);
       if (!keypoints.empty())
         for (Eigen::Index k = 0; k < keypoints[size_t(i)].rows(); ++k) {
