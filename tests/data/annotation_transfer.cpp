@@ -142,7 +142,9 @@ TEST_CASE("annotation transfer: a T-pose source onto targets whose arms hang, it
                         Case{"idle pose", posed(sample_rest_pose(BodyKind::Human, 91), 91), 2.7, 6.6, true}}) {
     const AnnotationTransfer t = propagate(src, c.target.mesh, 0), kept = propagate(src, c.target.mesh, 0, false);
     const Eigen::ArrayXd e = errors_cm(c.target, c.target.mesh, t.annotation), e_kept = errors_cm(c.target, c.target.mesh, kept.annotation);
-    const double arms = (e[18] + e[19] + e[20] + e[21]) / 4, arms_kept = (e_kept[18] + e_kept[19] + e_kept[20] + e_kept[21]) / 4;
+    double arms = 0, arms_kept = 0;  // elbows and wrists
+    for (const char* k : {"left_elbow", "right_elbow", "left_wrist", "right_wrist"})
+      arms += e[find_keypoint(k)] / 4, arms_kept += e_kept[find_keypoint(k)] / 4;
     INFO(c.name << ": mean " << e.mean() << " cm, worst " << e.maxCoeff() << ", elbows and wrists " << arms
                 << "; the source's pose kept: mean " << e_kept.mean() << ", worst " << e_kept.maxCoeff() << ", elbows and wrists " << arms_kept);
     CHECK(t.limbs_turned_degrees > 20);
