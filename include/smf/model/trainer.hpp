@@ -60,7 +60,8 @@ struct TrainerOptions {
   double sw_edge_weight = 0;           // stage 0's edge-vector term (skinning_edge_loss) next to the vertex term
   int sw_folds = 0;                    // >= 2: cross-fitted priors in training (Trainer::cross_fit_skinning_weights)
   std::string skin_weights_from;       // a trained model's checkpoint: stage 0 taken from it, not run
-                                       // (the same skinning-weight settings; its stage-0 log rows kept)
+                                       // (the same skinning-weight settings; its stage-0 log rows kept;
+                                       // a resumed run has its own stage 0 in its checkpoint)
   int kc_steps = 1000, kc_batch = 8;   // stage 1 (ignored without Kinetic Codes)
   int steps = 1000;                    // stage 2
   int window_count = 1;                // backprop horizon, in windows
