@@ -4,7 +4,7 @@
 //   annotate <mesh.md2|mesh.obj> <joints.json> <annotation.json> [--radius R]
 //   annotate --auto <mesh.md2|mesh.obj> <annotation.json> [--png check.png] [--against exact.json]
 //   annotate --from <source mesh> <source.json> <target mesh> <target.json> [--png check.png] [--against exact.json]
-//            [--min-confidence C]
+//            [--min-confidence C] [--carry-faces]
 //
 // joints.json gives all 22 keypoints, each as [x, y, z] or {"position": [x, y, z], "radius": r},
 // in the mesh's coordinates as smf loads it (MD2: frame 0, Y up, scaled to 1.7 m; OBJ: the file's).
@@ -29,7 +29,10 @@
 // quadruped to quadruped; any build, tessellation, genus or detached parts; transfer_annotation;
 // a humanoid target's limbs read as --auto reads them, so a T-pose source meets arms that hang):
 // it prints each keypoint's confidence, refuses (exit 1, nothing written) a target it cannot
-// match, naming the keypoint, and takes --png and --against as --auto does.
+// match, naming the keypoint, and takes --png and --against as --auto does. Where --auto reads both
+// meshes, a keypoint whose source faces are a ball of the radius rule (the generated characters',
+// --auto's, --from's own) is placed by the source's joint carried onto the target's reading;
+// --carry-faces carries every keypoint's faces as they land instead.
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -143,12 +146,14 @@ int run_auto(const std::string& mesh_path, const std::string& out, const std::st
   return report(mesh, mesh_path, a.annotation, a.confidence, a.left_out, out, png, against, "annotate --auto");
 }
 
-int run_from(const std::vector<std::string>& files, const std::string& png, const std::string& against, double min_confidence) {
+int run_from(const std::vector<std::string>& files, const std::string& png, const std::string& against, double min_confidence,
+             bool carry_faces) {
   const smf::Mesh source = smf::read_mesh(files[0]), target = smf::read_mesh(files[2]);
   const smf::KeypointAnnotation sa = smf::read_keypoint_annotation(files[1], source.num_faces());
   smf::AnnotationTransferOptions opt;
   opt.source_name = files[0], opt.target_name = files[2];
   opt.min_confidence = min_confidence;
+  opt.carry_joints = !carry_faces;
   smf::AnnotationTransfer t;
   try {
     t = smf::transfer_annotation(source.V, source.F, sa, target.V, target.F, opt);
@@ -162,6 +167,11 @@ int run_from(const std::vector<std::string>& files, const std::string& png, cons
     std::cout << "the source's limbs turned onto the target's (read as --auto reads it) by up to " << t.limbs_turned_degrees << " degrees\n";
   if (!t.limbs_not_read.empty())  // a fit without it may miss limbs posed otherwise than the source's
     std::cout << "the source's limbs kept as they are, the target's not read (" << t.limbs_not_read << ")\n";
+  const long by_joint = std::count(t.by_joint.begin(), t.by_joint.end(), true);
+  if (by_joint > 0)
+    std::cout << by_joint << " of 22 keypoints placed by the source's joints, carried onto the target's as --auto reads both"
+              << (by_joint < 22 ? " (the others' source faces are no ball of the radius rule: carried as they land)" : "") << "\n";
+  if (!t.joints_not_read.empty()) std::cout << "the source's faces carried as they land, the source not read (" << t.joints_not_read << ")\n";
   return report(target, files[2], t.annotation, t.confidence, {}, files[3], png, against, "annotate --from");
 }
 
@@ -169,7 +179,7 @@ int run_from(const std::vector<std::string>& files, const std::string& png, cons
 
 int main(int argc, char** argv) {
   std::vector<std::string> files;
-  bool automatic = false, from = false;
+  bool automatic = false, from = false, carry_faces = false;
   double default_radius = 0.06, min_confidence = 0.5;
   std::string png, against;
   CLI::App app{"Builds a keypoint annotation (22 face sets) for a mesh, from hand-placed joints, automatically for a standing humanoid, "
@@ -184,6 +194,8 @@ int main(int argc, char** argv) {
   auto* min_conf = app.add_option("--min-confidence", min_confidence, "with --from: refuse when a keypoint's confidence is below this (0: never)")
       ->check(CLI::Range(0.0, 1.0));
   auto* radius = app.add_option("--radius", default_radius, "default radius of a joint's faces")->check(smf_examples::positive());
+  auto* faces_flag = app.add_flag("--carry-faces", carry_faces,
+                                  "with --from: carry the source's keypoint faces as they land, never its joints onto --auto's reading");
   app.add_option("--png", png, "with --auto or --from: front and side views with the keypoints named");
   app.add_option("--against", against, "with --auto or --from: each keypoint's distance to this annotation's (cm at 1.7 m)");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
@@ -204,8 +216,8 @@ int main(int argc, char** argv) {
     std::cerr << "annotate: --png and --against go with --auto or --from\n";
     return 2;
   }
-  if (!from && min_conf->count() > 0) {
-    std::cerr << "annotate: --min-confidence goes with --from\n";
+  if (!from && (min_conf->count() > 0 || faces_flag->count() > 0)) {
+    std::cerr << "annotate: --min-confidence and --carry-faces go with --from\n";
     return 2;
   }
   if ((automatic || from) && radius->count() > 0) {
@@ -214,7 +226,7 @@ int main(int argc, char** argv) {
   }
   if (automatic || from) {
     try {
-      return automatic ? run_auto(files[0], files[1], png, against) : run_from(files, png, against, min_confidence);
+      return automatic ? run_auto(files[0], files[1], png, against) : run_from(files, png, against, min_confidence, carry_faces);
     } catch (const std::exception& e) {
       smf_examples::print_error("annotate", e);
       return 1;

@@ -38,9 +38,18 @@ Eigen::ArrayXd errors_cm(const Annotated& a, const Mesh& m, const KeypointAnnota
   return d.rowwise().norm().array() * (170 / mesh_height(m.V));
 }
 
-AnnotationTransfer propagate(const Annotated& src, const Mesh& target, double min_confidence = 0.5, bool pose_limbs = true) {
+// A generated human standing in the rest pose p, with its exact annotation.
+Annotated posed(const Pose& p, uint64_t seed) {
+  CharacterOptions opt;
+  opt.target_faces = 2000, opt.seed = seed;
+  const Character ch = posed_at_rest(make_character(sample_body_shape(BodyKind::Human, seed), opt), p);
+  return {ch.rest, character_annotation(ch)};
+}
+
+AnnotationTransfer propagate(const Annotated& src, const Mesh& target, double min_confidence = 0.5, bool pose_limbs = true,
+                             bool carry_joints = true) {
   AnnotationTransferOptions opt;
-  opt.min_confidence = min_confidence, opt.pose_limbs = pose_limbs;
+  opt.min_confidence = min_confidence, opt.pose_limbs = pose_limbs, opt.carry_joints = carry_joints;
   return transfer_annotation(src.mesh.V, src.mesh.F, src.exact, target.V, target.F, opt);
 }
 
@@ -65,8 +74,8 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
     Eigen::Index worst = 0;
     e.maxCoeff(&worst);
     INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff() << " cm at " << keypoint_names()[size_t(worst)]);
-    CHECK(e.mean() <= 4.0);      // measured 3.7 (3.3 before decimation kept the hands)
-    CHECK(e.maxCoeff() <= 9.5);  // measured 9.2 (the right wrist)
+    CHECK(e.mean() <= 1.7);      // measured 1.40 (its faces carried: 3.7)
+    CHECK(e.maxCoeff() <= 7.5);  // measured 6.6 (spine1; its faces carried: 9.2, the right wrist)
     for (int k = 0; k < kNumKeypoints; ++k) CHECK(t.confidence[size_t(k)] >= 0.5);
     // left is +X on the generated characters: every left keypoint lies left of its right twin
     const Eigen::MatrixXd P = keypoint_positions(dst.mesh, t.annotation);
@@ -85,8 +94,8 @@ TEST_CASE("annotation transfer: between two humans of different build and tessel
     const AnnotationTransfer t = propagate(src, m);
     const Eigen::ArrayXd e = errors_cm(dst, m, t.annotation);
     INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
-    CHECK(e.mean() <= 4.0);      // measured 3.7
-    CHECK(e.maxCoeff() <= 9.5);  // measured 9.2
+    CHECK(e.mean() <= 1.7);      // measured 1.40
+    CHECK(e.maxCoeff() <= 7.5);  // measured 6.6
     const Eigen::MatrixXd P = keypoint_positions(m, t.annotation);
     CHECK(P(16, 0) < P(17, 0));  // left shoulder at -X now
     CHECK(P(1, 0) < P(2, 0));    // left hip
@@ -121,14 +130,9 @@ TEST_CASE("annotation transfer: a hat floating above the target's head is no key
 TEST_CASE("annotation transfer: a T-pose source onto targets whose arms hang, its limbs turned first") {
   // The target read by auto_annotate_humanoid; the source's limb bones turned onto its before the
   // surface fit (step 1b). Without it (pose_limbs false: the transfer before it) the stiff stages
-  // cannot swing an arm held out down to one that hangs.
+  // cannot swing an arm held out down to one that hangs. Both without step 4 (the joints), which
+  // would place the arms' keypoints by --auto's reading of the target either way.
   const Annotated src = generated(BodyKind::Human, 9, 1500);
-  auto posed = [](const Pose& p, uint64_t seed) {
-    CharacterOptions opt;
-    opt.target_faces = 2000, opt.seed = seed;
-    const Character ch = posed_at_rest(make_character(sample_body_shape(BodyKind::Human, seed), opt), p);
-    return Annotated{ch.rest, character_annotation(ch)};
-  };
   struct Case {
     std::string name;
     Annotated target;
@@ -140,7 +144,7 @@ TEST_CASE("annotation transfer: a T-pose source onto targets whose arms hang, it
   // pairs 3.8 / 23.2 -> 3.1 / 17.7). Idle pose: arms 0.9 against 10.4, mean 2.44 / 6.25 against 3.94 / 17.9.
   for (const Case& c : {Case{"A-pose", posed(sample_a_pose(90), 90), 4.6, 10.0, false},
                         Case{"idle pose", posed(sample_rest_pose(BodyKind::Human, 91), 91), 2.7, 6.6, true}}) {
-    const AnnotationTransfer t = propagate(src, c.target.mesh, 0), kept = propagate(src, c.target.mesh, 0, false);
+    const AnnotationTransfer t = propagate(src, c.target.mesh, 0, true, false), kept = propagate(src, c.target.mesh, 0, false, false);
     const Eigen::ArrayXd e = errors_cm(c.target, c.target.mesh, t.annotation), e_kept = errors_cm(c.target, c.target.mesh, kept.annotation);
     double arms = 0, arms_kept = 0;  // elbows and wrists
     for (const char* k : {"left_elbow", "right_elbow", "left_wrist", "right_wrist"})
@@ -166,17 +170,70 @@ TEST_CASE("annotation transfer: a T-pose source onto targets whose arms hang, it
                        AnnotationTransferRefused);
 }
 
+TEST_CASE("annotation transfer: keypoints of the radius rule placed by their joints, the source's convention kept") {
+  // Step 4: a generated character's keypoint faces are balls of the depth-radius rule; each is
+  // placed by its joint, read back on the source and carried onto --auto's reading of the target.
+  const Annotated src = generated(BodyKind::Human, 9, 1500), dst = generated(BodyKind::Human, 10, 3000);
+  const AnnotationTransfer t = propagate(src, dst.mesh), faces = propagate(src, dst.mesh, 0.5, true, false);
+  const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation), e_faces = errors_cm(dst, dst.mesh, faces.annotation);
+  const int spine1 = find_keypoint("spine1"), spine2 = find_keypoint("spine2");
+  INFO("by joints: mean " << e.mean() << " cm, worst " << e.maxCoeff() << ", spine1 " << e[spine1] << ", spine2 " << e[spine2]
+                          << "; faces carried: " << e_faces.mean() << ", " << e_faces.maxCoeff() << ", " << e_faces[spine1] << ", " << e_faces[spine2]);
+  for (int k = 0; k < kNumKeypoints; ++k) CHECK(t.by_joint[size_t(k)]);
+  for (int k = 0; k < kNumKeypoints; ++k) CHECK(!faces.by_joint[size_t(k)]);
+  CHECK(t.joints_not_read.empty());
+  CHECK(e.mean() < 0.6 * e_faces.mean());     // measured 1.40 against 3.68
+  CHECK(e.maxCoeff() < e_faces.maxCoeff());    // 6.6 (spine1) against 9.2
+
+  SUBCASE("a convention of the source's own (hips set 7 cm low, the lower spine forward) is carried") {
+    // both characters annotated from joints moved alike; --auto (the generator's convention) misses it
+    auto moved = [](uint64_t seed, int num_faces) {
+      CharacterOptions opt;
+      opt.target_faces = num_faces, opt.seed = seed;
+      Character ch = make_character(sample_body_shape(BodyKind::Human, seed), opt);
+      const double m = mesh_height(ch.rest.V) / 1.7;  // the generated characters face +Z
+      ch.rest_joints(find_keypoint("left_hip"), 1) -= 0.07 * m, ch.rest_joints(find_keypoint("right_hip"), 1) -= 0.07 * m;
+      ch.rest_joints(find_keypoint("spine1"), 2) += 0.04 * m;
+      return Annotated{ch.rest, character_annotation(ch)};
+    };
+    const Annotated msrc = moved(9, 1500), mdst = moved(10, 3000);
+    const Eigen::ArrayXd ej = errors_cm(mdst, mdst.mesh, propagate(msrc, mdst.mesh).annotation);
+    const Eigen::ArrayXd ea = errors_cm(mdst, mdst.mesh, auto_annotate_humanoid(mdst.mesh.V, mdst.mesh.F).annotation);
+    for (const std::string name : {"left_hip", "right_hip", "spine1"}) {
+      const int k = find_keypoint(name);
+      INFO(name << ": " << ej[k] << " cm by joints, " << ea[k] << " by --auto");
+      CHECK(ej[k] <= 8.0);  // measured 2.1, 2.1, 6.7 (a spine joint moved deeper takes a wider patch)
+      CHECK(ej[k] < 0.5 * ea[k]);  // --auto: 9.5, 10.7, 20.7
+    }
+  }
+  SUBCASE("a keypoint whose faces are no ball keeps its carried faces") {
+    Annotated odd = src;
+    odd.exact.faces[size_t(spine1)] = {src.exact.faces[size_t(find_keypoint("head"))][0], src.exact.faces[size_t(find_keypoint("left_foot"))][0]};
+    const AnnotationTransfer o = propagate(odd, dst.mesh, 0);
+    CHECK(!o.by_joint[size_t(spine1)]);
+    CHECK(o.by_joint[size_t(spine2)]);
+  }
+  SUBCASE("a source --auto does not read (an arm hanging against the trunk): its faces carried, and why") {
+    const AnnotationTransfer o = propagate(posed(sample_rest_pose(BodyKind::Human, 84), 84), dst.mesh, 0);
+    for (int k = 0; k < kNumKeypoints; ++k) CHECK(!o.by_joint[size_t(k)]);
+    CHECK(o.joints_not_read.find("cannot annotate as a humanoid") != std::string::npos);
+  }
+}
+
 TEST_CASE("annotation transfer: a genus-1 target, and a quadruped to a quadruped") {
   SUBCASE("genus 1") {
     const Annotated src = generated(BodyKind::Human, 9, 1500), dst = generated(BodyKind::HumanWithHole, 10, 2000);
-    const AnnotationTransfer t = propagate(src, dst.mesh);
-    const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation);
-    INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff());
-    CHECK(e.mean() <= 4.5);  // measured 4.0 (front and back swapped: 40)
-    // the least confident keypoint is the one furthest off (right_hip, 9.3 cm, confidence 0.66)
+    const AnnotationTransfer t = propagate(src, dst.mesh), faces = propagate(src, dst.mesh, 0.5, true, false);
+    const Eigen::ArrayXd e = errors_cm(dst, dst.mesh, t.annotation), e_faces = errors_cm(dst, dst.mesh, faces.annotation);
+    INFO("mean " << e.mean() << " cm, worst " << e.maxCoeff() << "; faces carried " << e_faces.mean() << ", " << e_faces.maxCoeff());
+    CHECK(e.mean() <= 1.6);       // measured 1.28
+    CHECK(e.maxCoeff() <= 6.0);   // measured 5.1
+    CHECK(e_faces.mean() <= 4.5);  // measured 4.0 (front and back swapped: 40)
+    // with its faces carried, the least confident keypoint is the one furthest off (right_hip, 9.3
+    // cm, confidence 0.66)
     Eigen::Index worst = 0;
-    e.maxCoeff(&worst);
-    CHECK(std::min_element(t.confidence.begin(), t.confidence.end()) - t.confidence.begin() == worst);
+    e_faces.maxCoeff(&worst);
+    CHECK(std::min_element(faces.confidence.begin(), faces.confidence.end()) - faces.confidence.begin() == worst);
     CHECK(std::abs(t.heading_degrees) < 10);
   }
   SUBCASE("quadruped") {
@@ -220,6 +277,8 @@ TEST_CASE("annotation transfer: bad input is an error naming the mesh") {
   Eigen::MatrixXd flat = m.V;
   flat.col(1).setZero();
   CHECK(message(m.V, m.F, src.exact, flat).find("b.obj: the mesh is flat along Y") == 0);
+  opt.joint_noise = -0.01;
+  CHECK(message(m.V, m.F, src.exact, m.V).find("transfer_annotation: joint_noise must be a finite distance >= 0, got -0.01") == 0);
 }
 
 }  // namespace data_annotation_transfer_test

@@ -120,6 +120,21 @@ TEST_CASE("annotation from joints takes the faces within the radius, at least on
   CHECK_THROWS_AS(smf::annotation_from_joints(m.V, m.F, joints.topRows(21), 0.5), std::invalid_argument);
 }
 
+TEST_CASE("depth_radii: each joint's radius from its distance to the nearest (used) vertex") {
+  const smf::Mesh m = strip(22);  // vertices at (i, 0 or 1, 0)
+  Eigen::MatrixXd joints(22, 3);
+  for (int k = 0; k < 22; ++k) joints.row(k) << k, 0, 0.1 * (k + 1);  // above vertex (k, 0, 0)
+  const auto radii = smf::depth_radii(m.V, joints, 2.0, 0.5);
+  for (int k = 0; k < 22; ++k) CHECK(radii[size_t(k)] == doctest::Approx(2.0 * 0.1 * (k + 1) + 0.5));
+  std::vector<char> used(size_t(m.V.rows()), 1);
+  used[0] = 0;  // joint 0 then measures to (0, 1, 0) or (1, 0, 0): sqrt(1 + 0.01)
+  CHECK(smf::depth_radii(m.V, joints, 1.0, 0.0, used)[0] == doctest::Approx(std::sqrt(1.01)));
+  CHECK_THROWS_WITH_AS(smf::depth_radii(m.V, joints.topRows(3), 1.0, 0.0), doctest::Contains("joints must be 22 by 3, got 3 by 3"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(smf::depth_radii(m.V, joints, 1.0, 0.0, std::vector<char>(3, 1)), doctest::Contains("3 vertex flags for 46 vertices"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(smf::depth_radii(m.V, joints, 1.0, 0.0, std::vector<char>(46, 0)), doctest::Contains("no vertex"), std::invalid_argument);
+}
+
 TEST_CASE("per-keypoint radii and hand-placed joints from JSON") {
   const smf::Mesh m = strip(22);
   nlohmann::json j;

@@ -42,15 +42,7 @@ struct Sequence {
 // takes the faces around its joint within 1.35x the joint's distance to the surface (a ring
 // whose mean centroid stays near the joint), using the readers' annotation_from_joints.
 inline KeypointAnnotation character_annotation(const Character& ch) {
-  const Mesh& m = ch.rest;
-  Eigen::MatrixXd joints = ch.rest_joints;
-  KeypointAnnotation a;
-  for (int k = 0; k < kNumKeypoints; ++k) {
-    const double depth = std::sqrt((m.V.rowwise() - joints.row(k)).rowwise().squaredNorm().minCoeff());
-    const KeypointAnnotation one = annotation_from_joints(m.V, m.F, joints, 1.35 * depth + 1e-6);
-    a.faces[size_t(k)] = one.faces[size_t(k)];
-  }
-  return a;
+  return annotation_from_joints(ch.rest.V, ch.rest.F, ch.rest_joints, depth_radii(ch.rest.V, ch.rest_joints, 1.35, 1e-6));
 }
 
 // Deform a character by a motion (linear blend skinning of its bind surface, then the soft

@@ -31,10 +31,20 @@
 //     keypoint k gets the target faces that land in the source's faces of k, i.e. the source's
 //     ring (or patch) of faces carried over with the target's own tessellation; when none lands
 //     there, the target face nearest to where the source's keypoint lands.
+//  4. Joints. Where the source stands upright and auto_annotate_humanoid reads both meshes, a
+//     keypoint whose source faces are a ball of the depth-radius rule (depth_radii; the generated
+//     characters', --auto's and --from's own annotations) is placed by its joint instead of its
+//     faces' shape: the source's joint read back from its faces (joint_from_faces, about --auto's
+//     joint on the source), its offset from --auto's joint carried onto --auto's joint on the
+//     target (in each body's frame, turned as a limb's bone turns) and the target's faces taken by
+//     the same rule. An offset under 2 cm is taken for the two readings' noise and dropped; a
+//     larger one is the source's convention (hip joints set low, say) and kept. A trunk keypoint's
+//     faces are a large patch that follows the build, which carried faces do not.
 // Confidence per keypoint (0..1), the weakest of: the fit of the source's surface around it (its
 // faces and those within 10 cm: mean point-to-plane distance to the target, 0 at 8 cm), its
 // stretch (area ratio, 0 at 32x either way), the agreement of the target faces' keypoint with
-// where the source's lands (0 at 25 cm), and the source's skeleton kept (0 when a left keypoint
+// where the source's lands (0 at 25 cm; placed by its joint, --auto's confidence in the target's
+// joint instead), and the source's skeleton kept (0 when a left keypoint
 // lands right of its right twin, or its bone from its parent turns back by more than 120 degrees
 // or, a limb's (thigh, shin, upper arm, forearm), changes length more than twofold).
 // Both meshes are read by their body alone (body_faces: the largest component and the parts that
@@ -43,7 +53,8 @@
 // Not handled: a quadruped (or any target --auto refuses) in a pose far from the source's: the
 // stiff stages cannot turn a limb, and that limb's keypoints are refused (low fit).
 // Cost: O(#Vs (#Vt + #Ft)) per pass (brute-force nearest points), 34 passes: about 2 s for two
-// 2000-face meshes on one core, and --auto's reading of the target (about 0.5 s).
+// 2000-face meshes on one core, with --auto's reading of both and step 4's search for the source's
+// joints 2.9 s for 2000 -> 3000 faces (step 4 adds 0.2 s).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
@@ -58,6 +69,7 @@
 
 #include "smf/data/keypoints/auto_annotation.hpp"
 #include "smf/data/keypoints/body_faces.hpp"
+#include "smf/data/keypoints/joint_from_faces.hpp"
 #include "smf/data/keypoints/keypoint_skinning.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/keypoints/keypoints.hpp"
@@ -78,6 +90,9 @@ struct AnnotationTransferOptions {
   double min_confidence = 0.5;      // refuse when a keypoint's confidence is below this
   bool pose_limbs = true;           // an upright source and a target auto_annotate_humanoid reads: the
                                     // source's limbs turned onto the target's first (step 1b)
+  bool carry_joints = true;         // ... and a source it reads: keypoints placed by their joints (step 4)
+  double joint_noise = 0.02;        // step 4: a source joint's offset from --auto's under this is the readings'
+                                    // noise and dropped (m at 1.7 m; eval/probes/from_joints.cpp)
   std::string source_name = "source", target_name = "target";  // named in error messages
 };
 
@@ -90,6 +105,8 @@ struct AnnotationTransfer {
   double limbs_turned_degrees = 0;                 // the largest turn of a source limb bone in step 1b (0: not posed)
   std::string limbs_not_read;                      // why auto_annotate_humanoid did not read the target for step 1b,
                                                    // the source standing upright ("": it did, or step 1b was not tried)
+  std::string joints_not_read;                     // why it did not read the source for step 4 ("": it did, or not tried)
+  std::array<bool, kNumKeypoints> by_joint{};      // placed by its carried joint (step 4), not by its carried faces
   double fit_cm = 0;                               // mean distance between the fitted surfaces (cm at 1.7 m)
 };
 
@@ -107,6 +124,7 @@ struct Working {
   Eigen::RowVector3d origin;         // U = (V - origin) * scale
   double scale = 1;
   Eigen::MatrixXi F;                 // the body's faces of non-zero area (indices into U)
+  std::vector<int> faces;            // the input face of each row of F
   Eigen::VectorXd area;              // their areas
   std::vector<char> main;            // per input face: one of the body's (body_faces)
 };
@@ -142,6 +160,7 @@ inline Working working_frame(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   w.F.resize(Eigen::Index(keep.size()), 3);
   w.area.resize(Eigen::Index(keep.size()));
   for (size_t i = 0; i < keep.size(); ++i) w.F.row(Eigen::Index(i)) = F.row(keep[i]), w.area[Eigen::Index(i)] = 0.5 * AV.row(keep[i]).norm();
+  w.faces = keep;
   return w;
 }
 
@@ -329,6 +348,57 @@ inline Eigen::MatrixXd limbs_turned_onto(const Eigen::MatrixXd& K, const Eigen::
   return G;
 }
 
+// A humanoid's frame as --auto reads it (columns: left, up, front), from its left direction.
+inline Eigen::Matrix3d body_frame(const Eigen::Vector3d& left) {
+  const Eigen::Vector3d x = Eigen::Vector3d(left.x(), 0, left.z()).normalized(), y = Eigen::Vector3d::UnitY();
+  Eigen::Matrix3d R;
+  R << x, y, x.cross(y);
+  return R;
+}
+
+// #V flags: the vertices of the faces F.
+inline std::vector<char> vertices_of(const Eigen::MatrixXi& F, Eigen::Index num_vertices) {
+  std::vector<char> used(size_t(num_vertices), 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) used[size_t(F(f, c))] = 1;
+  return used;
+}
+
+// Step 4 (see the top): the target's faces of each keypoint the source's faces take by the
+// depth-radius rule, placed by the source's joint carried onto the target's --auto joint.
+// S, T  the working frames; source: the source's annotation
+// Js, Jt  22 by 3 --auto's joints of the source and of the target (working frames)
+// Rs, Rt  their body frames
+// out   the target's faces, replaced where by_joint becomes true
+// noise   offsets from --auto's joint under this are dropped
+constexpr double kRuleJaccard = 0.8;  // a source keypoint's faces this close to a rule ball are one
+inline void place_by_joints(const Working& S, const Eigen::MatrixXi& Fs, const KeypointAnnotation& source, const Working& T,
+                            const Eigen::MatrixXd& Js, const Eigen::MatrixXd& Jt, const Eigen::Matrix3d& Rs, const Eigen::Matrix3d& Rt,
+                            double noise, KeypointAnnotation& out, std::array<bool, kNumKeypoints>& by_joint) {
+  const std::vector<char> used_s = vertices_of(S.F, S.U.rows()), used_t = vertices_of(T.F, T.U.rows());
+  const auto& parents = keypoint_parents();
+  Eigen::MatrixXd G = Jt;  // the target's joints
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const JointFromFaces j = joint_from_faces(S.U, Fs, source.faces[size_t(k)], Js.row(k), kHeight, used_s);
+    if (j.jaccard < kRuleJaccard) continue;
+    Eigen::Vector3d offset = Rs.transpose() * (j.joint - Js.row(k)).transpose();  // the source's body frame
+    const int p = parents[size_t(k)];
+    if (p >= 0 && limb_bone_from(p, true)) {  // turned as the limb's bone turns from source to target
+      const Eigen::Vector3d bs = Rs.transpose() * (Js.row(k) - Js.row(p)).transpose(), bt = Rt.transpose() * (Jt.row(k) - Jt.row(p)).transpose();
+      if (bs.norm() > 1e-9 && bt.norm() > 1e-9) offset = Eigen::Quaterniond::FromTwoVectors(bs, bt) * offset;
+    }
+    if (offset.norm() >= noise) G.row(k) += (Rt * offset).transpose();
+    by_joint[size_t(k)] = true;
+  }
+  const KeypointAnnotation rule = annotation_from_joints(T.U, T.F, G, depth_radii(T.U, G, 1.35, 1e-6 * kHeight, used_t));
+  for (int k = 0; k < kNumKeypoints; ++k)
+    if (by_joint[size_t(k)]) {
+      out.faces[size_t(k)].clear();
+      for (int f : rule.faces[size_t(k)]) out.faces[size_t(k)].push_back(T.faces[size_t(f)]);
+      std::sort(out.faces[size_t(k)].begin(), out.faces[size_t(k)].end());
+    }
+}
+
 }  // namespace annotation_transfer_detail
 
 // Vs, Fs   source vertices (#Vs by 3, Y up) and faces (#Fs by 3)
@@ -339,6 +409,8 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
                                               const AnnotationTransferOptions& opt = {}) {
   using namespace annotation_transfer_detail;
   validate_body_mesh(Vs, Fs, opt.source_name), validate_body_mesh(Vt, Ft, opt.target_name);
+  if (!(opt.joint_noise >= 0) || !std::isfinite(opt.joint_noise))
+    throw std::invalid_argument("transfer_annotation: joint_noise must be a finite distance >= 0, got " + std::to_string(opt.joint_noise));
   const Working S = working_frame(Vs, Fs, body_faces(Vs, Fs), opt.source_name);
   validate_keypoint_annotation(source, int(Fs.rows()), opt.source_name + "'s annotation");
   // the source's keypoints, working frame
@@ -347,9 +419,11 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   // the source's limbs in step 1b, and the faces it reads are the target's body (no long hair)
   std::vector<int> target_body;  // ascending
   Eigen::MatrixXd Kt_auto;       // 22 by 3, target mesh coordinates
-  std::string limbs_not_read;
-  if (opt.pose_limbs && upright(Ks)) try {
-      const AutoAnnotation a = auto_annotate_humanoid(Vt, Ft);
+  AutoAnnotation At, As;         // --auto's readings of the target and (step 4) of the source
+  std::string limbs_not_read, joints_not_read;
+  if ((opt.pose_limbs || opt.carry_joints) && upright(Ks)) try {
+      At = auto_annotate_humanoid(Vt, Ft);
+      const AutoAnnotation& a = At;
       Kt_auto = keypoint_positions(Vt, Ft, a.annotation);
       for (int f = 0, i = 0; f < int(Ft.rows()); ++f)  // every face but the (ascending) left out
         if (i < int(a.left_out.size()) && a.left_out[size_t(i)] == f) ++i;
@@ -360,6 +434,11 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
       limbs_not_read = e.what();
     }
   if (Kt_auto.size() == 0) target_body = body_faces(Vt, Ft);
+  if (opt.carry_joints && Kt_auto.size()) try {
+      As = auto_annotate_humanoid(Vs, Fs);
+    } catch (const AutoAnnotationRefused& e) {  // the source not read: its faces carried as they land
+      joints_not_read = e.what();
+    }
   const Working T = working_frame(Vt, Ft, target_body, opt.target_name);
   if (Kt_auto.size()) Kt_auto = (Kt_auto.rowwise() - T.origin) * T.scale;
   const Samples TS = samples_of(T.U, T.F, T.area);
@@ -405,7 +484,7 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   // --- 1b. limbs: the source's limb bones turned onto the target's (keypoint skinning of the
   // turned source), so that arms held out fit arms that hang.
   double limbs_turned = 0;
-  if (Kt_auto.size()) {
+  if (Kt_auto.size() && opt.pose_limbs) {
     const Eigen::MatrixXd G = limbs_turned_onto(K0, Kt_auto, limbs_turned);
     if (limbs_turned > 0) {
       X0 = KeypointSkinning(Mesh{X0, Fs}, KeypointMatrix(K0)).deform(KeypointMatrix(G));
@@ -461,8 +540,15 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
       tf.push_back(int(g));
     }
   }
+  // --- 4. joints: keypoints made by the depth-radius rule placed by their joints.
+  if (As.joints.size())
+    place_by_joints(S, Fs, source, T, (As.joints.rowwise() - S.origin) * S.scale, (At.joints.rowwise() - T.origin) * T.scale,
+                    body_frame(As.left), body_frame(At.left), opt.joint_noise, out.annotation, out.by_joint);
   const Eigen::MatrixXd Kt = keypoint_positions(T.U, Ft, out.annotation);
-  for (int k = 0; k < kNumKeypoints; ++k) c_agree[size_t(k)] = clamp01(1 - (Kt.row(k) - Kx.row(k)).norm() / 0.25);
+  // (a keypoint placed by its joint rests on --auto's reading of the target instead: its faces
+  // follow the target's build where the source's landing follows the source's)
+  for (int k = 0; k < kNumKeypoints; ++k)
+    c_agree[size_t(k)] = out.by_joint[size_t(k)] ? clamp01(At.confidence[size_t(k)]) : clamp01(1 - (Kt.row(k) - Kx.row(k)).norm() / 0.25);
 
   // --- the source's skeleton kept: left stays left of right, no bone reversed or resized twofold.
   std::array<double, kNumKeypoints> c_order;
@@ -496,6 +582,7 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   out.heading_degrees = std::remainder(best_turn * 180 / M_PI, 360.0);
   out.limbs_turned_degrees = limbs_turned;
   out.limbs_not_read = limbs_not_read;
+  out.joints_not_read = joints_not_read;
   out.fit_cm = 100 * fit_distance(X, S.F, M, TS);
   for (int k = 0; k < kNumKeypoints; ++k) {
     const size_t i = size_t(k);
@@ -503,6 +590,7 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
     const std::string why = c_order[i] < opt.min_confidence ? disorder[i]
                             : c_fit[i] < opt.min_confidence ? "the source's surface around it does not fit the target's (" + std::to_string(int(std::lround(plane_cm[i]))) + " cm off on average)"
                             : c_stretch[i] < opt.min_confidence ? "fitting the source stretches or shrinks its surface there more than 5.7-fold"
+                            : out.by_joint[i] ? "--auto's reading of the target's joint, where the source's is carried, is unsure"
                                                                 : "the target faces found for it disagree with where it lands";
     const std::string unposed = limbs_not_read.empty() ? "" : "; the source's limbs were kept as they are: " + limbs_not_read;
     throw AnnotationTransferRefused(k, why + " (confidence " + std::to_string(out.confidence[i]) + ")" + unposed);

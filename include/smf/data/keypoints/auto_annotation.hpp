@@ -686,14 +686,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   out.facing = fwd, out.left = left;
   for (int k = 0; k < kNumKeypoints; ++k)
     if (conf[size_t(k)] < opt.min_confidence) throw AutoAnnotationRefused(k, "confidence " + std::to_string(conf[size_t(k)]) + " below the threshold");
-  std::array<double, kNumKeypoints> radii;
-  for (int k = 0; k < kNumKeypoints; ++k) {
-    double depth2 = std::numeric_limits<double>::infinity();
-    for (int v = 0; v < nv; ++v)
-      if (used[size_t(v)]) depth2 = std::min(depth2, (V.row(v) - out.joints.row(k)).squaredNorm());
-    radii[size_t(k)] = opt.radius_scale * std::sqrt(depth2) + 1e-6 * height;
-  }
-  out.annotation = annotation_from_joints(V, F, out.joints, radii);
+  out.annotation = annotation_from_joints(V, F, out.joints, depth_radii(V, out.joints, opt.radius_scale, 1e-6 * height, used));
   return out;
 }
 

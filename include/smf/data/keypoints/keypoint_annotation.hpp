@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -162,6 +163,29 @@ inline KeypointAnnotation annotation_from_joints(const Eigen::MatrixXd& V, const
     if (a.faces[size_t(k)].empty()) a.faces[size_t(k)].push_back(int(nearest));
   }
   return a;
+}
+
+// The radius rule of the generated characters (character_annotation) and of auto_annotate_humanoid:
+// each joint's radius is `scale` x its depth (its distance to the nearest vertex; of those marked
+// in `used` when it is not empty) plus `pad`, so the faces it takes ring a limb or cap the back.
+// V       #V by 3 vertices
+// joints  22 by 3 joint positions
+// used    #V flags, or empty for every vertex
+inline std::array<double, kNumKeypoints> depth_radii(const Eigen::MatrixXd& V, const Eigen::MatrixXd& joints, double scale, double pad,
+                                                     const std::vector<char>& used = {}) {
+  if (joints.rows() != kNumKeypoints || joints.cols() != 3)
+    throw std::invalid_argument("depth_radii: joints must be 22 by 3, got " + std::to_string(joints.rows()) + " by " + std::to_string(joints.cols()));
+  if (!used.empty() && used.size() != size_t(V.rows()))
+    throw std::invalid_argument("depth_radii: " + std::to_string(used.size()) + " vertex flags for " + std::to_string(V.rows()) + " vertices");
+  std::array<double, kNumKeypoints> radii;
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    double depth2 = std::numeric_limits<double>::infinity();
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
+      if (used.empty() || used[size_t(v)]) depth2 = std::min(depth2, (V.row(v) - joints.row(k)).squaredNorm());
+    if (!std::isfinite(depth2)) throw std::invalid_argument("depth_radii: no vertex to measure a depth from");
+    radii[size_t(k)] = scale * std::sqrt(depth2) + pad;
+  }
+  return radii;
 }
 
 // The same radius for every keypoint.
