@@ -5,7 +5,10 @@
 // both annotations are made from joints moved as a hand might place them (hips 7 cm lower, the
 // pelvis 6, the lower spine 2-4 cm forward, the neck 2 cm up: the source's convention, which the
 // target's reference shares). NOISE (m at 1.7 m) sets AnnotationTransferOptions::joint_noise
-// (default 0.02). Prints per pair and per keypoint mean / worst error in cm at 1.7 m.
+// (default 0.02). Prints per pair and per keypoint mean / worst error in cm at 1.7 m; with WHY set,
+// for each keypoint 5 cm or more off by joints: how far the source's joint read back from its
+// faces, --auto's joint on the source and --auto's joint on the target lie from the generator's.
+// HOLED set: genus-1 targets.
 //   g++ -std=c++17 -O2 -march=native -DNDEBUG -fopenmp -Iinclude -I/usr/include/eigen3 \
 //       eval/probes/from_joints.cpp -o build/from_joints -lassimp -ltinyobjloader
 //   ./build/from_joints FIRST N OFFSET SOURCE_FACES TARGET_FACES POSE     (tuning: 1 8 40 2000 3000 t)
@@ -29,7 +32,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < n; ++i) {
     const int ss = first + i, ts = first + off + i;
     Character S = make_character(sample_body_shape(BodyKind::Human, ss), {sf, uint64_t(ss), false});
-    Character T = make_character(sample_body_shape(BodyKind::Human, ts), {tf, uint64_t(ts), false});
+    Character T = make_character(sample_body_shape(getenv("HOLED") ? BodyKind::HumanWithHole : BodyKind::Human, ts), {tf, uint64_t(ts), false});
     if (pose == 'a') T = posed_at_rest(std::move(T), sample_a_pose(uint64_t(ts)));
     if (pose == 'i') T = posed_at_rest(std::move(T), sample_rest_pose(BodyKind::Human, uint64_t(ts)));
     if (convention)
@@ -54,6 +57,20 @@ int main(int argc, char** argv) {
         std::printf("   %s %.2f / %.2f (%d by joint%s)", v ? "joints" : "faces", e.mean(), e.maxCoeff(), placed,
                     tr.joints_not_read.empty() ? "" : ", source not read");
         sum[v] += e, worst[v] = worst[v].max(e);
+        if (v == 1 && getenv("WHY")) {
+          AutoAnnotationOptions ao;
+          ao.min_confidence = 0;
+          const AutoAnnotation As = auto_annotate_humanoid(S.rest.V, S.rest.F, ao), At = auto_annotate_humanoid(T.rest.V, T.rest.F, ao);
+          const double cs = 170 / mesh_height(S.rest.V);
+          for (int k = 0; k < kNumKeypoints; ++k)
+            if (e[k] >= 5) {
+              const JointFromFaces j = joint_from_faces(S.rest.V, S.rest.F, as.faces[size_t(k)], As.joints.row(k), mesh_height(S.rest.V));
+              std::printf("\n  %s %.1f cm%s: source read back %.1f, --auto %.1f (offset %.1f); target --auto %.1f", keypoint_names()[size_t(k)].c_str(),
+                          e[k], tr.by_joint[size_t(k)] ? "" : " (faces carried)", (j.joint - S.rest_joints.row(k)).norm() * cs,
+                          (As.joints.row(k) - S.rest_joints.row(k)).norm() * cs, (j.joint - As.joints.row(k)).norm() * cs,
+                          (At.joints.row(k) - T.rest_joints.row(k)).norm() * cm);
+            }
+        }
       } catch (const std::exception& e) {
         std::printf("   %s", e.what());
       }
