@@ -4,7 +4,7 @@
 // i: an idle rest pose, drawn from the target's seed as make_character does). With CONVENTION set,
 // both annotations are made from joints moved as a hand might place them (hips 7 cm lower, the
 // pelvis 6, the lower spine 2-4 cm forward, the neck 2 cm up: the source's convention, which the
-// target's reference shares). NOISE (m at 1.7 m) sets AnnotationTransferOptions::joint_noise
+// target's reference shares), and --auto on the target alone. NOISE (m at 1.7 m) sets AnnotationTransferOptions::joint_noise
 // (default 0.02). Prints per pair and per keypoint mean / worst error in cm at 1.7 m; with WHY set,
 // for each keypoint 5 cm or more off by joints: how far the source's joint read back from its
 // faces, --auto's joint on the source and --auto's joint on the target lie from the generator's.
@@ -26,8 +26,8 @@ int main(int argc, char** argv) {
   const bool convention = getenv("CONVENTION") && *getenv("CONVENTION");
   // keypoint, up, forward (m at 1.7 m)
   const double shift[7][3] = {{0, -0.06, 0}, {1, -0.07, 0}, {2, -0.07, 0}, {3, 0, 0.04}, {6, 0, 0.03}, {9, 0, 0.02}, {12, 0.02, 0}};
-  Eigen::ArrayXd sum[2], worst[2];
-  for (int v = 0; v < 2; ++v) sum[v] = worst[v] = Eigen::ArrayXd::Zero(kNumKeypoints);
+  Eigen::ArrayXd sum[3], worst[3];  // faces carried, by joints, --auto on the target alone
+  for (int v = 0; v < 3; ++v) sum[v] = worst[v] = Eigen::ArrayXd::Zero(kNumKeypoints);
   int count = 0;
   for (int i = 0; i < n; ++i) {
     const int ss = first + i, ts = first + off + i;
@@ -75,12 +75,20 @@ int main(int argc, char** argv) {
         std::printf("   %s", e.what());
       }
     }
-    std::printf("\n");
+    AutoAnnotationOptions ao;
+    ao.min_confidence = 0;
+    const Eigen::ArrayXd ea = (keypoint_positions(T.rest, auto_annotate_humanoid(T.rest.V, T.rest.F, ao).annotation) - K).rowwise().norm().array() * cm;
+    sum[2] += ea, worst[2] = worst[2].max(ea);
+    std::printf("   --auto %.2f / %.2f\n", ea.mean(), ea.maxCoeff());
     ++count;
   }
-  std::printf("%-15s %-11s %s\n", "keypoint", "faces", "joints");
-  for (int k = 0; k < kNumKeypoints; ++k)
-    std::printf("%-15s %4.1f / %4.1f %4.1f / %4.1f\n", keypoint_names()[size_t(k)].c_str(), sum[0][k] / count, worst[0][k], sum[1][k] / count, worst[1][k]);
-  std::printf("%-15s %4.2f / %4.1f %4.2f / %4.1f\n", "mean / worst", sum[0].sum() / count / kNumKeypoints, worst[0].maxCoeff(),
-              sum[1].sum() / count / kNumKeypoints, worst[1].maxCoeff());
+  std::printf("%-15s %-11s %-11s %s\n", "keypoint", "faces", "joints", "--auto");
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    std::printf("%-15s", keypoint_names()[size_t(k)].c_str());
+    for (int v = 0; v < 3; ++v) std::printf(" %4.1f / %4.1f", sum[v][k] / count, worst[v][k]);
+    std::printf("\n");
+  }
+  std::printf("%-15s", "mean / worst");
+  for (int v = 0; v < 3; ++v) std::printf(" %4.2f / %4.1f", sum[v].sum() / count / kNumKeypoints, worst[v].maxCoeff());
+  std::printf("\n");
 }
