@@ -42,7 +42,7 @@ struct Sequence {
 // takes the faces around its joint within 1.35x the joint's distance to the surface (a ring
 // whose mean centroid stays near the joint), using the readers' annotation_from_joints.
 inline KeypointAnnotation character_annotation(const Character& ch) {
-  return annotation_from_joints(ch.rest.V, ch.rest.F, ch.rest_joints, depth_radii(ch.rest.V, ch.rest_joints, 1.35, 1e-6));
+  return annotation_from_joints(ch.rest.V, ch.rest.F, ch.rest_joints, depth_radii(ch.rest.V, ch.rest_joints, kDepthRadiusScale, 1e-6));
 }
 
 // Deform a character by a motion (linear blend skinning of its bind surface, then the soft

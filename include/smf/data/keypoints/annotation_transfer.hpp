@@ -390,7 +390,7 @@ inline void place_by_joints(const Working& S, const Eigen::MatrixXi& Fs, const K
     if (offset.norm() >= noise) G.row(k) += (Rt * offset).transpose();
     by_joint[size_t(k)] = true;
   }
-  const KeypointAnnotation rule = annotation_from_joints(T.U, T.F, G, depth_radii(T.U, G, 1.35, 1e-6 * kHeight, used_t));
+  const KeypointAnnotation rule = annotation_from_joints(T.U, T.F, G, depth_radii(T.U, G, kDepthRadiusScale, 1e-6 * kHeight, used_t));
   for (int k = 0; k < kNumKeypoints; ++k)
     if (by_joint[size_t(k)]) {
       out.faces[size_t(k)].clear();
@@ -437,6 +437,8 @@ inline AnnotationTransfer transfer_annotation(const Eigen::MatrixXd& Vs, const E
   if (opt.carry_joints && Kt_auto.size()) try {
       As = auto_annotate_humanoid(Vs, Fs);
     } catch (const AutoAnnotationRefused& e) {  // the source not read: its faces carried as they land
+      joints_not_read = e.what();
+    } catch (const std::invalid_argument& e) {
       joints_not_read = e.what();
     }
   const Working T = working_frame(Vt, Ft, target_body, opt.target_name);

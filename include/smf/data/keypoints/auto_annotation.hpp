@@ -84,7 +84,7 @@ struct AutoAnnotationTrace {
 
 struct AutoAnnotationOptions {
   double min_confidence = 0.5;  // refuse when a keypoint's confidence is below this
-  double radius_scale = 1.35;   // annotation radius = radius_scale x joint depth (character_annotation's rule)
+  double radius_scale = kDepthRadiusScale;  // annotation radius = radius_scale x joint depth (character_annotation's rule)
   AutoAnnotationTrace* trace = nullptr;  // filled when set
 };
 

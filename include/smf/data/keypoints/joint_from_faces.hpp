@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "smf/data/keypoints/keypoint_annotation.hpp"  // kDepthRadiusScale
 #include "smf/geom/face_areas.hpp"
 #include "smf/geom/face_centroids.hpp"
 
@@ -33,10 +34,10 @@ struct JointFromFaces {
 // prior   where the joint is thought to be (e.g. --auto's joint)
 // height  the mesh's height (the search's steps and the prior's pull scale with it)
 // used    #V flags: the vertices a depth is measured to (empty: all), as depth_radii
-// scale   the rule's radius over depth (1.35: character_annotation's)
+// scale   the rule's radius over depth (character_annotation's)
 inline JointFromFaces joint_from_faces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& faces,
                                        const Eigen::RowVector3d& prior, double height, const std::vector<char>& used = {},
-                                       double scale = 1.35) {
+                                       double scale = kDepthRadiusScale) {
   if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument("joint_from_faces: V and F must have 3 columns");
   if (faces.empty()) throw std::invalid_argument("joint_from_faces: no faces");
   if (!(height > 0) || !prior.allFinite()) throw std::invalid_argument("joint_from_faces: height must be > 0 and the prior finite");

@@ -166,11 +166,13 @@ inline KeypointAnnotation annotation_from_joints(const Eigen::MatrixXd& V, const
 }
 
 // The radius rule of the generated characters (character_annotation) and of auto_annotate_humanoid:
-// each joint's radius is `scale` x its depth (its distance to the nearest vertex; of those marked
-// in `used` when it is not empty) plus `pad`, so the faces it takes ring a limb or cap the back.
+// each joint's radius is `scale` (kDepthRadiusScale there) x its depth (its distance to the nearest
+// vertex; of those marked in `used` when it is not empty) plus `pad`, so the faces it takes ring a
+// limb or cap the back.
 // V       #V by 3 vertices
 // joints  22 by 3 joint positions
 // used    #V flags, or empty for every vertex
+constexpr double kDepthRadiusScale = 1.35;
 inline std::array<double, kNumKeypoints> depth_radii(const Eigen::MatrixXd& V, const Eigen::MatrixXd& joints, double scale, double pad,
                                                      const std::vector<char>& used = {}) {
   if (joints.rows() != kNumKeypoints || joints.cols() != 3)
