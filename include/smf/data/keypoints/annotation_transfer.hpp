@@ -37,7 +37,7 @@
 //     faces' shape: the source's joint read back from its faces (joint_from_faces, about --auto's
 //     joint on the source), its offset from --auto's joint carried onto --auto's joint on the
 //     target (in each body's frame, turned as a limb's bone turns) and the target's faces taken by
-//     the same rule. An offset under 2 cm is taken for the two readings' noise and dropped; a
+//     the same rule. An offset under joint_noise (2 cm) is taken for the readings' noise and dropped; a
 //     larger one is the source's convention (hip joints set low, say) and kept. A trunk keypoint's
 //     faces are a large patch that follows the build, which carried faces do not.
 // Confidence per keypoint (0..1), the weakest of: the fit of the source's surface around it (its
