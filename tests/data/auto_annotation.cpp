@@ -11,7 +11,12 @@
 #include "smf/data/synth/rest_pose.hpp"
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/data/formats/md2.hpp"
+#ifdef SMF_HAVE_ASSIMP
+#include "smf/data/formats/assimp_scene.hpp"
+#include <map>
+#endif
 #include "smf/geom/connected_components.hpp"
+#include "smf/geom/face_centroids.hpp"
 #include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/primitives.hpp"
 #include "support/meshes.hpp"
@@ -213,6 +218,70 @@ TEST_CASE("auto annotation: rotated about up, re-tessellated, with a detached pa
     CHECK(e.mean() <= 4.0);
   }
 }
+
+TEST_CASE("auto annotation: a body modelled in pieces whose seams repeat the same positions reads as one") {
+  // The arms cut off at the shoulders, each arm's faces on copies of its vertices: the same
+  // surface in pieces. Unwelded, an arm was a part apart (touching the body) and its
+  // rings ended at the cut: no armpit.
+  const Character ch = human(12, 2000);
+  const Mesh& whole = ch.rest;
+  const Eigen::MatrixXd C = face_centroids(whole.V, whole.F);
+  const double cut = ch.skeleton.joints(16, 0);  // the left shoulder's x
+  Mesh pieces = whole;
+  std::vector<int> copy(size_t(whole.V.rows()), -1);
+  std::vector<Eigen::RowVector3d> extra;
+  for (Eigen::Index f = 0; f < whole.F.rows(); ++f)
+    if (std::abs(C(f, 0)) > cut)
+      for (int c = 0; c < 3; ++c) {
+        int& v = copy[size_t(whole.F(f, c))];
+        if (v < 0) v = int(whole.V.rows() + Eigen::Index(extra.size())), extra.push_back(whole.V.row(whole.F(f, c)));
+        pieces.F(f, c) = v;
+      }
+  pieces.V.conservativeResize(whole.V.rows() + Eigen::Index(extra.size()), 3);
+  for (size_t i = 0; i < extra.size(); ++i) pieces.V.row(whole.V.rows() + Eigen::Index(i)) = extra[i];
+  REQUIRE(connected_components(pieces.F, pieces.V.rows()).count >= 3);  // body, arms (and slivers of the cut)
+  const AutoAnnotation a = auto_annotate_humanoid(whole.V, whole.F), b = auto_annotate_humanoid(pieces.V, pieces.F);
+  CHECK((a.joints - b.joints).cwiseAbs().maxCoeff() < 1e-12);
+  for (int k = 0; k < kNumKeypoints; ++k) CHECK(a.annotation.faces[size_t(k)] == b.annotation.faces[size_t(k)]);
+}
+
+#ifdef SMF_HAVE_ASSIMP
+namespace {
+void node_positions(const aiNode* n, aiMatrix4x4 T, std::map<std::string, Eigen::RowVector3d>& out) {
+  T = T * n->mTransformation;
+  out[n->mName.C_Str()] = Eigen::RowVector3d(T.a4, T.b4, T.c4);
+  for (unsigned c = 0; c < n->mNumChildren; ++c) node_positions(n->mChildren[c], T, out);
+}
+}  // namespace
+
+TEST_CASE("auto annotation: an artist-rigged human in pieces (BCN_Epileptic.X) against its rig's joints") {
+  // Legs, feet, torso halves, arms and head are meshes of their own, joined at repeated positions;
+  // arms hang by the sides. Refused before the weld (an arm apart: no armpit along it).
+  const std::string path = assimp_model("X/BCN_Epileptic.X");
+  const RiggedAsset asset(path, 0.0);
+  const Mesh& m = asset.rest();
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  REQUIRE(scene);
+  std::map<std::string, Eigen::RowVector3d> bone;
+  node_positions(scene->mRootNode, aiMatrix4x4(), bone);
+  const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
+  const double cm = 170.0 / mesh_height(m.V);
+  const std::pair<int, const char*> limbs[] = {{1, "B_Hip_Left"}, {2, "B_Hip_Right"}, {4, "B_Knee_Left"}, {5, "B_Knee_Right"},
+                                               {7, "B_Ankle_Left"}, {8, "B_Ankle_Right"}, {16, "B_UpperArm_Left"},
+                                               {17, "B_UpperArm_Right"}, {18, "B_ForeArm_Left"}, {19, "B_ForeArm_Right"},
+                                               {20, "B_Hand_Left"}, {21, "B_Hand_Right"}};
+  double sum = 0;
+  for (const auto& [k, name] : limbs) {
+    REQUIRE(bone.count(name));
+    const double e = (a.joints.row(k) - bone[name]).norm() * cm;
+    INFO(keypoint_names()[size_t(k)] << " " << e << " cm from " << name);
+    CHECK(e < 5.0);  // 0.6-4.2 (the hips 3.7 cm above the rig's: the generated skeleton's)
+    sum += e;
+  }
+  CHECK(sum / 12 < 2.5);  // 2.1
+}
+#endif
 
 TEST_CASE("auto annotation: faerie.md2, wings apart and hair from the head to the calves, read as a body") {
   // Refused before: the wings' tips were taken for a head and a hand, the hair's end for a third leg.

@@ -9,7 +9,9 @@
 // How (all in a frame scaled to 1.7 m, soles at y = 0; distances are shortest paths on
 // vertex_graph, components joined at their nearest vertices):
 //  0. The body: body_faces (the largest component and the parts of it modelled apart; wings, hair
-//     strands, a floating hat are left out, AutoAnnotation::left_out).
+//     strands, a floating hat are left out, AutoAnnotation::left_out), of the surface with its
+//     coincident vertices welded (weld_vertices: pieces such as legs, torso, arms and head
+//     modelled as meshes of their own whose seams repeat the same positions read as one).
 //  1. Extremities: the head top is the highest point; six candidates by farthest-point sampling
 //     from it and the vertex nearest the surface's centroid: the two lowest are the feet, the two
 //     farthest apart along the surface of those above the knees the finger tips (refused: a third extremity as low
@@ -58,6 +60,7 @@
 #include "smf/data/keypoints/keypoints.hpp"
 #include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/face_areas.hpp"
+#include "smf/geom/weld_vertices.hpp"
 
 namespace smf {
 
@@ -254,6 +257,9 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
 
 }  // namespace auto_annotation_detail
 
+// Vertices closer than this x the mesh's height are read as one (weld_vertices).
+constexpr double kWeldTolerance = 1e-5;
+
 // V  #V by 3 vertices (Y up, standing), F  #F by 3 faces
 inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                              const AutoAnnotationOptions& opt = {}) {
@@ -261,15 +267,19 @@ inline AutoAnnotation auto_annotate_humanoid(const Eigen::MatrixXd& V, const Eig
   if (F.size() && (F.minCoeff() < 0 || F.maxCoeff() >= V.rows()))
     throw std::invalid_argument("auto_annotate_humanoid: a face index is outside [0, " + std::to_string(V.rows()) + ")");
   if (!V.allFinite()) throw std::invalid_argument("auto_annotate_humanoid: a vertex is not finite");
+  // pieces whose seams repeat the same positions (legs, torso, arms and head modelled apart) read
+  // as one surface; the faces keep their order, so the annotation indexes F
+  const double height = V.rows() ? V.col(1).maxCoeff() - V.col(1).minCoeff() : 0.0;
+  const Eigen::MatrixXi W = weld_vertices(V, F, kWeldTolerance * height);
   // the skeleton is read from the body alone: wings, hair strands, a floating hat are left out
-  const std::vector<int> body = body_faces(V, F);  // ascending
+  const std::vector<int> body = body_faces(V, W);  // ascending
   std::vector<int> apart;
   for (int f = 0, i = 0; f < int(F.rows()); ++f)
     if (i < int(body.size()) && body[size_t(i)] == f) ++i;
     else apart.push_back(f);
   try {
     using namespace auto_annotation_detail;
-    return on_faces_of(annotate_standing(V, face_rows(F, body), opt), body, apart);
+    return on_faces_of(annotate_standing(V, face_rows(W, body), opt), body, apart);
   } catch (const AutoAnnotationRefused& e) {
     // A mesh lying down (Z up, as some tools export) fails wherever its extremities first look
     // wrong: every refusal of one says why.
