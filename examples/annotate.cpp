@@ -19,7 +19,7 @@
 // T- or A-pose, Y up, facing anywhere about Y) and prints each keypoint's confidence; a mesh it
 // cannot read as a humanoid is refused (exit 1) with the keypoint that failed, and nothing is
 // written. --png writes front and side views with the keypoints named (left ones blue, right
-// ones orange) to check at a glance; --against prints each keypoint's distance to another
+// ones orange) and their faces green and yellow, to check at a glance; --against prints each keypoint's distance to another
 // annotation's (cm, the mesh scaled to 1.7 m tall) and their mean and worst, and draws it in the
 // PNG: a black line from each keypoint to the other's, which ends in a cross. What --auto leaves out
 // of the body it reads (wings, hair, a hat floating apart; a branch of long hair) is printed and
@@ -56,21 +56,25 @@ namespace {
 // Front and side views (preview.hpp's sheet), the keypoints named beside their dots in the front view.
 // With a reference (#Q = 22 rows, or empty) each keypoint is joined to the reference's by a black
 // line ending in a small black cross, in both views: what --against measures, drawn.
-// Faces left out of the body (`left_out`) are drawn red, the rest green.
-void write_check_png(const std::string& path, const smf::Mesh& mesh, const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q,
-                     const std::vector<int>& left_out, const std::string& title) {
+// The keypoints' faces are drawn green and yellow (a keypoint's other than its parent's, so that
+// patches which meet are told apart), faces left out of the body (`left_out`) red, the rest shaded.
+void write_check_png(const std::string& path, const smf::Mesh& mesh, const smf::KeypointAnnotation& a, const Eigen::MatrixXd& P,
+                     const Eigen::MatrixXd& Q, const std::vector<int>& left_out, const std::string& title) {
   using namespace smf::png_plot_detail;
   smf::PreviewOptions opt;
   opt.cell = 560;
   opt.title = title;
-  opt.labels = {std::string("front and side") + (Q.size() ? "; black: the reference" : "") + (left_out.empty() ? "" : "; red: left out")};
-  if (!left_out.empty()) {  // on the heat ramp: 0 green, 1 red
-    Eigen::VectorXd out = Eigen::VectorXd::Zero(mesh.V.rows());
-    for (int f : left_out)
-      for (int c = 0; c < 3; ++c) out[mesh.F(f, c)] = 1;
-    opt.vertex_errors = {out};
-    opt.error_max = 1;
+  opt.labels = {std::string("front and side; green, yellow: keypoint faces") + (Q.size() ? "; black: the reference" : "") +
+                (left_out.empty() ? "" : "; red: left out")};
+  Eigen::VectorXd heat = Eigen::VectorXd::Constant(mesh.F.rows(), std::nan(""));  // on the heat ramp: 0 green, 0.45 yellow, 1 red
+  for (int k = 0; k < smf::kNumKeypoints; ++k) {
+    int depth = 0;  // ancestors up to the pelvis
+    for (int j = smf::keypoint_parents()[size_t(k)]; j >= 0; j = smf::keypoint_parents()[size_t(j)]) ++depth;
+    for (int f : a.faces[size_t(k)]) heat[f] = depth % 2 ? 0.45 : 0.0;
   }
+  for (int f : left_out) heat[f] = 1;
+  opt.face_heat = {heat};
+  opt.error_max = 1;
   Canvas c = smf::preview_canvas(mesh.F, {mesh.V}, {0}, {P}, opt);
   const smf::PreviewProjection at({mesh.V}, opt);
   auto project = [&](const Eigen::RowVector3d& p, int view, int& x, int& y) {  // front: view 0, side: view 1
@@ -124,7 +128,7 @@ int report(const smf::Mesh& mesh, const std::string& mesh_path, const smf::Keypo
   smf::write_keypoint_annotation(out, annotation);
   std::cout << "wrote " << out << "\n";
   if (!png.empty()) {
-    write_check_png(png, mesh, P, Q, left_out, title + " " + std::filesystem::path(mesh_path).filename().string());
+    write_check_png(png, mesh, annotation, P, Q, left_out, title + " " + std::filesystem::path(mesh_path).filename().string());
     std::cout << "wrote " << png << "\n";
   }
   return 0;
@@ -187,7 +191,7 @@ int main(int argc, char** argv) {
                "annotate"};
   app.add_option("FILES", files,
                  "MESH JOINTS.json ANNOTATION.json; with --auto MESH ANNOTATION.json; with --from SOURCE_MESH SOURCE.json TARGET_MESH "
-                 "TARGET.json (MESH: .obj or .md2)")
+                 "TARGET.json (MESH: .obj, .md2, or any format assimp reads: .fbx, .gltf, .glb, .dae, .x, ...)")
       ->required();
   app.add_flag("--auto", automatic, "find the joints from the geometry (a standing humanoid); refuses what it cannot read as one");
   app.add_flag("--from", from, "propagate an annotated source's keypoints to a target of the same kind; refuses what it cannot match");

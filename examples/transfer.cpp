@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
                "motion.pc2 with rest.obj, motion.glb.", "transfer"};
   smf_examples::TextOptions text;
   text.add(app, "checkpoint", "trained model (.smfc)")->required();
-  text.add(app, "mesh", "target mesh, .obj or .md2")->required();
+  text.add(app, "mesh", "target mesh: .obj, .md2, or any format assimp reads (.fbx, .gltf, .glb, .dae, .x, ...; its rest pose)")->required();
   text.add(app, "annotation", "the target's keypoint annotation (.json)")->required();
   text.add(app, "motion", "motion: .bvh, keypoints.npy or COCO/OpenPose .json")->required();
   text.add(app, "out", "output folder")->required();

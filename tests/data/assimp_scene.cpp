@@ -1,5 +1,6 @@
 #ifdef SMF_HAVE_ASSIMP
 #include "smf/data/formats/assimp_scene.hpp"
+#include "smf/data/formats/read_mesh.hpp"
 
 #include <doctest/doctest.h>
 
@@ -63,6 +64,16 @@ TEST_CASE("assimp: a real skinned character (DirectX BCN_Epileptic) bakes a movi
   const double h = smf::mesh_height(A);
   CHECK(h > 1.7 / 1.5);
   CHECK(h < 1.7 * 1.5);
+}
+
+TEST_CASE("read_mesh: a format assimp reads is its rest mesh in the file's units; an unknown one is refused") {
+  const std::string path = assimp_model("X/BCN_Epileptic.X");
+  const smf::Mesh m = smf::read_mesh(path), rest = smf::RiggedAsset(path, 0.0).rest();
+  CHECK(m.F == rest.F);
+  CHECK((m.V - rest.V).norm() == 0);
+  CHECK(m.F.rows() == 5126);
+  CHECK_THROWS_WITH_AS(smf::read_mesh("/tmp/character.nosuchformat"), doctest::Contains("unknown mesh format '.nosuchformat' (.obj, .md2, or one assimp reads"),
+                       std::invalid_argument);
 }
 
 TEST_CASE("assimp: unreadable files give clear errors") {

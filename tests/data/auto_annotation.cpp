@@ -12,7 +12,9 @@
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/data/formats/md2.hpp"
 #ifdef SMF_HAVE_ASSIMP
-#include "smf/data/formats/assimp_scene.hpp"
+#include "smf/data/formats/read_mesh.hpp"
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
 #include <map>
 #endif
 #include "smf/geom/connected_components.hpp"
@@ -258,8 +260,7 @@ TEST_CASE("auto annotation: an artist-rigged human in pieces (BCN_Epileptic.X) a
   // Legs, feet, torso halves, arms and head are meshes of their own, joined at repeated positions;
   // arms hang by the sides. Refused before the weld (an arm apart: no armpit along it).
   const std::string path = assimp_model("X/BCN_Epileptic.X");
-  const RiggedAsset asset(path, 0.0);
-  const Mesh& m = asset.rest();
+  const Mesh m = read_mesh(path);  // RiggedAsset's rest mesh, the file's units
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, 0);
   REQUIRE(scene);

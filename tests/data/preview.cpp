@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "smf/geom/face_centroids.hpp"
 #include "smf/geom/primitives.hpp"
 #include "support/temp_dir.hpp"
 
@@ -73,6 +74,36 @@ TEST_CASE("preview: written as a PNG; bad input is refused") {
   Eigen::MatrixXd bad = m.V;
   bad(0, 0) = NAN;
   CHECK_THROWS_WITH_AS(write_preview_png(path, m.F, {bad}, {0}), doctest::Contains("finite"), std::invalid_argument);
+}
+
+TEST_CASE("preview: per-face values colour their faces on the heat ramp, NaN faces shaded") {
+  const Mesh m = icosphere(2);
+  const Eigen::MatrixXd C = face_centroids(m.V, m.F);
+  Eigen::VectorXd heat = Eigen::VectorXd::Constant(m.F.rows(), std::nan(""));
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    if (C(f, 0) > 0.3) heat[f] = 0;  // a cap on the right: green
+  PreviewOptions opt;
+  opt.cell = 100;
+  opt.face_heat = {heat};
+  opt.vertex_errors = {Eigen::VectorXd::Constant(m.V.rows(), 5.0)};  // face values win over these
+  opt.error_max = 1;
+  const auto c = preview_canvas(m.F, {m.V}, {0}, {}, opt);
+  const PreviewProjection at({m.V}, opt);
+  const double x_mid = at(Eigen::RowVector3d(0, 0, 0), 0, 0).x(), x_cap = at(Eigen::RowVector3d(0.45, 0, 0), 0, 0).x();
+  int shaded_left = 0, green_right = 0, other = 0;
+  for (int y = at.top; y < at.top + 100; ++y)
+    for (int x = 0; x < 100; ++x) {  // the front view
+      const int p = c.px[size_t(y) * size_t(c.w) + size_t(x)];
+      if (p < preview_detail::kShadeBase) continue;
+      const bool is_heat = p >= preview_detail::kHeatBase, green = is_heat && (p - preview_detail::kHeatBase) / preview_detail::kHeatLights == 0;
+      if (x < x_mid) shaded_left += !is_heat, other += is_heat;
+      else if (x > x_cap) green_right += green, other += !green;
+    }
+  CHECK(shaded_left > 1000);
+  CHECK(green_right > 300);
+  CHECK(other == 0);
+  opt.face_heat = {heat.head(3)};
+  CHECK_THROWS_WITH_AS(preview_canvas(m.F, {m.V}, {0}, {}, opt), doctest::Contains("3 face values for"), std::invalid_argument);
 }
 
 TEST_CASE("preview: vertex errors colour a column on the heat ramp (green at 0, red at error_max and above)") {

@@ -5,7 +5,9 @@
 // software rasterizer, keypoints drawn as dots, the frame number under each column. Every view
 // shares one scale and one floor line, so a body that slides or shrinks shows it. With per-vertex
 // errors (PreviewOptions::vertex_errors) a column is coloured by them instead (8 levels from green,
-// 0, to red, error_max and above; lit the same way), the heat map of evaluate --render.
+// 0, to red, error_max and above; lit the same way), the heat map of evaluate --render; with per-face
+// values (PreviewOptions::face_heat) each face so given is coloured by its own (annotate's check
+// PNG: the keypoints' faces and the faces left out).
 //   write_preview_png(path, F, frames, frame_numbers, keypoints, options)   written atomically
 //   preview_canvas(...)  the same sheet as palette indices (preview_palette()), for tests
 //   PreviewProjection(frames, options)(p, column, view)  where the sheet draws point p (to draw on it)
@@ -32,6 +34,7 @@ struct PreviewOptions {
   std::string title;        // written above the sheet
   std::vector<std::string> labels;  // under each column instead of "frame N" (empty: frame numbers)
   std::vector<Eigen::VectorXd> vertex_errors;  // per column #V errors, or empty (shaded); empty: none
+  std::vector<Eigen::VectorXd> face_heat;      // per column #F values on the heat ramp (NaN: that face shaded), or empty; over vertex_errors
   double error_max = 1;     // the top of the heat ramp, in the errors' units
 };
 
@@ -92,6 +95,12 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
     if (opt.vertex_errors[i].size() && opt.vertex_errors[i].size() != frames[i].rows())
       throw std::invalid_argument("write_preview_png: column " + std::to_string(i) + " has " + std::to_string(opt.vertex_errors[i].size()) +
                                   " vertex errors for " + std::to_string(frames[i].rows()) + " vertices");
+  if (!opt.face_heat.empty() && opt.face_heat.size() != frames.size())
+    throw std::invalid_argument("write_preview_png: face heat differs in count from the frames");
+  for (size_t i = 0; i < opt.face_heat.size(); ++i)
+    if (opt.face_heat[i].size() && opt.face_heat[i].size() != F.rows())
+      throw std::invalid_argument("write_preview_png: column " + std::to_string(i) + " has " + std::to_string(opt.face_heat[i].size()) +
+                                  " face values for " + std::to_string(F.rows()) + " faces");
   if (!(opt.error_max > 0)) throw std::invalid_argument("write_preview_png: error_max must be positive");
   for (const auto& X : frames)
     if (X.cols() != 3 || (F.size() && F.maxCoeff() >= X.rows()) || !X.allFinite())
@@ -112,6 +121,7 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
       std::fill(depth.begin(), depth.end(), -std::numeric_limits<float>::infinity());
       const Eigen::MatrixXd& X = frames[size_t(i)];
       const Eigen::VectorXd* err = opt.vertex_errors.empty() || !opt.vertex_errors[size_t(i)].size() ? nullptr : &opt.vertex_errors[size_t(i)];
+      const Eigen::VectorXd* heat = opt.face_heat.empty() || !opt.face_heat[size_t(i)].size() ? nullptr : &opt.face_heat[size_t(i)];
       for (Eigen::Index f = 0; f < F.rows(); ++f) {
         const Eigen::RowVector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), e = X.row(F(f, 2));
         const Eigen::Vector3d nrm = (b - a).cross(e - a).transpose();
@@ -119,9 +129,10 @@ inline png_plot_detail::Canvas preview_canvas(const Eigen::MatrixXi& F, const st
         const Eigen::Vector3d to_viewer = view == 0 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
         const double lit = std::abs(nrm.normalized().dot((to_viewer + Eigen::Vector3d(0.3, 0.5, 0.3)).normalized()));
         uint8_t colour = uint8_t(preview_detail::kShadeBase + std::min(preview_detail::kShades - 1, int(lit * preview_detail::kShades)));
-        if (err) {  // the face's mean vertex error on the heat ramp
-          const double e = ((*err)[F(f, 0)] + (*err)[F(f, 1)] + (*err)[F(f, 2)]) / 3;
-          const int level = std::clamp(int(preview_detail::kHeatLevels * e / opt.error_max), 0, preview_detail::kHeatLevels - 1);
+        // the face's own value, else its mean vertex error, on the heat ramp
+        const double value = heat ? (*heat)[f] : err ? ((*err)[F(f, 0)] + (*err)[F(f, 1)] + (*err)[F(f, 2)]) / 3 : std::nan("");
+        if (!std::isnan(value)) {
+          const int level = int(std::clamp(preview_detail::kHeatLevels * value / opt.error_max, 0.0, preview_detail::kHeatLevels - 1.0));
           const int light = std::min(preview_detail::kHeatLights - 1, int(lit * preview_detail::kHeatLights));
           colour = uint8_t(preview_detail::kHeatBase + level * preview_detail::kHeatLights + light);
         }
