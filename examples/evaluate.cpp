@@ -45,7 +45,8 @@
 //                     holds out none, a holed human generated here (--genus1-seed, default 20252)
 //                     performing the seen human motion categories
 //   quadruped         quadruped sequences not trained on
-//   md2               sydney.md2 on its own MD2 animations
+//   md2               an animated character on its own animations: an MD2 (sydney.md2), or a rigged
+//                     asset assimp reads (--md2 BCN_Epileptic.X: its skeletal animations at 30 fps)
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
   for (const auto& [name, help] : std::vector<std::pair<const char*, const char*>>{
            {"dataset", "data set folder (make_dataset)"},
            {"out", "output folder"},
-           {"md2", "an MD2 character evaluated on its own animations (sydney.md2)"},
+           {"md2", "an animated character evaluated on its own animations: an MD2 (sydney.md2) or a rigged asset assimp reads (its skeletal animations at 30 fps)"},
            {"md2-annotation", "its keypoint annotation"},
            {"drift-bvh", "a long BVH clip for the drift over time"},
            {"drift-fps", "resample it to this rate"},

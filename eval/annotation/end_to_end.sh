@@ -14,7 +14,8 @@
 #   (further models beside the bundled SMF (3D), each a row of the table)
 #   (defaults build, /work/data/smf_v2 (bodies in the T-pose, which --auto reads: on smf_v4 it
 #   refuses 22 of the 60 humans in idle poses), eval/annotation/end_to_end; about 2 minutes on two cores)
-# Then sydney.md2 and faerie.md2 on every animation, with their hand annotations, --auto's and --from's.
+# Then sydney.md2 and faerie.md2 on every animation, with their hand annotations, --auto's and --from's,
+# and BCN_Epileptic.X on its animation with its rig's annotation, --auto's and --from's.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build}" data="${2:-/work/data/smf_v2}" out="${3:-eval/annotation/end_to_end}"
@@ -61,25 +62,32 @@ run() {  # which: exact|auto[_fitted|_own|_relative]
 # The two Quake II characters on every one of their animations, driven by the keypoints of the
 # annotation they are measured with (the hand one's, --auto's, or --from's from a generated human of
 # seed 11 at 2000 faces: each extracted from the animation).
-md2s=(sydney faerie)
+# BCN_Epileptic.X, an artist-rigged human in pieces, on its skeletal animation (30 fps), its
+# reference the annotation its rig's joints make by the radius rule (data/annotations/README.md).
+md2s=(sydney faerie BCN_Epileptic)
+declare -A mesh=([sydney]=/usr/share/assimp/models/MD2/sydney.md2 [faerie]=/usr/share/assimp/models/MD2/faerie.md2
+                 [BCN_Epileptic]=/usr/share/assimp/models/X/BCN_Epileptic.X)
+declare -A reference=([sydney]=data/annotations/sydney.json [faerie]=data/annotations/faerie.json
+                      [BCN_Epileptic]=data/annotations/BCN_Epileptic_rig.json)
 "$build/examples/make_character" "$tmp/source" --seed 11 --faces 2000 > /dev/null
 for c in "${md2s[@]}"; do
-  "$build/examples/annotate" --auto "/usr/share/assimp/models/MD2/$c.md2" "$tmp/annotations/$c.json" > "$tmp/annotate_$c.log" 2>&1 ||
+  "$build/examples/annotate" --auto "${mesh[$c]}" "$tmp/annotations/$c.json" > "$tmp/annotate_$c.log" 2>&1 ||
     { cat "$tmp/annotate_$c.log"; exit 1; }
-  "$build/examples/annotate" --from "$tmp/source/rest.obj" "$tmp/source/annotation.json" "/usr/share/assimp/models/MD2/$c.md2" \
+  "$build/examples/annotate" --from "$tmp/source/rest.obj" "$tmp/source/annotation.json" "${mesh[$c]}" \
     "$tmp/annotations/${c}_from.json" > "$tmp/annotate_${c}_from.log" 2>&1 || { cat "$tmp/annotate_${c}_from.log"; exit 1; }
 done
 run_md2() {  # character, hand|auto|from
-  local ann="data/annotations/$1.json"
+  local ann="${reference[$1]}"
   [ "$2" = auto ] && ann="$tmp/annotations/$1.json"
   [ "$2" = from ] && ann="$tmp/annotations/$1_from.json"
   OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$data" "${models[@]}" --keypoint-skinning --sets md2 --no-codes \
-    --max-sequences 1000 --md2 "/usr/share/assimp/models/MD2/$1.md2" --md2-annotation "$ann" --out "$tmp/md2_$1_$2" > "$tmp/md2_$1_$2.log" 2>&1 ||
+    --max-sequences 1000 --md2 "${mesh[$1]}" --md2-annotation "$ann" --out "$tmp/md2_$1_$2" > "$tmp/md2_$1_$2.log" 2>&1 ||
     { cat "$tmp/md2_$1_$2.log"; exit 1; }
   cp "$tmp/md2_$1_$2/metrics.csv" "$out/metrics_md2_$1_$2.csv"
 }
 for pair in "exact auto" "exact_fitted auto_fitted" "auto_own exact_relative" "auto_relative md2:sydney:hand" \
-            "md2:sydney:auto md2:faerie:hand" "md2:faerie:auto md2:sydney:from" "md2:faerie:from"; do  # two at a time, one core each
+            "md2:sydney:auto md2:faerie:hand" "md2:faerie:auto md2:sydney:from" "md2:faerie:from md2:BCN_Epileptic:hand" \
+            "md2:BCN_Epileptic:auto md2:BCN_Epileptic:from"; do  # two at a time, one core each
   pids=()
   for which in $pair; do
     case "$which" in md2:*) IFS=: read -r _ c w <<< "$which"; run_md2 "$c" "$w" & ;; *) run "$which" & ;; esac
@@ -108,17 +116,19 @@ for (s, m), v in rows["exact"].items():
     a, ef, af, ao = rows["auto"][(s, m)], rows["exact_fitted"][(s, m)], rows["auto_fitted"][(s, m)], rows["auto_own"][(s, m)]
     er, ar = rows["exact_relative"][(s, m)], rows["auto_relative"][(s, m)]
     print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} | {ao:.2f} | {ao / v:.2f} | {er:.2f} | {ar:.2f} | {ar / er:.2f} |")
-print("\nThe Quake II characters, artist-made and animated, on all 16 of their animations (198 frames), each")
-print("driven by the keypoints of the annotation it is measured with, extracted from its animation: the hand")
-print("annotation of data/annotations/ against `annotate --auto`'s and `annotate --from`'s (propagated from a")
-print("generated human, seed 11 at 2000 faces, with its exact annotation); L2-V in cm, L2-dV in cm per frame.\n")
-print("| character | method | hand: L2-V | auto: L2-V | auto / hand | from: L2-V | from / hand | hand: L2-dV | auto: L2-dV | auto / hand |")
+print("\nThe Quake II characters, artist-made and animated, on all 16 of their animations (198 frames), and")
+print("BCN_Epileptic.X (Debian's assimp-testmodels: rigged, modelled in pieces) on its skeletal animation at 30 fps,")
+print("each driven by the keypoints of the annotation it is measured with, extracted from its animation: the")
+print("reference (the MD2s' hand annotations of data/annotations/; for BCN_Epileptic.X the one its rig's joints make")
+print("by the radius rule) against `annotate --auto`'s and `annotate --from`'s (propagated from a generated human,")
+print("seed 11 at 2000 faces, with its exact annotation); L2-V in cm, L2-dV in cm per frame.\n")
+print("| character | method | reference: L2-V | auto: L2-V | auto / reference | from: L2-V | from / reference | reference: L2-dV | auto: L2-dV | auto / reference |")
 print("|---|---|---|---|---|---|---|---|---|---|")
-for c in ("sydney", "faerie"):
+for c, name in (("sydney", "sydney.md2"), ("faerie", "faerie.md2"), ("BCN_Epileptic", "BCN_Epileptic.X")):
     md2 = {w: {r["model"]: (float(r["l2_v_cm"]), float(r["l2_dv_cm"])) for r in csv.DictReader(open(f"{out}/metrics_md2_{c}_{w}.csv"))
                if r["scope"] == "set"} for w in ("hand", "auto", "from")}
     for m, (hv, hd) in md2["hand"].items():
         (av, ad), fv = md2["auto"][m], md2["from"][m][0]
-        print(f"| {c}.md2 | {m} | {hv:.3f} | {av:.3f} | {av / hv:.3f} | {fv:.3f} | {fv / hv:.3f} | {hd:.3f} | {ad:.3f} | {ad / hd:.3f} |")
+        print(f"| {name} | {m} | {hv:.3f} | {av:.3f} | {av / hv:.3f} | {fv:.3f} | {fv / hv:.3f} | {hd:.3f} | {ad:.3f} | {ad / hd:.3f} |")
 PY
 echo; cat "$out/annotations.txt"

@@ -257,8 +257,9 @@ void node_positions(const aiNode* n, aiMatrix4x4 T, std::map<std::string, Eigen:
 }  // namespace
 
 TEST_CASE("auto annotation: an artist-rigged human in pieces (BCN_Epileptic.X) against its rig's joints") {
-  // Legs, feet, torso halves, arms and head are meshes of their own, joined at repeated positions;
-  // arms hang by the sides. Refused before the weld (an arm apart: no armpit along it).
+  // Legs, torso (with the arms) and head are meshes of their own, joined at repeated positions;
+  // arms hang by the sides. Refused before the weld (the head apart from the legs, the largest
+  // piece: "no cross-section of the trunk at its height").
   const std::string path = assimp_model("X/BCN_Epileptic.X");
   const Mesh m = read_mesh(path);  // RiggedAsset's rest mesh, the file's units
   Assimp::Importer importer;

@@ -137,6 +137,23 @@ TEST_CASE("evaluation plan: an MD2 character on its animations, with its own nam
   CHECK(plan.sets.back().title == "faerie.md2 on its MD2 animations");
 }
 
+#ifdef SMF_HAVE_ASSIMP
+TEST_CASE("evaluation plan: a rigged asset on its skeletal animations, its rest pose first") {
+  const std::string path = assimp_model("X/BCN_Epileptic.X");
+  const Md2Model m = read_animated_character(path);
+  const RiggedAsset asset(path, 1.7);
+  REQUIRE(m.animations.size() == size_t(asset.num_animations()));
+  CHECK(m.F == asset.rest().F);
+  CHECK((m.frames[0] - asset.rest().V).norm() == 0);
+  const Md2Animation& an = m.animations[0];
+  CHECK(an.first == 1);
+  CHECK(an.count == int(asset.bake(0, 30).size()));
+  CHECK(m.num_frames() == 1 + an.count);
+  CHECK((m.frames[size_t(an.first + an.count / 2)] - asset.bake(0, 30)[size_t(an.count / 2)]).norm() == 0);
+  CHECK_THROWS_WITH_AS(read_animated_character(assimp_model("OBJ/box.obj")), doctest::Contains("no animation"), std::invalid_argument);
+}
+#endif
+
 TEST_CASE("evaluation plan: no sets, an unknown set, an MD2 without its annotation") {
   const DatasetLoader loader(smf::test::small_dataset());
   EvaluationPlanOptions none;

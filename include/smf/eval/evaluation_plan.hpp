@@ -1,7 +1,7 @@
 #pragma once
 // What an evaluation runs (examples/evaluate): the sequences of a data set's evaluation sets, a
-// genus-1 human generated here when the data set holds none out, an MD2 character on its own
-// animations; each target made ready once. Then, per sequence, its truth and driving keypoints.
+// genus-1 human generated here when the data set holds none out, an MD2 character (or a rigged
+// asset) on its own animations; each target made ready once. Then, per sequence, its truth and driving keypoints.
 //   EvaluationPlanOptions o;  o.sets = {"unseen_motion", "md2"};  o.md2 = "sydney.md2"; ...
 //   EvaluationPlan plan = plan_evaluation(loader, o);
 //   EvaluationFrames f = evaluation_frames(plan, loader, plan.jobs[j]);
@@ -23,8 +23,38 @@
 #include "smf/data/synth/motion.hpp"
 #include "smf/eval/evaluation_sets.hpp"
 #include "smf/eval/evaluation_target.hpp"
+#include "smf/io/file_extension.hpp"
+#ifdef SMF_HAVE_ASSIMP
+#include "smf/data/formats/assimp_scene.hpp"
+#endif
 
 namespace smf {
+
+// The md2 set's character: an MD2 as read_md2 reads it or, with assimp, a rigged asset (FBX, glTF,
+// COLLADA, X, ...) as MD2-like frames: frame 0 its rest pose, then each skeletal animation baked at
+// `fps` (named as the file names it, else "animation_A"), scaled to 1.7 m; its faces are read_mesh's.
+inline Md2Model read_animated_character(const std::string& path, double fps = 30) {
+  if (file_extension(path) == ".md2") return read_md2(path);
+#ifdef SMF_HAVE_ASSIMP
+  const RiggedAsset asset(path, 1.7);
+  if (asset.num_animations() == 0) throw std::invalid_argument(path + ": no animation to evaluate it on");
+  Md2Model m;
+  m.F = asset.rest().F;
+  m.frames = {asset.rest().V};
+  m.frame_names = {"rest"};
+  m.scale = asset.scale();
+  for (int a = 0; a < asset.num_animations(); ++a) {
+    std::string name = asset.animation_name(a);
+    if (name.empty() || m.find_animation(name) >= 0) name = "animation_" + std::to_string(a);
+    const std::vector<Eigen::MatrixXd> frames = asset.bake(a, fps);
+    m.animations.push_back(Md2Animation{name, m.num_frames(), int(frames.size())});
+    for (size_t i = 0; i < frames.size(); ++i) m.frames.push_back(frames[i]), m.frame_names.push_back(name + std::to_string(i));
+  }
+  return m;
+#else
+  throw std::invalid_argument(path + ": not an MD2; a rigged asset needs smf built with assimp");
+#endif
+}
 
 // One sequence to evaluate, from one of three sources: the data set, a generated sequence, or an
 // MD2 animation.
@@ -40,7 +70,7 @@ struct EvaluationPlanOptions {
   std::set<std::string> sets = all_ids();  // which evaluation sets (evaluation_sets() ids); empty: none
   int max_sequences = 0;                   // per set at most, evenly spread; 0: all
   uint64_t genus1_seed = 20252;            // the generated genus-1 human's, when the data set holds none out
-  std::string md2, md2_annotation;         // an MD2 character and its annotation; "": no md2 set
+  std::string md2, md2_annotation;         // an MD2 character (or a rigged asset: read_animated_character) and its annotation; "": no md2 set
   std::string annotations;                 // a folder of CHARACTER.json: the data set's characters annotated
                                            // otherwise as targets (the motions keep their keypoints); "": none
 
@@ -148,7 +178,7 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
   // An MD2 character on its own animations, each from its own first frame.
   if (!o.md2.empty() && evaluated("md2")) {
     plan.md2_path = o.md2;
-    plan.md2 = read_md2(o.md2);
+    plan.md2 = read_animated_character(o.md2);
     plan.md2_annotation = read_keypoint_annotation(o.md2_annotation, int(plan.md2.F.rows()));
     const int t = int(plan.targets.size());
     const Mesh rest = plan.md2.rest();
@@ -162,7 +192,7 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
       plan.jobs.push_back(EvaluationJob{"md2", stem + "-" + an.name, "md2/" + an.name, stem, an.name, t, an.first, an.count});
     }
     EvaluationSet& md2_set = plan.sets.back();
-    md2_set.title = std::filesystem::path(o.md2).filename().string() + " on its MD2 animations";
+    md2_set.title = std::filesystem::path(o.md2).filename().string() + (file_extension(o.md2) == ".md2" ? " on its MD2 animations" : " on its animations");
     md2_set.note = "keypoints from " + o.md2_annotation + "; each animation starts at its own first frame";
   }
   return plan;
