@@ -142,6 +142,9 @@ int run_auto(const std::string& mesh_path, const std::string& out, const std::st
   } catch (const smf::AutoAnnotationRefused& e) {
     std::cerr << "annotate: " << mesh_path << ": " << e.what() << "; nothing written\n";
     return 1;
+  } catch (const std::invalid_argument& e) {  // a mesh too small or flat to read: say which
+    std::cerr << "annotate: " << mesh_path << ": " << e.what() << "; nothing written\n";
+    return 1;
   }
   std::cout << std::fixed << std::setprecision(3) << mesh.num_faces() << " faces, facing (" << a.facing.x() << ", "
             << a.facing.y() << ", " << a.facing.z() << ")\n";
