@@ -9,36 +9,21 @@
 //   g++ -std=c++17 -O2 -march=native -DNDEBUG -fopenmp -DSMF_HAVE_ASSIMP -Iinclude -I/usr/include/eigen3 \
 //       eval/probes/rig_joints.cpp -o build/rig_joints -lassimp -ltinyobjloader
 //   ./build/rig_joints /usr/share/assimp/models/X/BCN_Epileptic.X eval/probes/rig_joints_bcn.txt [OUT.json]
-#include <assimp/Importer.hpp>
-#include <assimp/scene.h>
 #include <cstdio>
 #include <fstream>
-#include <map>
 #include "smf/data/formats/assimp_scene.hpp"
 #include "smf/data/keypoints/auto_annotation.hpp"
 using namespace smf;
-
-static void node_positions(const aiNode* n, aiMatrix4x4 T, std::map<std::string, Eigen::RowVector3d>& out) {
-  T = T * n->mTransformation;
-  out[n->mName.C_Str()] = Eigen::RowVector3d(T.a4, T.b4, T.c4);
-  for (unsigned c = 0; c < n->mNumChildren; ++c) node_positions(n->mChildren[c], T, out);
-}
 
 int main(int argc, char** argv) {
   if (argc != 3 && argc != 4) return std::fprintf(stderr, "usage: rig_joints MESH MAP [OUT.json]\n"), 2;
   const RiggedAsset asset(argv[1], 0.0);
   const Mesh& m = asset.rest();
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(argv[1], 0);
-  if (!scene) return std::fprintf(stderr, "%s\n", importer.GetErrorString()), 1;
-  std::map<std::string, Eigen::RowVector3d> bones;
-  node_positions(scene->mRootNode, aiMatrix4x4(), bones);
   Eigen::MatrixXd rig = Eigen::MatrixXd::Zero(kNumKeypoints, 3);
   std::array<bool, kNumKeypoints> mapped{};
   std::ifstream map(argv[2]);
   for (std::string k, b; map >> k >> b;) {
-    if (!bones.count(b)) return std::fprintf(stderr, "%s: no bone '%s'\n", argv[2], b.c_str()), 1;
-    rig.row(keypoint_index(k)) = bones[b];
+    rig.row(keypoint_index(k)) = asset.rest_node_position(b).transpose();  // throws naming a bone the file lacks
     mapped[size_t(keypoint_index(k))] = true;
   }
   const double height = m.V.col(1).maxCoeff() - m.V.col(1).minCoeff(), cm = 170.0 / height;

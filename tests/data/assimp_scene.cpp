@@ -72,6 +72,12 @@ TEST_CASE("read_mesh: a format assimp reads is its rest mesh in the file's units
   CHECK(m.F == rest.F);
   CHECK((m.V - rest.V).norm() == 0);
   CHECK(m.F.rows() == 5126);
+  // a bone's joint in the rest pose: where its inverse bind matrix puts it (the offset read earlier)
+  const Eigen::Vector3d knee = smf::RiggedAsset(path, 0.0).rest_node_position("B_Knee_Left");
+  CHECK((knee - Eigen::Vector3d(0.096927, -0.511586, -0.118508)).norm() < 1e-4);
+  const smf::RiggedAsset scaled(path, 1.7);
+  CHECK((scaled.rest_node_position("B_Knee_Left") - knee * scaled.scale()).norm() < 1e-9);
+  CHECK_THROWS_WITH_AS(scaled.rest_node_position("B_Tail"), doctest::Contains("no node 'B_Tail'"), std::invalid_argument);
   CHECK_THROWS_WITH_AS(smf::read_mesh("/tmp/character.nosuchformat"), doctest::Contains("unknown mesh format '.nosuchformat' (.obj, .md2, or one assimp reads"),
                        std::invalid_argument);
 }

@@ -12,10 +12,8 @@
 #include "smf/data/dataset/sequence.hpp"
 #include "smf/data/formats/md2.hpp"
 #ifdef SMF_HAVE_ASSIMP
+#include "smf/data/formats/assimp_scene.hpp"
 #include "smf/data/formats/read_mesh.hpp"
-#include <assimp/Importer.hpp>
-#include <assimp/scene.h>
-#include <map>
 #endif
 #include "smf/geom/connected_components.hpp"
 #include "smf/geom/face_centroids.hpp"
@@ -248,25 +246,13 @@ TEST_CASE("auto annotation: a body modelled in pieces whose seams repeat the sam
 }
 
 #ifdef SMF_HAVE_ASSIMP
-namespace {
-void node_positions(const aiNode* n, aiMatrix4x4 T, std::map<std::string, Eigen::RowVector3d>& out) {
-  T = T * n->mTransformation;
-  out[n->mName.C_Str()] = Eigen::RowVector3d(T.a4, T.b4, T.c4);
-  for (unsigned c = 0; c < n->mNumChildren; ++c) node_positions(n->mChildren[c], T, out);
-}
-}  // namespace
-
 TEST_CASE("auto annotation: an artist-rigged human in pieces (BCN_Epileptic.X) against its rig's joints") {
   // Legs, torso (with the arms) and head are meshes of their own, joined at repeated positions;
   // arms hang by the sides. Refused before the weld (the head apart from the legs, the largest
   // piece: "no cross-section of the trunk at its height").
   const std::string path = assimp_model("X/BCN_Epileptic.X");
   const Mesh m = read_mesh(path);  // RiggedAsset's rest mesh, the file's units
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, 0);
-  REQUIRE(scene);
-  std::map<std::string, Eigen::RowVector3d> bone;
-  node_positions(scene->mRootNode, aiMatrix4x4(), bone);
+  const RiggedAsset asset(path, 0.0);
   const AutoAnnotation a = auto_annotate_humanoid(m.V, m.F);
   const double cm = 170.0 / mesh_height(m.V);
   const std::pair<int, const char*> limbs[] = {{1, "B_Hip_Left"}, {2, "B_Hip_Right"}, {4, "B_Knee_Left"}, {5, "B_Knee_Right"},
@@ -275,8 +261,7 @@ TEST_CASE("auto annotation: an artist-rigged human in pieces (BCN_Epileptic.X) a
                                                {20, "B_Hand_Left"}, {21, "B_Hand_Right"}};
   double sum = 0;
   for (const auto& [k, name] : limbs) {
-    REQUIRE(bone.count(name));
-    const double e = (a.joints.row(k) - bone[name]).norm() * cm;
+    const double e = (a.joints.row(k) - asset.rest_node_position(name).transpose()).norm() * cm;
     INFO(keypoint_names()[size_t(k)] << " " << e << " cm from " << name);
     CHECK(e < 5.0);  // 0.6-4.2 (the hips 3.7 cm above the rig's: the generated skeleton's)
     sum += e;

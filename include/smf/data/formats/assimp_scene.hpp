@@ -145,6 +145,13 @@ class RiggedAsset {
   // #V by 3 vertex positions of animation `a` at `seconds` (clamped to the animation's keys).
   Eigen::MatrixXd pose(int a, double seconds) const { return skin(globals(a, seconds * ticks_per_second(a))) * scale_; }
 
+  // Where node `name` (a bone's joint) lies in the rest pose: the rest mesh's space and scale.
+  Eigen::Vector3d rest_node_position(const std::string& name) const {
+    const auto it = node_index_.find(name);
+    if (it == node_index_.end()) throw std::invalid_argument(path_ + ": no node '" + name + "'");
+    return globals(-1, 0.0)[size_t(it->second)].block<3, 1>(0, 3) * scale_;
+  }
+
   // Animation `a` sampled at `fps` from 0 to its duration: [frame] #V by 3.
   std::vector<Eigen::MatrixXd> bake(int a, double fps) const {
     if (!(fps > 0)) throw std::invalid_argument("RiggedAsset::bake: fps must be > 0");
