@@ -16,7 +16,9 @@
 // (coherent_annotation: legs pressed together at rest fall within one radius and part in a run).
 //
 // --auto finds the joints from the geometry alone (auto_annotate_humanoid: a standing humanoid in
-// T- or A-pose, Y up, facing anywhere about Y) and prints each keypoint's confidence; a mesh it
+// T- or A-pose, Y up, facing anywhere about Y) and prints each keypoint's confidence and how far its
+// faces' centroid moves per cm its joint moves (those moving 3 cm or more are named: check them in
+// the PNG, their keypoints err most when the joint found lies a little off); a mesh it
 // cannot read as a humanoid is refused (exit 1) with the keypoint that failed, and nothing is
 // written. --png writes front and side views with the keypoints named (left ones blue, right
 // ones orange) and their faces green and yellow, to check at a glance; --against prints each keypoint's distance to another
@@ -101,11 +103,17 @@ void write_check_png(const std::string& path, const smf::Mesh& mesh, const smf::
   smf::write_file_atomic(path, [&](std::ostream& out) { write_png(out, c, smf::preview_palette()); });
 }
 
-// Prints each keypoint's confidence, faces and position (and its error against `against` when
-// given), writes the annotation and the check sheet.
+// A keypoint whose faces' centroid moves this far per cm its joint moves is named for a check: on
+// A-poses of seeds 41-80 such keypoints held 16 of the 19 errors over 4 cm (eval/probes/sensitivity.cpp).
+constexpr double kFragile = 3;
+
+// Prints each keypoint's confidence, faces and position (and, when given, how far its faces' centroid
+// moves per cm its joint moves, and its error against `against`), writes the annotation and the
+// check sheet.
 int report(const smf::Mesh& mesh, const std::string& mesh_path, const smf::KeypointAnnotation& annotation,
            const std::array<double, smf::kNumKeypoints>& confidence, const std::vector<int>& left_out, const std::string& out,
-           const std::string& png, const std::string& against, const std::string& title) {
+           const std::string& png, const std::string& against, const std::string& title,
+           const std::array<double, smf::kNumKeypoints>* sensitivity = nullptr) {
   const Eigen::MatrixXd P = smf::keypoint_positions(mesh, annotation);
   Eigen::MatrixXd Q;
   const double height = smf::mesh_height(mesh.V);
@@ -115,12 +123,25 @@ int report(const smf::Mesh& mesh, const std::string& mesh_path, const smf::Keypo
     std::cout << std::setw(16) << smf::keypoint_names()[size_t(k)] << "  confidence " << std::setprecision(2)
               << confidence[size_t(k)] << "  faces " << std::setw(3) << annotation.faces[size_t(k)].size() << std::setprecision(3)
               << "  keypoint (" << P(k, 0) << ", " << P(k, 1) << ", " << P(k, 2) << ")";
+    if (sensitivity) std::cout << "  moves " << std::setprecision(1) << (*sensitivity)[size_t(k)] << std::setprecision(3);
     if (Q.size()) {
       const double e = 100 * 1.7 / height * (P.row(k) - Q.row(k)).norm();
       sum += e, worst = std::max(worst, e);
       std::cout << "  error_cm " << std::setprecision(2) << e;
     }
     std::cout << "\n";
+  }
+  if (sensitivity) {
+    std::vector<int> fragile;  // most sensitive first
+    for (int k = 0; k < smf::kNumKeypoints; ++k)
+      if ((*sensitivity)[size_t(k)] >= kFragile) fragile.push_back(k);
+    std::sort(fragile.begin(), fragile.end(), [&](int a, int b) { return (*sensitivity)[size_t(a)] > (*sensitivity)[size_t(b)]; });
+    if (!fragile.empty()) {
+      std::cout << "check in the PNG, most sensitive first:" << std::setprecision(1);
+      for (int k : fragile) std::cout << " " << smf::keypoint_names()[size_t(k)] << " (" << (*sensitivity)[size_t(k)] << ")";
+      std::cout << ": their faces' centroid moves " << kFragile << " cm or more per cm their joint moves, so a joint found a little off moves the keypoint far\n"
+                << std::setprecision(3);
+    }
   }
   if (Q.size())
     std::cout << std::setprecision(2) << "error against " << against << " (cm at 1.7 m): mean " << sum / smf::kNumKeypoints
@@ -150,7 +171,7 @@ int run_auto(const std::string& mesh_path, const std::string& out, const std::st
             << a.facing.y() << ", " << a.facing.z() << ")\n";
   if (!a.left_out.empty())
     std::cout << a.left_out.size() << " faces left out of the body (parts apart from it: wings, hair, a hat; or a branch such as long hair)\n";
-  return report(mesh, mesh_path, a.annotation, a.confidence, a.left_out, out, png, against, "annotate --auto");
+  return report(mesh, mesh_path, a.annotation, a.confidence, a.left_out, out, png, against, "annotate --auto", &a.sensitivity);
 }
 
 int run_from(const std::vector<std::string>& files, const std::string& png, const std::string& against, double min_confidence,

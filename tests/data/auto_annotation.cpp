@@ -146,6 +146,22 @@ TEST_CASE("auto annotation: an A-pose human, the hanging arms kept out of the tr
   check_found(ch.rest, character_annotation(ch), 2.5, 8.0);
 }
 
+TEST_CASE("auto annotation: the keypoint a joint's small error moves far is the one it names as most sensitive") {
+  // A-pose 92: spine1's joint lies 0.9 cm behind the generator's, and its ball, reaching across the
+  // trunk to graze the belly, takes 90 of the reference's 160 faces: the keypoint lies 8.4 cm off.
+  const Character ch = posed_at_rest(human(92, 2000), sample_a_pose(92));
+  const AutoAnnotation a = auto_annotate_humanoid(ch.rest.V, ch.rest.F);
+  const Eigen::ArrayXd e = keypoint_errors_cm(ch.rest, character_annotation(ch), a.annotation);
+  const int spine1 = keypoint_index("spine1");
+  CHECK(e[spine1] > 6);
+  CHECK(*std::max_element(a.sensitivity.begin(), a.sensitivity.end()) == a.sensitivity[size_t(spine1)]);
+  CHECK(a.sensitivity[size_t(spine1)] > 5);
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    INFO(keypoint_names()[size_t(k)] << ": error " << e[k] << " cm, sensitivity " << a.sensitivity[size_t(k)]);
+    CHECK((a.sensitivity[size_t(k)] >= 0 && std::isfinite(a.sensitivity[size_t(k)])));
+  }
+}
+
 TEST_CASE("auto annotation: A-poses, the shoulders above a hanging arm's axis and spine2 by the waist's width") {
   // Seed 73's left shoulder was 2.8 cm low (the axis at the armpit ring lies further below the joint
   // the more the upper arm hangs): keypoint 9.9 cm off. Seed 53's spine2 was 1.7 cm behind (its

@@ -57,6 +57,7 @@
 #include "smf/data/keypoints/body_faces.hpp"
 #include "smf/data/keypoints/contour_centroid.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoint_sensitivity.hpp"
 #include "smf/data/keypoints/keypoints.hpp"
 #include "smf/data/keypoints/vertex_graph.hpp"
 #include "smf/geom/face_areas.hpp"
@@ -94,6 +95,8 @@ struct AutoAnnotationOptions {
 struct AutoAnnotation {
   Eigen::MatrixXd joints;                      // 22 by 3 interior joint positions, mesh coordinates
   std::array<double, kNumKeypoints> confidence{};  // 0..1 per keypoint
+  std::array<double, kNumKeypoints> sensitivity{};  // per keypoint, how far its faces' centroid moves per cm its joint moves
+                                                   // (keypoint_sensitivity, 1 cm at 1.7 m): 3 or more, check it
   KeypointAnnotation annotation;               // the keypoint faces
   Eigen::Vector3d facing = Eigen::Vector3d::UnitZ();  // the character's front, mesh coordinates
   Eigen::Vector3d left = Eigen::Vector3d::UnitX();
@@ -697,6 +700,7 @@ inline AutoAnnotation annotate_standing(const Eigen::MatrixXd& V, const Eigen::M
   for (int k = 0; k < kNumKeypoints; ++k)
     if (conf[size_t(k)] < opt.min_confidence) throw AutoAnnotationRefused(k, "confidence " + std::to_string(conf[size_t(k)]) + " below the threshold");
   out.annotation = annotation_from_joints(V, F, out.joints, depth_radii(V, out.joints, opt.radius_scale, 1e-6 * height, used));
+  out.sensitivity = keypoint_sensitivity(V, F, out.joints, opt.radius_scale, 1e-6 * height, 0.01 * height / kHeight, used);
   return out;
 }
 
