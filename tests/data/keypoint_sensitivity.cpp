@@ -35,7 +35,7 @@ TEST_CASE("keypoint_sensitivity: a ball on a surface follows its joint; one graz
   const smf::Mesh one = strips(60, false);
   const auto follow = smf::keypoint_sensitivity(one.V, one.F, joints_along_x(0), 0.0, 3.0, 1.0);
   for (int k = 0; k < smf::kNumKeypoints; ++k) CHECK(follow[size_t(k)] == doctest::Approx(1.0));
-  // A ball that takes everything near it: nothing changes.
+  // A ball that takes every face: nothing changes.
   const auto all = smf::keypoint_sensitivity(one.V, one.F, joints_along_x(0), 0.0, 1000.0, 1.0);
   for (double r : all) CHECK(r == 0.0);
   // Near the back strip of a slab, reaching just across to the front one (0.7 away, radius 0.75):
