@@ -4,7 +4,7 @@
 //            [--drift-bvh 01_03.bvh [--drift-fps F] [--drift-start N] [--drift-frames N]
 //             [--drift-models A,B] [--drift-faces N] [--drift-seed S]]
 //            [--max-sequences N] [--face-chunk N] [--wks-cache DIR] [--no-sets | --sets ID,ID] [--no-codes] [--centred] [--no-cross-fade]
-//            [--placement absolute|relative] [--genus1-seed S] [--fit-motion | --fit-relative] [--annotations DIR] [--keypoints-from-truth] [--render] --out DIR
+//            [--placement absolute|relative] [--genus1-seed S] [--fit-motion | --fit-relative] [--annotations DIR] [--keypoints-from-truth | --joints] [--render] --out DIR
 //   --sets      only these evaluation sets (ids below), e.g. --sets md2 for an MD2 character alone
 //   --centred compares frames moved to their vertex means (placement errors left out)
 //   --no-cross-fade runs the temporal module's windows in one chain (StreamingInference cross-fades two)
@@ -21,6 +21,9 @@
 //   --keypoints-from-truth drives each sequence by keypoints extracted from its truth frames through
 //               the target's annotation (the data set's meta.json), not by its keypoints.npy: with
 //               another annotation in meta.json (annotate --auto), the motion in that annotation's own keypoints
+//   --joints    drives each sequence by its skeleton's joints (joints.npy), as mocap measures a motion, not by
+//               the keypoints of the annotation it was made with; with --fit-relative turned from the rest
+//               joints onto the target's rest keypoints, as transfer --fit-relative drives a character by a BVH
 //   --render    OUT/render/SET_SEQUENCE.png for the first sequence of each set: at a third and two
 //               thirds of it, the truth beside each method coloured by its vertex error (green 0 cm,
 //               red 2 cm and above; data/formats/preview.hpp), front and side views
@@ -156,7 +159,7 @@ int main(int argc, char** argv) {
     text.add(app, name, help);
   std::vector<std::string> model_args;
   bool rest_pose = false, skinning = false, skinning_seen = false, no_sets = false, no_codes = false, centred = false, no_cross_fade = false, render = false,
-       fit_motion = false, fit_relative = false, keypoints_from_truth = false;
+       fit_motion = false, fit_relative = false, keypoints_from_truth = false, joints = false;
   app.add_option("--model", model_args, "NAME=checkpoint (repeatable)")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--rest-pose", rest_pose, "the rest-pose baseline");
   app.add_flag("--keypoint-skinning", skinning, "the keypoint-skinning baseline");
@@ -170,8 +173,10 @@ int main(int argc, char** argv) {
   app.add_flag("--fit-relative", fit_relative,
                "keypoints turned and stretched bone by bone from the motion's rest keypoints onto the target's (fit_keypoints_relative)")
       ->excludes(fit_motion_option);
-  app.add_flag("--keypoints-from-truth", keypoints_from_truth,
+  CLI::Option* from_truth_option = app.add_flag("--keypoints-from-truth", keypoints_from_truth,
                "keypoints extracted from each sequence's truth frames through the target's annotation, not its keypoints.npy");
+  app.add_flag("--joints", joints, "each sequence driven by its skeleton's joints (joints.npy), as mocap measures it, not its keypoints.npy")
+      ->excludes(from_truth_option);
   app.add_flag("--render", render, "error heat maps of the first sequence of each set (OUT/render/)");
   if (const int rc = smf_examples::parse(app, argc, argv); rc >= 0) return rc;
   std::map<std::string, std::string> a = text.given(app);
@@ -231,6 +236,7 @@ int main(int argc, char** argv) {
     smf::EvaluationPlanOptions plan_options;
     plan_options.max_sequences = max_seq;
     plan_options.genus1_seed = uint64_t(num("genus1-seed", 20252));
+    plan_options.joints = joints;
     if (a.count("md2")) plan_options.md2 = a["md2"], plan_options.md2_annotation = a["md2-annotation"];
     if (a.count("annotations")) {
       if (!std::filesystem::is_directory(a["annotations"])) throw std::invalid_argument("--annotations " + a["annotations"] + ": no such folder");
@@ -359,9 +365,11 @@ int main(int argc, char** argv) {
       smf::write_file_atomic(out + "/metrics.md", [&](std::ostream& o) {
         o << "# SMF evaluation\n\nDataset `" << loader.root() << "`. Errors are frame-weighted means over each set's frames: L2-V and "
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
-          << "driven by its own keypoints from its first frame"
+          << (joints ? "driven by its skeleton's joints (joints.npy, --joints) from its first frame" : "driven by its own keypoints from its first frame")
           << (a.count("annotations") ? " (targets annotated by " + a["annotations"] + " where it holds the character)" : std::string())
-          << (fit_relative ? ", turned and stretched bone by bone from the motion's rest keypoints onto the target's (--fit-relative)," : "")
+          << (fit_relative ? std::string(", turned and stretched bone by bone from the motion's rest ") + (joints ? "joints" : "keypoints") +
+                                 " onto the target's rest keypoints (--fit-relative),"
+                           : std::string())
           << (keypoints_from_truth ? " (extracted from its ground-truth meshes through the target's annotation, --keypoints-from-truth)" : "")
           << (fit_motion ? ", fitted first to the bone lengths of the target's annotated rest keypoints (--fit-motion, as transfer does, but not turned),"
                          : "")

@@ -9,7 +9,9 @@
 # automatic annotation's own keypoints (evaluate --keypoints-from-truth: extracted from the truth
 # meshes through it), the cost of where the keypoints sit apart from their disagreement with the
 # motion's; and turned bone by bone from the motion's rest keypoints onto the annotation's
-# (evaluate --fit-relative, with --annotations), which needs the motion's rest pose.
+# (evaluate --fit-relative, with --annotations), which needs the motion's rest pose. Last, as a user's
+# transfer is driven: by the skeleton's joints (evaluate --joints, as mocap measures the motion), turned
+# bone by bone onto each annotation's rest keypoints (--fit-relative): neither annotation holds the motion.
 #   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR [NAME=MODEL.smfc ...]]
 #   (further models beside the bundled SMF (3D), each a row of the table)
 #   (defaults build, /work/data/smf_v2 (bodies in the T-pose, which --auto reads: on smf_v4 it
@@ -51,10 +53,13 @@ for f in os.listdir(data):
     if os.path.isfile(os.path.join(data, f)):
         os.symlink(os.path.join(data, f), os.path.join(tmp, "auto", f))
 PY
-run() {  # which: exact|auto[_fitted|_own|_relative]
+run() {  # which: exact|auto[_fitted|_own|_relative|_joints]
   local which=$1 src="$data" opts=()
-  case "$which" in auto_relative) opts=(--annotations "$tmp/annotations") ;; auto*) src="$tmp/auto" ;; esac
-  case "$which" in *_fitted) opts=(--fit-motion) ;; *_own) opts=(--keypoints-from-truth) ;; *_relative) opts+=(--fit-relative) ;; esac
+  case "$which" in auto_relative|auto_joints) opts=(--annotations "$tmp/annotations") ;; auto*) src="$tmp/auto" ;; esac
+  case "$which" in
+    *_fitted) opts=(--fit-motion) ;; *_own) opts=(--keypoints-from-truth) ;; *_relative) opts+=(--fit-relative) ;;
+    *_joints) opts+=(--joints --fit-relative) ;;
+  esac
   OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$src" "${models[@]}" --keypoint-skinning \
     --no-codes --max-sequences 8 --wks-cache "$tmp/wks_$which" "${opts[@]}" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
   cp "$tmp/$which/metrics.csv" "$out/metrics_$which.csv"
@@ -85,7 +90,7 @@ run_md2() {  # character, hand|auto|from
     { cat "$tmp/md2_$1_$2.log"; exit 1; }
   cp "$tmp/md2_$1_$2/metrics.csv" "$out/metrics_md2_$1_$2.csv"
 }
-for pair in "exact auto" "exact_fitted auto_fitted" "auto_own exact_relative" "auto_relative md2:sydney:hand" \
+for pair in "exact auto" "exact_fitted auto_fitted" "auto_own exact_relative" "auto_relative md2:sydney:hand" "exact_joints auto_joints" \
             "md2:sydney:auto md2:faerie:hand" "md2:faerie:auto md2:sydney:from" "md2:faerie:from md2:BCN_Epileptic:hand" \
             "md2:BCN_Epileptic:auto md2:BCN_Epileptic:from"; do  # two at a time, one core each
   pids=()
@@ -99,7 +104,7 @@ python3 - "$out" <<'PY' | tee "$out/README.md"
 import csv, sys
 out = sys.argv[1]
 rows = {w: {(r["set"], r["model"]): float(r["l2_v_cm"]) for r in csv.DictReader(open(f"{out}/metrics_{w}.csv")) if r["scope"] == "set"}
-        for w in ("exact", "auto", "exact_fitted", "auto_fitted", "auto_own", "exact_relative", "auto_relative")}
+        for w in ("exact", "auto", "exact_fitted", "auto_fitted", "auto_own", "exact_relative", "auto_relative", "exact_joints", "auto_joints")}
 print("# End-to-end cost of `annotate --auto` (eval/annotation/end_to_end.sh)\n")
 print("L2-V in cm per evaluation set, the data set's exact annotations against each character's automatic one")
 print("(characters refused keep the exact one: annotations.txt); at most 8 sequences per set. unseen_genus1 is the")
@@ -116,6 +121,16 @@ for (s, m), v in rows["exact"].items():
     a, ef, af, ao = rows["auto"][(s, m)], rows["exact_fitted"][(s, m)], rows["auto_fitted"][(s, m)], rows["auto_own"][(s, m)]
     er, ar = rows["exact_relative"][(s, m)], rows["auto_relative"][(s, m)]
     print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} | {ao:.2f} | {ao / v:.2f} | {er:.2f} | {ar:.2f} | {ar / er:.2f} |")
+print("\nAs a user's transfer is driven: by the skeleton's joints (the generated motions' joints.npy, as mocap")
+print("measures a motion; evaluate --joints), turned and stretched bone by bone from the skeleton's rest joints onto")
+print("each annotation's rest keypoints (--fit-relative). Neither annotation holds the motion here, so the exact one")
+print("pays for the joints' disagreement with its keypoints too (a surface keypoint moves with both bones of its")
+print("joint, the turned bone moves it with one): the ratio is the cost a user pays for `annotate --auto`.\n")
+print("| set | method | joints: exact | auto | auto / exact |")
+print("|---|---|---|---|---|")
+for (s, m), ej in rows["exact_joints"].items():
+    aj = rows["auto_joints"][(s, m)]
+    print(f"| {s} | {m} | {ej:.2f} | {aj:.2f} | {aj / ej:.2f} |")
 print("\nThe Quake II characters, artist-made and animated, on all 16 of their animations (198 frames), and")
 print("BCN_Epileptic.X (Debian's assimp-testmodels: rigged, modelled in pieces) on its skeletal animation at 30 fps,")
 print("each driven by the keypoints of the annotation it is measured with, extracted from its animation: the")

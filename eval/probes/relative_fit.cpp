@@ -4,7 +4,9 @@
 // against that annotation's own keypoints on the truth meshes (what the motion would be in it).
 //   g++ -std=c++17 -O2 -march=native -DNDEBUG -fopenmp -Iinclude -I/usr/include/eigen3 \
 //       eval/probes/relative_fit.cpp -o build/relative_fit -lassimp -ltinyobjloader
-//   ./build/relative_fit DATASET ANNOTATIONS [MAX_SEQUENCES]
+//   ./build/relative_fit DATASET ANNOTATIONS [MAX_SEQUENCES [joints]]
+// ANNOTATIONS "-": the data set's own annotation. joints: the motion given as its skeleton's joints
+// (joints.npy, as mocap measures it), turned from the rest joints (evaluate --joints --fit-relative).
 // Prints per motion category the mean distance in cm (characters at 1.7 m) of each keypoint.
 #include <cstdio>
 #include <map>
@@ -14,12 +16,13 @@
 #include "smf/eval/evaluation_plan.hpp"
 
 int main(int argc, char** argv) {
-  if (argc < 3) return std::fprintf(stderr, "usage: relative_fit DATASET ANNOTATIONS [MAX_SEQUENCES]\n"), 2;
+  if (argc < 3) return std::fprintf(stderr, "usage: relative_fit DATASET ANNOTATIONS|- [MAX_SEQUENCES [joints]]\n"), 2;
   const smf::DatasetLoader loader(argv[1]);
   smf::EvaluationPlanOptions o;
   o.sets = {"unseen_motion", "unseen_character", "unseen_both"};
   o.max_sequences = argc > 3 ? std::stoi(argv[3]) : 8;
-  o.annotations = argv[2];
+  if (std::string(argv[2]) != "-") o.annotations = argv[2];
+  o.joints = argc > 4 && std::string(argv[4]) == "joints";
   const smf::EvaluationPlan plan = smf::plan_evaluation(loader, o);
   std::map<std::string, Eigen::ArrayXd> sum;  // category -> per keypoint cm summed over frames
   std::map<std::string, double> frames;

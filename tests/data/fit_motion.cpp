@@ -100,8 +100,14 @@ TEST_CASE("fit_keypoints_relative: the motion itself from its own rest, the targ
   // the target's forearm swung the same 60 degrees, its other bones as at rest, the pelvis walked
   const Eigen::RowVector3d fore = f1.row(20) - f1.row(18), rest_fore = target.row(20) - target.row(18);
   CHECK((fore - rest_fore * R.transpose()).norm() < 1e-9);
-  const double ratio = fit_detail::leg_length(target) / fit_detail::leg_length(source);
+  const double ratio = fit_detail::body_size(target) / fit_detail::body_size(source);
   CHECK((f1.row(0) - target.row(0) - Eigen::RowVector3d(0, 0, 0.3 * ratio)).norm() < 1e-12);
+  // the same body annotated otherwise (its hip keypoints 3 cm out and down, on the surface, as an
+  // annotation puts them; the legs' lengths 2% and more apart) keeps the motion's stride within 1%
+  P22 surface = source;
+  for (int k : {1, 2}) surface.row(k) += Eigen::RowVector3d(k == 1 ? 0.03 : -0.03, -0.03, 0);  // metres, left +X
+  REQUIRE(std::abs(fit_detail::leg_length(surface) / fit_detail::leg_length(source) - 1) > 0.02);
+  CHECK(frame(fit_keypoints_relative(S, source, surface), 1)(0, 2) - surface(0, 2) == doctest::Approx(0.3).epsilon(0.01));
   for (int k : {4, 7, 12, 15, 16, 19})
     CHECK((f1.row(k) - f1.row(keypoint_parents()[size_t(k)]) - (target.row(k) - target.row(keypoint_parents()[size_t(k)]))).norm() < 1e-9);
   // a keypoint on its parent (zero-length bone) keeps the target's rest bone, turned with its parent

@@ -36,7 +36,10 @@ TEST_CASE("animate: frames follow the skeleton and keypoints come from the annot
     CHECK(((k - ps.joints).rowwise().norm().maxCoeff()) < 0.07 * ch.skeleton.shape.height);
     // ... and equals the annotation applied to the frame
     CHECK((k - keypoint_positions(s.frames[size_t(t)], ch.rest.F, ann)).norm() < 1e-12);
+    // the joints are the posed skeleton's, as mocap would measure them
+    CHECK((keypoint_frame(s.joints, t) - ps.joints).norm() < 1e-12);
   }
+  CHECK((s.rest_joints - ch.rest_joints).norm() == 0);
   // the identity pose reproduces the rest mesh
   Motion rest = m;
   rest.poses.assign(1, Pose());
@@ -59,6 +62,10 @@ TEST_CASE("a sequence round-trips through disk") {
   REQUIRE(r.num_frames() == 12);
   for (int t = 0; t < 12; ++t) CHECK((r.frames[size_t(t)] - s.frames[size_t(t)]).cwiseAbs().maxCoeff() < 1e-5);
   CHECK((r.keypoints - s.keypoints).cwiseAbs().maxCoeff() < 1e-5);
+  REQUIRE(r.joints.rows() == 12);
+  CHECK((r.joints - s.joints).cwiseAbs().maxCoeff() < 1e-5);
+  CHECK((r.rest_joints - s.rest_joints).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK_FALSE(r.extra.contains("rest_joints"));
   for (int k = 0; k < kNumKeypoints; ++k) CHECK(r.annotation.faces[size_t(k)] == s.annotation.faces[size_t(k)]);
   CHECK_FALSE(smf::test::has_temporary(dir.path / "seq" / "frames.npy"));
 }
@@ -103,6 +110,22 @@ TEST_CASE("damaged sequence files give clear errors") {
   fresh();
   edit_meta([](nlohmann::json& j) { j["frames"] = 7; });
   CHECK_THROWS_WITH(read_sequence(seq), doctest::Contains("frames.npy"));
+  fresh();
+  fs::remove(seq + "/joints.npy");
+  CHECK_THROWS_WITH(read_sequence(seq), doctest::Contains("joints.npy: missing"));
+  fresh();
+  edit_meta([](nlohmann::json& j) { j["rest_joints"][4] = {0.1, "x", 0.2}; });
+  CHECK_THROWS_WITH(read_sequence(seq), doctest::Contains("'rest_joints' row 4 must be 3 finite numbers"));
+  fresh();
+  write_keypoints_npy(seq + "/joints.npy", s.joints.topRows(5), 3);
+  CHECK_THROWS_WITH(read_sequence(seq), doctest::Contains("joints.npy: shape must be (6, 22, 3)"));
+  fresh();  // a sequence without joints (an MD2's) writes neither and reads back without
+  Sequence no_joints = s;
+  no_joints.joints.resize(0, 0);
+  fs::remove_all(seq);
+  write_sequence(seq, no_joints);
+  CHECK_FALSE(fs::exists(seq + "/joints.npy"));
+  CHECK(read_sequence(seq).joints.size() == 0);
 }
 
 }  // namespace data_sequence_test

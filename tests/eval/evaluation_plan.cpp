@@ -118,6 +118,45 @@ TEST_CASE("evaluation plan: a genus-1 human generated when none is held out, in 
   for (size_t g = 0; g < plan.generated.size(); ++g) CHECK(again.generated[g].keypoints == plan.generated[g].keypoints);
 }
 
+TEST_CASE("evaluation plan: driven by the skeletons' joints, as mocap measures a motion") {
+  const DatasetLoader loader(smf::test::small_dataset());
+  EvaluationPlanOptions o;
+  o.genus1_seed = 11, o.max_sequences = 1, o.joints = true;
+  const EvaluationPlan plan = plan_evaluation(loader, o);
+  EvaluationPlanOptions by_keypoints = o;
+  by_keypoints.joints = false;
+  const EvaluationPlan keyed = plan_evaluation(loader, by_keypoints);
+  REQUIRE(plan.jobs.size() == keyed.jobs.size());
+  bool generated = false, from_dataset = false;
+  for (size_t j = 0; j < plan.jobs.size(); ++j) {
+    const EvaluationJob& job = plan.jobs[j];
+    CAPTURE(job.sequence);
+    const size_t t = size_t(job.target);
+    const EvaluationFrames f = evaluation_frames(plan, loader, job), k = evaluation_frames(keyed, loader, keyed.jobs[j]);
+    CHECK(f.truth == k.truth);  // the same truth, other driving points
+    if (job.generated >= 0) {
+      generated = true;
+      CHECK(f.keypoints == plan.generated[size_t(job.generated)].joints);
+      CHECK(plan.motion_rest[t] == plan.generated[size_t(job.generated)].rest_joints);
+    } else {
+      from_dataset = true;
+      CHECK((f.keypoints - loader.joints(job.sequence)).norm() == 0);
+      CHECK(plan.motion_rest[t] == loader.rest_joints(job.sequence));
+    }
+    // joints lie inside the body, within a few cm of the keypoints (rings around them, patches on the trunk)
+    const double d = (f.keypoints - k.keypoints).cwiseAbs().maxCoeff();
+    CHECK(d > 1e-4);
+    CHECK(d * plan.targets[t].cm < 30);
+    CHECK((plan.motion_rest[t] - keyed.motion_rest[t]).cwiseAbs().maxCoeff() > 1e-4);
+  }
+  CHECK(generated);
+  CHECK(from_dataset);
+  CHECK_THROWS_WITH_AS(evaluation_frames(plan, loader, plan.jobs.front(), true), doctest::Contains("not both"), std::invalid_argument);
+  o.sets = {"md2"};
+  o.md2 = assimp_model("MD2/faerie.md2"), o.md2_annotation = std::string(SMF_SOURCE_DIR) + "/data/annotations/faerie.json";
+  CHECK_THROWS_WITH_AS(plan_evaluation(loader, o), doctest::Contains("no skeleton's joints"), std::invalid_argument);
+}
+
 TEST_CASE("evaluation plan: an MD2 character on its animations, with its own name") {
   const DatasetLoader loader(smf::test::small_dataset());
   EvaluationPlanOptions o;

@@ -73,6 +73,8 @@ struct EvaluationPlanOptions {
   std::string md2, md2_annotation;         // an MD2 character (or a rigged asset: read_animated_character) and its annotation; "": no md2 set
   std::string annotations;                 // a folder of CHARACTER.json: the data set's characters annotated
                                            // otherwise as targets (the motions keep their keypoints); "": none
+  bool joints = false;                     // the motions as their skeletons' joints (joints.npy), as mocap measures
+                                           // them, not the keypoints of the annotation they were made with; no md2 set
 
   static std::set<std::string> all_ids() {
     std::set<std::string> ids;
@@ -86,7 +88,9 @@ struct EvaluationPlan {
   std::vector<EvaluationSet> sets;                  // table order, with this run's notes
   std::vector<EvaluationTarget> targets;            // each character once
   std::vector<KeypointMatrix> motion_rest;          // per target: the rest keypoints in the motions' own
-                                                    // annotation (the data set's, the generator's, the MD2's)
+                                                    // annotation (the data set's, the generator's, the MD2's),
+                                                    // or with options.joints the skeleton's rest joints
+  bool joints = false;                              // options.joints: jobs driven by joints
   int annotations_replaced = 0;                     // targets annotated from options.annotations
   std::vector<EvaluationJob> jobs;                  // in set order
   std::vector<Sequence> generated;                  // the generated sequences' truth and keypoints
@@ -108,7 +112,10 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
   for (const std::string& id : o.sets)
     if (!known.count(id)) throw std::invalid_argument("no evaluation set '" + id + "' (unseen_motion, unseen_character, unseen_both, unseen_genus1, quadruped, md2)");
   if (o.md2.empty() != o.md2_annotation.empty()) throw std::invalid_argument("an MD2 character and its annotation go together");
+  if (o.joints && !o.md2.empty() && o.sets.count("md2"))
+    throw std::invalid_argument("an MD2 character's animation has no skeleton's joints to drive it by: leave out the md2 set or the joints");
   EvaluationPlan plan;
+  plan.joints = o.joints;
   plan.info = dataset_sequence_info(loader);
   plan.sets = evaluation_sets();
   auto evaluated = [&](const std::string& id) { return o.sets.count(id) > 0; };
@@ -141,7 +148,7 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
         plan.annotations_replaced += replaced;
         plan.targets.push_back(make_evaluation_target(loader.root() + "/" + s + "/rest.obj", rest,
                                                       replaced ? read_keypoint_annotation(other, int(rest.F.rows())) : own));
-        plan.motion_rest.push_back(keypoint_positions(rest.V, rest.F, own));
+        plan.motion_rest.push_back(o.joints ? loader.rest_joints(s) : KeypointMatrix(keypoint_positions(rest.V, rest.F, own)));
       }
       plan.jobs.push_back(EvaluationJob{si.id, s, i.category(), i.character, i.motion, it->second});
     }
@@ -159,7 +166,7 @@ inline EvaluationPlan plan_evaluation(const DatasetLoader& loader, const Evaluat
     const KeypointAnnotation ann = character_annotation(ch);
     const int t = int(plan.targets.size());
     plan.targets.push_back(make_evaluation_target("genus1_human (generated, seed " + std::to_string(seed) + ")", ch.rest, ann));
-    plan.motion_rest.push_back(keypoint_positions(ch.rest.V, ch.rest.F, ann));
+    plan.motion_rest.push_back(o.joints ? KeypointMatrix(ch.rest_joints) : KeypointMatrix(keypoint_positions(ch.rest.V, ch.rest.F, ann)));
     const auto held_out = loader.split().value("test_motions", std::vector<std::string>());
     std::vector<std::string> cats;
     for (const std::string& c : motion_categories(BodyKind::HumanWithHole))
@@ -207,15 +214,16 @@ struct EvaluationFrames {
 // its keypoints are not finite or a frame does not fit the target. keypoints_from_truth: the
 // keypoints extracted from the truth frames through the target's annotation instead (a data set's
 // keypoints.npy came from the annotation it was made with, which another annotation of the same
-// character does not reproduce).
+// character does not reproduce). With plan.joints, the skeleton's joints drive it instead.
 inline EvaluationFrames evaluation_frames(const EvaluationPlan& plan, const DatasetLoader& loader, const EvaluationJob& job,
                                           bool keypoints_from_truth = false) {
   const EvaluationTarget& target = plan.targets.at(size_t(job.target));
+  if (plan.joints && keypoints_from_truth) throw std::invalid_argument(job.sequence + ": driven by joints or by keypoints from the truth, not both");
   EvaluationFrames f;
   if (job.generated >= 0) {
     const Sequence& g = plan.generated.at(size_t(job.generated));
     for (const Eigen::MatrixXd& X : g.frames) f.truth.push_back(target_frame(target, X, job.sequence));
-    f.keypoints = g.keypoints;
+    f.keypoints = plan.joints ? g.joints : g.keypoints;
   } else if (job.md2_first >= 0) {
     const auto first = plan.md2.frames.begin() + job.md2_first;
     const std::vector<Eigen::MatrixXd> raw(first, first + job.md2_count);
@@ -224,7 +232,7 @@ inline EvaluationFrames evaluation_frames(const EvaluationPlan& plan, const Data
   } else {
     SequenceWindow w = loader.window(job.sequence, 0, loader.num_frames(job.sequence));
     for (const Eigen::MatrixXd& X : w.frames) f.truth.push_back(target_frame(target, X, loader.root() + "/" + job.sequence + "/frames.npy"));
-    f.keypoints = std::move(w.keypoints);
+    f.keypoints = plan.joints ? loader.joints(job.sequence) : std::move(w.keypoints);
   }
   if (keypoints_from_truth) f.keypoints = keypoint_sequence(f.truth, target.rest.F, target.annotation);
   if (!f.keypoints.allFinite()) throw std::runtime_error(job.sequence + ": keypoints hold NaN or Inf");

@@ -81,6 +81,17 @@ class DatasetLoader {
     return keypoint_annotation_from_json(m["annotation"], m["faces"].get<int>(), dir(seq) + "/meta.json annotation");
   }
 
+  // The skeleton's joints of a generated sequence, T by 66, and where they stand at its rest mesh,
+  // 22 by 3 (sequence.hpp); throw naming the file for a sequence without them (an MD2's, or a data
+  // set made before they were written).
+  Eigen::MatrixXd joints(const std::string& seq) const { return read_sequence_joints(dir(seq), num_frames(seq)); }
+  KeypointMatrix rest_joints(const std::string& seq) const {
+    const nlohmann::json m = meta(seq);
+    if (!m.contains("rest_joints"))
+      throw std::runtime_error(dir(seq) + "/meta.json: no 'rest_joints' (an MD2's sequence, or a data set made before 2026-12-25: make it again)");
+    return rest_joints_from_json(m["rest_joints"], dir(seq) + "/meta.json");
+  }
+
   // Frames and keypoints [t0, t0 + W): only those bytes are read.
   SequenceWindow window(const std::string& seq, int t0, int W) const {
     const nlohmann::json m = meta(seq);

@@ -2,8 +2,11 @@
 // A mesh sequence: a rest mesh, T deformed frames, and the keypoints extracted from those frames
 // through a face annotation (exactly as for a real mesh). On disk a folder holds rest.obj,
 // frames.npy (T×|V|×3 float32), keypoints.npy (T×22×3 float32) and meta.json (fps, source,
-// character, motion category, keypoint annotation, counts).
+// character, motion category, keypoint annotation, counts); a generated sequence also holds its
+// skeleton's joints, joints.npy (T×22×3 float32) and meta.json's rest_joints (22×3, where the rest
+// mesh stands): the motion as mocap measures it, joint centres rather than the annotation's keypoints.
 #include <Eigen/Core>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +17,7 @@
 #include "smf/io/atomic_file.hpp"
 #include "smf/data/synth/character.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
+#include "smf/data/keypoints/keypoint_skinning.hpp"  // KeypointMatrix
 #include "smf/data/keypoints/keypoints.hpp"
 #include "smf/data/synth/motion.hpp"
 #include "smf/io/npy.hpp"
@@ -33,6 +37,8 @@ struct Sequence {
   KeypointAnnotation annotation;
   std::vector<Eigen::MatrixXd> frames;  // T poses, each #V by 3
   Eigen::MatrixXd keypoints;            // T by 66 (keypoints.hpp layout)
+  Eigen::MatrixXd joints;               // T by 66, the skeleton's joints in SMPL order; 0 by 0 where unknown (an MD2)
+  KeypointMatrix rest_joints = KeypointMatrix::Zero();  // 22 by 3, the joints at the rest mesh (with joints)
   nlohmann::json extra = nlohmann::json::object();  // more meta.json fields (kind, seeds, ...)
 
   int num_frames() const { return int(frames.size()); }
@@ -59,7 +65,13 @@ inline Sequence animate(const Character& ch, const Motion& motion, const Keypoin
   s.rest = ch.rest;
   s.annotation = annotation;
   s.frames.reserve(size_t(motion.num_frames()));
-  for (const Pose& p : motion.poses) s.frames.push_back(linear_blend_skinning(ch.bind.V, ch.weights, ch.skeleton, forward_kinematics(ch.skeleton, p)));
+  s.joints.resize(motion.num_frames(), 3 * kNumKeypoints);
+  s.rest_joints = ch.rest_joints;
+  for (const Pose& p : motion.poses) {
+    const PosedSkeleton posed = forward_kinematics(ch.skeleton, p);
+    s.frames.push_back(linear_blend_skinning(ch.bind.V, ch.weights, ch.skeleton, posed));
+    for (int j = 0; j < kNumKeypoints; ++j) s.joints.block<1, 3>(Eigen::Index(s.frames.size()) - 1, 3 * j) = posed.joints.row(j);
+  }
   if (secondary.amplitude > 0) {
     add_secondary_motion(s.frames, flesh_weights(ch.bind, ch.skeleton), motion.fps, secondary);
     s.extra["secondary_motion"] = {{"amplitude", secondary.amplitude}, {"frequency", secondary.frequency}, {"damping", secondary.damping}};
@@ -67,6 +79,40 @@ inline Sequence animate(const Character& ch, const Motion& motion, const Keypoin
   s.keypoints = keypoint_sequence(s.frames, ch.rest.F, annotation);
   s.extra["kind"] = body_kind_name(ch.skeleton.shape.kind);
   return s;
+}
+
+inline nlohmann::json rest_joints_json(const KeypointMatrix& J) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int j = 0; j < kNumKeypoints; ++j) out.push_back({J(j, 0), J(j, 1), J(j, 2)});
+  return out;
+}
+// meta.json's rest_joints (22 rows of 3 finite numbers); throws naming `where` and the row.
+inline KeypointMatrix rest_joints_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != size_t(kNumKeypoints))
+    throw std::runtime_error(where + ": 'rest_joints' must be 22 rows of x, y, z");
+  KeypointMatrix J;
+  for (int r = 0; r < kNumKeypoints; ++r) {
+    const nlohmann::json& row = j[size_t(r)];
+    if (!row.is_array() || row.size() != 3) throw std::runtime_error(where + ": 'rest_joints' row " + std::to_string(r) + " must be 3 numbers");
+    for (int c = 0; c < 3; ++c) {
+      if (!row[size_t(c)].is_number() || !std::isfinite(row[size_t(c)].get<double>()))
+        throw std::runtime_error(where + ": 'rest_joints' row " + std::to_string(r) + " must be 3 finite numbers");
+      J(r, c) = row[size_t(c)].get<double>();
+    }
+  }
+  return J;
+}
+// A sequence folder's joints.npy, T by 66; throws naming the file if it is missing or misshapen.
+inline Eigen::MatrixXd read_sequence_joints(const std::string& dir, int T) {
+  const std::string path = dir + "/joints.npy";
+  if (!std::filesystem::is_regular_file(path))
+    throw std::runtime_error(path + ": missing (meta.json has rest_joints; a data set made before 2026-12-25 has neither: make it again)");
+  int D = 0;
+  Eigen::MatrixXd J = read_keypoints_npy(path, &D);
+  if (D != 3 || J.rows() != T || J.cols() != 3 * kNumKeypoints)
+    throw std::runtime_error(path + ": shape must be (" + std::to_string(T) + ", 22, 3)");
+  if (!J.allFinite()) throw std::runtime_error(path + ": holds NaN or Inf");
+  return J;
 }
 
 // Write a sequence folder (created if missing); each file atomically.
@@ -89,6 +135,13 @@ inline void write_sequence(const std::string& dir, const Sequence& s) {
   write_npy<float>(dir + "/frames.npy", buf.data(), {T, V, 3});
   write_keypoints_npy(dir + "/keypoints.npy", s.keypoints, 3);
   nlohmann::json meta = s.extra;
+  if (s.joints.size() > 0) {
+    if (s.joints.rows() != T || s.joints.cols() != 3 * kNumKeypoints)
+      throw std::invalid_argument("write_sequence: " + dir + ": joints are " + std::to_string(s.joints.rows()) + "x" +
+                                  std::to_string(s.joints.cols()) + ", expected " + std::to_string(T) + "x66");
+    write_keypoints_npy(dir + "/joints.npy", s.joints, 3);
+    meta["rest_joints"] = rest_joints_json(s.rest_joints);
+  }
   meta["fps"] = s.fps;
   meta["source"] = s.source;
   meta["character"] = s.character;
@@ -143,8 +196,12 @@ inline Sequence read_sequence(const std::string& dir) {
   s.keypoints = read_keypoints_npy(dir + "/keypoints.npy", &D);
   if (D != 3 || s.keypoints.rows() != T || s.keypoints.cols() != 3 * kNumKeypoints)
     throw std::runtime_error(dir + "/keypoints.npy: shape must be (" + std::to_string(T) + ", 22, 3)");
+  if (meta.contains("rest_joints")) {
+    s.rest_joints = rest_joints_from_json(meta["rest_joints"], dir + "/meta.json");
+    s.joints = read_sequence_joints(dir, T);
+  }
   for (auto it = meta.begin(); it != meta.end(); ++it)
-    if (it.key() != "annotation") s.extra[it.key()] = it.value();
+    if (it.key() != "annotation" && it.key() != "rest_joints") s.extra[it.key()] = it.value();
   return s;
 }
 
