@@ -110,7 +110,7 @@ TEST_CASE("make_dataset: splits, byte-identical per seed, streamed back by the l
     REQUIRE(fs::exists(other));
     CHECK_MESSAGE(bytes(e.path()) == bytes(other), e.path().string());
   }
-  CHECK(files == 4 * calls + 1);
+  CHECK(files == 5 * calls + 1);  // per sequence rest.obj, frames, keypoints, joints, meta.json; split.json
   o.seed = 43;
   o.characters = 1;
   o.holed = o.quadrupeds = 0;
