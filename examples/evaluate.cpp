@@ -23,7 +23,8 @@
 //               another annotation in meta.json (annotate --auto), the motion in that annotation's own keypoints
 //   --joints    drives each sequence by its skeleton's joints (joints.npy), as mocap measures a motion, not by
 //               the keypoints of the annotation it was made with; with --fit-relative turned from the rest
-//               joints onto the target's rest keypoints, as transfer --fit-relative drives a character by a BVH
+//               joints onto the target's joints read back from its annotation, each keypoint turned with its
+//               joint's outgoing bone (fit_keypoints_by_joints), as transfer --fit-relative drives a character by a BVH
 //   --render    OUT/render/SET_SEQUENCE.png for the first sequence of each set: at a third and two
 //               thirds of it, the truth beside each method coloured by its vertex error (green 0 cm,
 //               red 2 cm and above; data/formats/preview.hpp), front and side views
@@ -63,6 +64,7 @@
 
 #include "command_line.hpp"
 #include "smf/data/keypoints/fit_motion.hpp"
+#include "smf/data/keypoints/joints_from_annotation.hpp"
 #include "smf/eval.hpp"
 #include "smf/io/atomic_file.hpp"
 
@@ -275,6 +277,8 @@ int main(int argc, char** argv) {
       for (const smf::Predictor& p : preds) runners.push_back(smf::prepare_predictor(p, target, io));
       std::fprintf(stderr, "evaluate: %s (%lld faces) prepared in %.1f s\n", target.name.c_str(), (long long)target.rest.F.rows(), since(t0));
       const smf::KeypointMatrix target_rest = smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation);  // --fit-*
+      const smf::KeypointMatrix target_joints =  // --joints --fit-relative
+          joints && fit_relative ? smf::joints_from_annotation(target.rest.V, target.rest.F, target.annotation).joints : target_rest;
       for (size_t j = 0; j < jobs.size(); ++j) {
         const smf::EvaluationJob& job = jobs[j];
         if (job.target != int(ti)) continue;
@@ -283,7 +287,9 @@ int main(int argc, char** argv) {
         const std::vector<Eigen::MatrixXd>& gt = frames.truth;
         Eigen::MatrixXd& S = frames.keypoints;
         if (fit_motion) S = smf::fit_keypoints_to_target(S, target_rest, false);  // not turned: the truth keeps the motion's heading
-        if (fit_relative) S = smf::fit_keypoints_relative(S, plan.motion_rest[ti], target_rest);
+        if (fit_relative)
+          S = joints ? smf::fit_keypoints_by_joints(S, plan.motion_rest[ti], target_joints, target_rest)
+                     : smf::fit_keypoints_relative(S, plan.motion_rest[ti], target_rest);
         std::vector<int64_t> shown;  // --render: the first sequence of each set, at 1/3 and 2/3
         if (render && rendered_sets.insert(job.set).second)
           shown = gt.size() < 3 ? std::vector<int64_t>{0} : std::vector<int64_t>{int64_t(gt.size()) / 3, 2 * int64_t(gt.size()) / 3};
@@ -367,8 +373,9 @@ int main(int argc, char** argv) {
           << "L2-δV in cm, L2-J (restricted Jacobians, no unit), L2-N in degrees; every character scaled to 1.7 m. Each sequence is "
           << (joints ? "driven by its skeleton's joints (joints.npy, --joints) from its first frame" : "driven by its own keypoints from its first frame")
           << (a.count("annotations") ? " (targets annotated by " + a["annotations"] + " where it holds the character)" : std::string())
-          << (fit_relative ? std::string(", turned and stretched bone by bone from the motion's rest ") + (joints ? "joints" : "keypoints") +
-                                 " onto the target's rest keypoints (--fit-relative),"
+          << (fit_relative ? std::string(", turned and stretched bone by bone from the motion's rest ") +
+                                 (joints ? "joints onto the target's joints read back from its annotation, each keypoint turned with its joint's outgoing bone (--fit-relative),"
+                                         : "keypoints onto the target's rest keypoints (--fit-relative),")
                            : std::string())
           << (keypoints_from_truth ? " (extracted from its ground-truth meshes through the target's annotation, --keypoints-from-truth)" : "")
           << (fit_motion ? ", fitted first to the bone lengths of the target's annotated rest keypoints (--fit-motion, as transfer does, but not turned),"

@@ -8,7 +8,9 @@
 // --fit-relative FRAME turns the target's rest bones as the motion turns its bones away from its
 // frame FRAME, one that stands as the target's rest pose does (CMU clips open with a T-pose:
 // frame 0 for a T-pose character; fit_keypoints_relative): the annotation then need not agree with
-// the mocap skeleton's joints, but a pose of its own in that frame is carried into every frame.
+// the mocap skeleton's joints, but a pose of its own in that frame is carried into every frame. A BVH's
+// joints drive the target's joints, read back from its annotation, each keypoint turned with the bone
+// leaving its joint (fit_keypoints_by_joints): bones pivot where the body's do.
 // writes DIR/frame_0000.obj ... (one per frame, the target's units), DIR/frames.npy
 // (T x V x 3 float32), and DIR/motion.pc2 with DIR/rest.obj: a point cache in the rest OBJ's
 // vertex order (Blender: import rest.obj, add a Mesh Cache modifier on motion.pc2), and
@@ -25,6 +27,7 @@
 #include "command_line.hpp"
 
 #include "smf/data/keypoints/fit_motion.hpp"
+#include "smf/data/keypoints/joints_from_annotation.hpp"
 #include "smf/data/keypoints/keypoint_annotation.hpp"
 #include "smf/data/formats/preview.hpp"
 #include "smf/model/glb_frame_sink.hpp"
@@ -111,7 +114,12 @@ int main(int argc, char** argv) {
     const auto& target = inference.target();
     if (rest_frame >= 0) {
       const smf::KeypointMatrix rest = smf::keypoint_frame(motion.keypoints, rest_frame);
-      motion.keypoints = smf::fit_keypoints_relative(motion.keypoints, rest, target.rest_keypoints, true);
+      if (motion.joints) {  // a BVH's joints onto the target's joints, read back from its annotation
+        const smf::KeypointMatrix joints = smf::joints_from_annotation(mesh.V * target.scale, mesh.F, annotation).joints;
+        motion.keypoints = smf::fit_keypoints_by_joints(motion.keypoints, rest, joints, target.rest_keypoints, true);
+      } else {
+        motion.keypoints = smf::fit_keypoints_relative(motion.keypoints, rest, target.rest_keypoints, true);
+      }
     } else if (fit && motion.dim == 3) {
       motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
     }

@@ -11,7 +11,7 @@
 # motion's; and turned bone by bone from the motion's rest keypoints onto the annotation's
 # (evaluate --fit-relative, with --annotations), which needs the motion's rest pose. Last, as a user's
 # transfer is driven: by the skeleton's joints (evaluate --joints, as mocap measures the motion), turned
-# bone by bone onto each annotation's rest keypoints (--fit-relative): neither annotation holds the motion.
+# bone by bone onto the joints read back from each annotation (--fit-relative): neither annotation holds the motion.
 #   bash eval/annotation/end_to_end.sh [BUILD_DIR] [DATA_DIR] [OUT_DIR [NAME=MODEL.smfc ...]]
 #   (further models beside the bundled SMF (3D), each a row of the table)
 #   (defaults build, /work/data/smf_v2 (bodies in the T-pose, which --auto reads: on smf_v4 it
@@ -123,9 +123,10 @@ for (s, m), v in rows["exact"].items():
     print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} | {ao:.2f} | {ao / v:.2f} | {er:.2f} | {ar:.2f} | {ar / er:.2f} |")
 print("\nAs a user's transfer is driven: by the skeleton's joints (the generated motions' joints.npy, as mocap")
 print("measures a motion; evaluate --joints), turned and stretched bone by bone from the skeleton's rest joints onto")
-print("each annotation's rest keypoints (--fit-relative). Neither annotation holds the motion here, so the exact one")
-print("pays for the joints' disagreement with its keypoints too (a surface keypoint moves with both bones of its")
-print("joint, the turned bone moves it with one): the ratio is the cost a user pays for `annotate --auto`.\n")
+print("the joints each annotation's faces were made from (read back by the depth-radius rule), each keypoint's offset")
+print("from its joint turned with the bone leaving the joint (--fit-relative: fit_keypoints_by_joints, as transfer")
+print("--fit-relative drives a character by a BVH). Neither annotation holds the motion here: the ratio is what a")
+print("user pays for `annotate --auto`, whose joints are its own estimate, against the exact annotation's true ones.\n")
 print("| set | method | joints: exact | auto | auto / exact |")
 print("|---|---|---|---|---|")
 for (s, m), ej in rows["exact_joints"].items():

@@ -26,6 +26,16 @@ P22 skeleton_joints(uint64_t seed) {
   // make_skeleton's T-pose of a sampled human: facing +Z, left +X.
   return make_skeleton(sample_body_shape(BodyKind::Human, seed)).joints;
 }
+// A motion's frame: the left forearm (elbow 18 -> wrist 20) swung 60 degrees up by R (about an axis
+// across it: the minimal rotation is that one), the body walked 0.3 m along +Z.
+P22 forearm_swung_and_walked(const P22& rest, Eigen::Matrix3d& R) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(rest.row(20) - rest.row(18)).cross(Eigen::Vector3d::UnitY()).normalized();
+  R = Eigen::AngleAxisd(60 * M_PI / 180, axis).toRotationMatrix();
+  P22 moved = rest;
+  moved.row(20) = rest.row(18) + (rest.row(20) - rest.row(18)) * R.transpose();
+  moved.rowwise() += Eigen::RowVector3d(0, 0, 0.3);
+  return moved;
+}
 }  // namespace
 
 TEST_CASE("fit_keypoints_to_target: the target's own rest pose is left as it is") {
@@ -85,13 +95,8 @@ TEST_CASE("fit_keypoints_to_target: bad input is named") {
 
 TEST_CASE("fit_keypoints_relative: the motion itself from its own rest, the target's rest at the motion's rest") {
   const P22 source = skeleton_joints(9), target = skeleton_joints(2);
-  // a motion: the source's left forearm (elbow 18 -> wrist 20) swung 60 degrees up (about an axis
-  // across it: the minimal rotation is that one), walked 0.3 m
-  P22 moved = source;
-  const Eigen::Vector3d axis = Eigen::Vector3d(source.row(20) - source.row(18)).cross(Eigen::Vector3d::UnitY()).normalized();
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(60 * M_PI / 180, axis).toRotationMatrix();
-  moved.row(20) = source.row(18) + (source.row(20) - source.row(18)) * R.transpose();
-  moved.rowwise() += Eigen::RowVector3d(0, 0, 0.3);
+  Eigen::Matrix3d R;
+  const P22 moved = forearm_swung_and_walked(source, R);
   const Eigen::MatrixXd S = as_rows({source, moved});
   CHECK((fit_keypoints_relative(S, source, source) - S).cwiseAbs().maxCoeff() < 1e-12);  // its own rest: the motion
   const Eigen::MatrixXd fit = fit_keypoints_relative(S, source, target);
@@ -128,6 +133,33 @@ TEST_CASE("fit_keypoints_relative: the motion itself from its own rest, the targ
   Eigen::MatrixXd bad = S;
   bad(1, 7) = INFINITY;
   CHECK_THROWS_WITH_AS(fit_keypoints_relative(bad, source, target), doctest::Contains("NaN or Inf"), std::invalid_argument);
+}
+
+TEST_CASE("fit_keypoints_by_joints: keypoints off their joints turn with the bone leaving the joint") {
+  const P22 source = skeleton_joints(9), joints = skeleton_joints(2);
+  // the target's keypoints 3 cm off its joints, each its own way (as rings and balls on a surface lie)
+  P22 keypoints = joints;
+  for (int k = 0; k < kNumKeypoints; ++k) keypoints.row(k) += 0.03 * Eigen::RowVector3d(std::sin(k), std::cos(2 * k), std::sin(3 * k + 1)).normalized();
+  Eigen::Matrix3d R;
+  const Eigen::MatrixXd S = as_rows({source, forearm_swung_and_walked(source, R)});
+  const Eigen::MatrixXd fit = fit_keypoints_by_joints(S, source, joints, keypoints);
+  CHECK((frame(fit, 0) - keypoints).cwiseAbs().maxCoeff() < 1e-12);  // the motion's rest: the target's rest keypoints
+  // the target's joints move as fit_keypoints_relative moves them; each keypoint keeps its offset,
+  // turned with the bone leaving its joint: the elbow's and the wrist's with the forearm, the
+  // shoulder's with the upper arm, which stays
+  const P22 moved_joints = frame(fit_keypoints_relative(S, source, joints), 1), f1 = frame(fit, 1);
+  for (int k : {18, 20}) CHECK((f1.row(k) - moved_joints.row(k) - (keypoints.row(k) - joints.row(k)) * R.transpose()).norm() < 1e-9);
+  for (int k : {0, 7, 16, 19}) CHECK((f1.row(k) - moved_joints.row(k) - (keypoints.row(k) - joints.row(k))).norm() < 1e-9);
+  // onto the keypoints alone the elbow's keypoint would stay with the upper arm, 2 sin(30 deg) x 3 cm off
+  const P22 onto_keypoints = frame(fit_keypoints_relative(S, source, keypoints), 1);
+  CHECK((onto_keypoints.row(18) - f1.row(18)).norm() == doctest::Approx(0.03).epsilon(0.01));
+  // joints where the keypoints are: fit_keypoints_relative
+  CHECK((fit_keypoints_by_joints(S, source, keypoints, keypoints) - fit_keypoints_relative(S, source, keypoints)).cwiseAbs().maxCoeff() < 1e-12);
+  P22 bad = keypoints;
+  bad(3, 1) = NAN;
+  CHECK_THROWS_WITH_AS(fit_keypoints_by_joints(S, source, joints, bad), doctest::Contains("fit_keypoints_by_joints"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(fit_keypoints_by_joints(Eigen::MatrixXd::Zero(2, 44), source, joints, keypoints), doctest::Contains("66"),
+                       std::invalid_argument);
 }
 
 }  // namespace data_fit_motion_test

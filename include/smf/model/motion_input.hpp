@@ -1,6 +1,6 @@
 #pragma once
 // A keypoint motion from any source the examples take, in the model's units (metres, Y up):
-//   read_keypoint_motion(path, options) -> KeypointMotion {keypoints T by K*D, dim D, fps}
+//   read_keypoint_motion(path, options) -> KeypointMotion {keypoints T by K*D, dim D, fps, joints}
 //     .bvh   forward kinematics through a joint map (CMU's unless options.joint_map names a JSON
 //            map), scaled so that the skeleton's rest pose is options.height tall, resampled to
 //            options.fps when > 0. D = 3.
@@ -36,6 +36,7 @@ struct KeypointMotion {
   Eigen::MatrixXd keypoints;  // T by K*D (keypoints.hpp layout)
   int dim = 3;
   double fps = 30;            // 0 when the source does not say
+  bool joints = false;        // a skeleton's joint centres inside the body (a BVH), not keypoints on its surface
   int64_t num_frames() const { return keypoints.rows(); }
 };
 
@@ -51,7 +52,7 @@ inline KeypointMotion read_keypoint_motion(const std::string& path, const Motion
     const double h = bvh_rest_height(clip);
     if (!(h > 0)) throw std::invalid_argument(path + ": the skeleton's rest pose has no height");
     m.keypoints = bvh_keypoints(clip, opt.joint_map.empty() ? cmu_joint_map() : read_bvh_joint_map(opt.joint_map), opt.height / h);
-    m.dim = 3, m.fps = clip.fps();
+    m.dim = 3, m.fps = clip.fps(), m.joints = true;
   } else if (ext == ".npy") {
     m.keypoints = read_keypoints_npy(path, &m.dim);
     m.fps = 0;
