@@ -12,7 +12,9 @@
 //   --fit-motion drives each target as transfer does: the keypoints brought to the bone lengths of
 //               the target's annotated rest keypoints first (data/keypoints/fit_motion.hpp; not turned
 //               to its facing, which the ground truth does not follow); what an annotation that is not
-//               the truth's (annotate --auto) costs a user
+//               the truth's (annotate --auto) costs a user; with --joints the target's joints read back
+//               from its annotation take the bone lengths, each keypoint's offset turned with its joint's
+//               outgoing bone (fit_keypoints_to_target_by_joints), as transfer drives a character by a BVH
 //   --fit-relative drives each target by the motion's bones turned and stretched from the motion's own
 //               rest keypoints (its annotation's on the rest mesh) onto the target's rest bones
 //               (fit_keypoints_relative): the target's rest pose at the motion's rest pose
@@ -277,8 +279,8 @@ int main(int argc, char** argv) {
       for (const smf::Predictor& p : preds) runners.push_back(smf::prepare_predictor(p, target, io));
       std::fprintf(stderr, "evaluate: %s (%lld faces) prepared in %.1f s\n", target.name.c_str(), (long long)target.rest.F.rows(), since(t0));
       const smf::KeypointMatrix target_rest = smf::keypoint_positions(target.rest.V, target.rest.F, target.annotation);  // --fit-*
-      const smf::KeypointMatrix target_joints =  // --joints --fit-relative
-          joints && fit_relative ? smf::joints_from_annotation(target.rest.V, target.rest.F, target.annotation).joints : target_rest;
+      const smf::KeypointMatrix target_joints =  // --joints with --fit-relative or --fit-motion
+          joints && (fit_relative || fit_motion) ? smf::joints_from_annotation(target.rest.V, target.rest.F, target.annotation).joints : target_rest;
       for (size_t j = 0; j < jobs.size(); ++j) {
         const smf::EvaluationJob& job = jobs[j];
         if (job.target != int(ti)) continue;
@@ -286,7 +288,8 @@ int main(int argc, char** argv) {
         smf::EvaluationFrames frames = smf::evaluation_frames(plan, loader, job, keypoints_from_truth);
         const std::vector<Eigen::MatrixXd>& gt = frames.truth;
         Eigen::MatrixXd& S = frames.keypoints;
-        if (fit_motion) S = smf::fit_keypoints_to_target(S, target_rest, false);  // not turned: the truth keeps the motion's heading
+        if (fit_motion)  // not turned: the truth keeps the motion's heading
+          S = joints ? smf::fit_keypoints_to_target_by_joints(S, target_joints, target_rest, false) : smf::fit_keypoints_to_target(S, target_rest, false);
         if (fit_relative)
           S = joints ? smf::fit_keypoints_by_joints(S, plan.motion_rest[ti], target_joints, target_rest)
                      : smf::fit_keypoints_relative(S, plan.motion_rest[ti], target_rest);
@@ -378,7 +381,8 @@ int main(int argc, char** argv) {
                                          : "keypoints onto the target's rest keypoints (--fit-relative),")
                            : std::string())
           << (keypoints_from_truth ? " (extracted from its ground-truth meshes through the target's annotation, --keypoints-from-truth)" : "")
-          << (fit_motion ? ", fitted first to the bone lengths of the target's annotated rest keypoints (--fit-motion, as transfer does, but not turned),"
+          << (fit_motion ? (joints ? std::string(", fitted first to the bone lengths of the target's joints read back from its annotation, each keypoint's offset turned with its joint's outgoing bone (--fit-motion, as transfer does, but not turned),")
+                                   : std::string(", fitted first to the bone lengths of the target's annotated rest keypoints (--fit-motion, as transfer does, but not turned),"))
                          : "")
           << " and compared with its ground-truth meshes"
           << (centred ? ", both centred per frame (placement errors left out, as the trainer's validation measures)" : std::string(" as placed (") + smf::placement_name(io.placement) + " placement, placement.hpp)")

@@ -4,7 +4,9 @@
 //            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit | --fit-relative FRAME] [--no-obj] [--preview PNG] --out DIR
 // --preview writes a contact sheet of 8 evenly spaced frames (front and side views, data/formats/preview.hpp).
 // A 3D motion is first fitted to the target (data/keypoints/fit_motion.hpp: the target's bone lengths, the
-// motion's heading turned to the target's facing); --no-fit plays its keypoints as they are;
+// motion's heading turned to the target's facing; a BVH's joints onto the target's joints read back from
+// its annotation, each keypoint's offset from its joint turned with the bone leaving the joint); --no-fit
+// plays its keypoints as they are;
 // --fit-relative FRAME turns the target's rest bones as the motion turns its bones away from its
 // frame FRAME, one that stands as the target's rest pose does (CMU clips open with a T-pose:
 // frame 0 for a T-pose character; fit_keypoints_relative): the annotation then need not agree with
@@ -112,16 +114,18 @@ int main(int argc, char** argv) {
     const std::string out = a["out"];
     std::filesystem::create_directories(out);
     const auto& target = inference.target();
+    // a BVH's joints drive the target's joints, read back from its annotation (network units)
+    auto target_joints = [&] { return smf::joints_from_annotation(mesh.V * target.scale, mesh.F, annotation).joints; };
     if (rest_frame >= 0) {
       const smf::KeypointMatrix rest = smf::keypoint_frame(motion.keypoints, rest_frame);
-      if (motion.joints) {  // a BVH's joints onto the target's joints, read back from its annotation
-        const smf::KeypointMatrix joints = smf::joints_from_annotation(mesh.V * target.scale, mesh.F, annotation).joints;
-        motion.keypoints = smf::fit_keypoints_by_joints(motion.keypoints, rest, joints, target.rest_keypoints, true);
+      if (motion.joints) {
+        motion.keypoints = smf::fit_keypoints_by_joints(motion.keypoints, rest, target_joints(), target.rest_keypoints, true);
       } else {
         motion.keypoints = smf::fit_keypoints_relative(motion.keypoints, rest, target.rest_keypoints, true);
       }
     } else if (fit && motion.dim == 3) {
-      motion.keypoints = smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
+      motion.keypoints = motion.joints ? smf::fit_keypoints_to_target_by_joints(motion.keypoints, target_joints(), target.rest_keypoints)
+                                       : smf::fit_keypoints_to_target(motion.keypoints, target.rest_keypoints);
     }
     smf::NpyFrameSink npy((std::filesystem::path(out) / "frames.npy").string(), motion.num_frames(), target.num_vertices());
     smf::Pc2FrameSink pc2((std::filesystem::path(out) / "motion.pc2").string(), motion.num_frames(), target.num_vertices());

@@ -53,12 +53,12 @@ for f in os.listdir(data):
     if os.path.isfile(os.path.join(data, f)):
         os.symlink(os.path.join(data, f), os.path.join(tmp, "auto", f))
 PY
-run() {  # which: exact|auto[_fitted|_own|_relative|_joints]
+run() {  # which: exact|auto[_fitted|_own|_relative|_joints|_joints_fitted]
   local which=$1 src="$data" opts=()
-  case "$which" in auto_relative|auto_joints) opts=(--annotations "$tmp/annotations") ;; auto*) src="$tmp/auto" ;; esac
+  case "$which" in auto_relative|auto_joints*) opts=(--annotations "$tmp/annotations") ;; auto*) src="$tmp/auto" ;; esac
   case "$which" in
+    *_joints_fitted) opts+=(--joints --fit-motion) ;; *_joints) opts+=(--joints --fit-relative) ;;
     *_fitted) opts=(--fit-motion) ;; *_own) opts=(--keypoints-from-truth) ;; *_relative) opts+=(--fit-relative) ;;
-    *_joints) opts+=(--joints --fit-relative) ;;
   esac
   OMP_NUM_THREADS=1 "$build/examples/evaluate" --dataset "$src" "${models[@]}" --keypoint-skinning \
     --no-codes --max-sequences 8 --wks-cache "$tmp/wks_$which" "${opts[@]}" --out "$tmp/$which" > "$tmp/$which.log" 2>&1 || { cat "$tmp/$which.log"; exit 1; }
@@ -90,7 +90,7 @@ run_md2() {  # character, hand|auto|from
     { cat "$tmp/md2_$1_$2.log"; exit 1; }
   cp "$tmp/md2_$1_$2/metrics.csv" "$out/metrics_md2_$1_$2.csv"
 }
-for pair in "exact auto" "exact_fitted auto_fitted" "auto_own exact_relative" "auto_relative md2:sydney:hand" "exact_joints auto_joints" \
+for pair in "exact auto" "exact_fitted auto_fitted" "auto_own exact_relative" "auto_relative md2:sydney:hand" "exact_joints auto_joints" "exact_joints_fitted auto_joints_fitted" \
             "md2:sydney:auto md2:faerie:hand" "md2:faerie:auto md2:sydney:from" "md2:faerie:from md2:BCN_Epileptic:hand" \
             "md2:BCN_Epileptic:auto md2:BCN_Epileptic:from"; do  # two at a time, one core each
   pids=()
@@ -104,7 +104,8 @@ python3 - "$out" <<'PY' | tee "$out/README.md"
 import csv, sys
 out = sys.argv[1]
 rows = {w: {(r["set"], r["model"]): float(r["l2_v_cm"]) for r in csv.DictReader(open(f"{out}/metrics_{w}.csv")) if r["scope"] == "set"}
-        for w in ("exact", "auto", "exact_fitted", "auto_fitted", "auto_own", "exact_relative", "auto_relative", "exact_joints", "auto_joints")}
+        for w in ("exact", "auto", "exact_fitted", "auto_fitted", "auto_own", "exact_relative", "auto_relative", "exact_joints", "auto_joints",
+                  "exact_joints_fitted", "auto_joints_fitted")}
 print("# End-to-end cost of `annotate --auto` (eval/annotation/end_to_end.sh)\n")
 print("L2-V in cm per evaluation set, the data set's exact annotations against each character's automatic one")
 print("(characters refused keep the exact one: annotations.txt); at most 8 sequences per set. unseen_genus1 is the")
@@ -122,16 +123,18 @@ for (s, m), v in rows["exact"].items():
     er, ar = rows["exact_relative"][(s, m)], rows["auto_relative"][(s, m)]
     print(f"| {s} | {m} | {v:.2f} | {a:.2f} | {a / v:.2f} | {ef:.2f} | {af:.2f} | {af / ef:.2f} | {ao:.2f} | {ao / v:.2f} | {er:.2f} | {ar:.2f} | {ar / er:.2f} |")
 print("\nAs a user's transfer is driven: by the skeleton's joints (the generated motions' joints.npy, as mocap")
-print("measures a motion; evaluate --joints), turned and stretched bone by bone from the skeleton's rest joints onto")
-print("the joints each annotation's faces were made from (read back by the depth-radius rule), each keypoint's offset")
-print("from its joint turned with the bone leaving the joint (--fit-relative: fit_keypoints_by_joints, as transfer")
-print("--fit-relative drives a character by a BVH). Neither annotation holds the motion here: the ratio is what a")
-print("user pays for `annotate --auto`, whose joints are its own estimate, against the exact annotation's true ones.\n")
-print("| set | method | joints: exact | auto | auto / exact |")
-print("|---|---|---|---|---|")
+print("measures a motion; evaluate --joints), onto the joints each annotation's faces were made from (read back by")
+print("the depth-radius rule, inside the body: joints_from_annotation), each keypoint's offset from its joint turned")
+print("with the bone leaving the joint. Fitted: the target's joints along the motion's bones with their own lengths")
+print("(--fit-motion: fit_keypoints_to_target_by_joints, as `transfer` drives a character by a BVH); relative: turned")
+print("and stretched bone by bone from the skeleton's rest joints (--fit-relative: fit_keypoints_by_joints, as")
+print("`transfer --fit-relative` does). Neither annotation holds the motion here: the ratio is what a user pays for")
+print("`annotate --auto`, whose joints are its own estimate, against the exact annotation's true ones.\n")
+print("| set | method | joints, fitted: exact | auto | auto / exact | joints, relative: exact | auto | auto / exact |")
+print("|---|---|---|---|---|---|---|---|")
 for (s, m), ej in rows["exact_joints"].items():
-    aj = rows["auto_joints"][(s, m)]
-    print(f"| {s} | {m} | {ej:.2f} | {aj:.2f} | {aj / ej:.2f} |")
+    aj, ejf, ajf = rows["auto_joints"][(s, m)], rows["exact_joints_fitted"][(s, m)], rows["auto_joints_fitted"][(s, m)]
+    print(f"| {s} | {m} | {ejf:.2f} | {ajf:.2f} | {ajf / ejf:.2f} | {ej:.2f} | {aj:.2f} | {aj / ej:.2f} |")
 print("\nThe Quake II characters, artist-made and animated, on all 16 of their animations (198 frames), and")
 print("BCN_Epileptic.X (Debian's assimp-testmodels: rigged, modelled in pieces) on its skeletal animation at 30 fps,")
 print("each driven by the keypoints of the annotation it is measured with, extracted from its animation: the")

@@ -162,4 +162,32 @@ TEST_CASE("fit_keypoints_by_joints: keypoints off their joints turn with the bon
                        std::invalid_argument);
 }
 
+TEST_CASE("fit_keypoints_to_target_by_joints: the target's joints along the motion's bones, its keypoints' offsets turned") {
+  const P22 joints = skeleton_joints(2), source = skeleton_joints(9);
+  P22 keypoints = joints;  // 3 cm off the joints, each its own way
+  for (int k = 0; k < kNumKeypoints; ++k) keypoints.row(k) += 0.03 * Eigen::RowVector3d(std::cos(k), std::sin(2 * k + 1), std::cos(3 * k)).normalized();
+  // the target's own skeleton as the motion: its rest, then the left forearm swung 60 degrees
+  Eigen::Matrix3d R;
+  const Eigen::MatrixXd own = as_rows({joints, forearm_swung_and_walked(joints, R)});
+  const Eigen::MatrixXd fit = fit_keypoints_to_target_by_joints(own, joints, keypoints);
+  CHECK((frame(fit, 0) - keypoints).cwiseAbs().maxCoeff() < 1e-9);
+  const P22 f1 = frame(fit, 1), moved = frame(own, 1);
+  for (int k : {18, 20}) CHECK((f1.row(k) - moved.row(k) - (keypoints.row(k) - joints.row(k)) * R.transpose()).norm() < 1e-9);
+  for (int k : {0, 3, 9, 16, 19}) CHECK((f1.row(k) - moved.row(k) - (keypoints.row(k) - joints.row(k))).norm() < 1e-9);
+  // another skeleton's motion: the target's joints take its bone directions with their own lengths,
+  // so the keypoints' offsets survive where fitting the keypoints themselves tilts them onto the
+  // motion's bones (the pelvis-to-spine keypoint line set on the joints' line)
+  const Eigen::MatrixXd other = as_rows({source});
+  const P22 g = frame(fit_keypoints_to_target_by_joints(other, joints, keypoints, false), 0);
+  const P22 onto_keypoints = frame(fit_keypoints_to_target(other, keypoints, false), 0);
+  const Eigen::RowVector3d spine = g.row(3) - g.row(0), keypoint_spine = onto_keypoints.row(3) - onto_keypoints.row(0);
+  CHECK((spine - (keypoints.row(3) - keypoints.row(0))).norm() < 0.2 * (keypoints.row(3) - keypoints.row(0)).norm());
+  CHECK((keypoint_spine.normalized() - (source.row(3) - source.row(0)).normalized()).norm() < 1e-9);
+  // keypoints at their joints: fit_keypoints_to_target
+  CHECK((fit_keypoints_to_target_by_joints(other, keypoints, keypoints) - fit_keypoints_to_target(other, keypoints)).cwiseAbs().maxCoeff() < 1e-12);
+  P22 bad = keypoints;
+  bad(5, 2) = NAN;
+  CHECK_THROWS_WITH_AS(fit_keypoints_to_target_by_joints(other, joints, bad), doctest::Contains("fit_keypoints_to_target_by_joints"), std::invalid_argument);
+}
+
 }  // namespace data_fit_motion_test

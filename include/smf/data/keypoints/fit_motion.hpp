@@ -16,6 +16,16 @@
 // vertically so frame 0's lowest foot keypoint stays where the motion had it.
 // Mocap played on a character of other proportions then neither stretches its limbs nor faces away.
 //
+//   fit_keypoints_to_target_by_joints(S, target_joints, target_rest, turn = true) -> T by 66
+//     S              a skeleton's joints (mocap: joint centres inside the body)
+//     target_joints  22 by 3 the target's joints at rest (joints_from_annotation)
+// The same for a motion measured as joints: the target's joints take the motion's bone directions
+// with their own lengths, and each keypoint's offset from its joint turns as the bone leaving the
+// joint turned from the target's rest (fit_detail::outgoing_bone); frame 0's lowest foot joint keeps
+// the motion's height. (Fitted onto the keypoints themselves, a spine keypoint 6 cm behind its joint
+// is set on the mocap spine's line: the trunk 6-8 cm off, the arms 10-14, on smf_v2's evaluation sets;
+// by the joints 0.7-1.1 cm, eval/probes/README.md.)
+//
 //   keypoint_frame(S, t) -> 22 by 3, frame t of S
 //
 //   fit_keypoints_relative(S, source_rest, target_rest, turn = false) -> T by 66
@@ -103,36 +113,66 @@ inline double body_size(const KeypointMatrix& P) {
 }
 }  // namespace fit_detail
 
-inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const KeypointMatrix& target_rest, bool turn = true) {
-  if (S.cols() != 3 * kNumKeypoints)
-    throw std::invalid_argument("fit_keypoints_to_target: expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
+namespace fit_detail {
+// The bone a keypoint's faces turn with when it is driven by its joint: the one leaving the joint
+// along the limb or spine (the pelvis: the root's own turn; an extremity: the bone ending there).
+inline const std::array<int, kNumKeypoints>& outgoing_bone() {
+  static const std::array<int, kNumKeypoints> bone = {0, 4, 5, 6, 7, 8, 9, 10, 11, 12, 10, 11, 15, 16, 17, 15, 18, 19, 20, 21, 20, 21};
+  return bone;
+}
+// fit_keypoints_to_target and fit_keypoints_to_target_by_joints: the target's joints (its keypoints,
+// for the first) along the motion's bones, each keypoint's offset from its joint turned as the bone
+// leaving the joint turned from the target's rest.
+inline Eigen::MatrixXd to_target(const Eigen::MatrixXd& S, const KeypointMatrix& target_joints, const KeypointMatrix& target_rest, bool turn,
+                                 const std::string& what) {
+  if (S.cols() != 3 * kNumKeypoints) throw std::invalid_argument(what + ": expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
   if (S.rows() == 0) return S;
-  if (!S.allFinite() || !target_rest.allFinite()) throw std::invalid_argument("fit_keypoints_to_target: keypoints hold NaN or Inf");
+  if (!S.allFinite() || !target_joints.allFinite() || !target_rest.allFinite()) throw std::invalid_argument(what + ": keypoints hold NaN or Inf");
   const KeypointMatrix first = keypoint_frame(S, 0);
-  const double angle = turn ? fit_detail::heading(target_rest, "fit_keypoints_to_target: the target's rest pose") - fit_detail::heading(first, "fit_keypoints_to_target: the motion's frame 0") : 0.0;
+  const double angle = turn ? heading(target_joints, what + ": the target's rest pose") - heading(first, what + ": the motion's frame 0") : 0.0;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const double source_leg = fit_detail::leg_length(first);
-  const double ratio = source_leg > 1e-9 ? fit_detail::leg_length(target_rest) / source_leg : 1.0;
+  const double source_leg = leg_length(first);
+  const double ratio = source_leg > 1e-9 ? leg_length(target_joints) / source_leg : 1.0;
   const Eigen::RowVector3d p0 = first.row(0);
+  const Eigen::Matrix3d rest_frame = pelvis_frame(target_joints);
   const auto& parent = keypoint_parents();
+  const auto& bone = outgoing_bone();
   Eigen::MatrixXd out(S.rows(), S.cols());
+  double lowest_joint = 1e300;  // frame 0's lowest ankle or foot joint
+  std::array<Eigen::Matrix3d, kNumKeypoints> bone_turn;  // each bone's rotation from the target's rest
   for (Eigen::Index t = 0; t < S.rows(); ++t) {
     const KeypointMatrix P = keypoint_frame(S, t);
-    KeypointMatrix Q;
-    Q.row(0) = p0 + ratio * ((P.row(0) - p0) * R.transpose());
+    KeypointMatrix Q, Pt;
+    for (int k = 0; k < kNumKeypoints; ++k) Pt.row(k) = (P.row(k) - p0) * R.transpose();  // turned about frame 0's pelvis
+    Q.row(0) = p0 + ratio * Pt.row(0);
+    bone_turn[0] = pelvis_frame(Pt) * rest_frame.transpose();
     for (int k = 1; k < kNumKeypoints; ++k) {
       const int p = parent[size_t(k)];
-      const Eigen::RowVector3d bone = (P.row(k) - P.row(p)) * R.transpose();
-      const Eigen::RowVector3d rest_bone = target_rest.row(k) - target_rest.row(p);
-      Q.row(k) = Q.row(p) + (bone.norm() > 1e-9 ? Eigen::RowVector3d(bone.normalized() * rest_bone.norm()) : Eigen::RowVector3d(rest_bone * R.transpose()));
+      const Eigen::Vector3d b = (Pt.row(k) - Pt.row(p)).transpose(), rest_bone = (target_joints.row(k) - target_joints.row(p)).transpose();
+      const bool defined = b.norm() > 1e-9 && rest_bone.norm() > 1e-9;
+      bone_turn[size_t(k)] = defined ? Eigen::Matrix3d(rotation_between(bone_turn[size_t(p)] * rest_bone, b) * bone_turn[size_t(p)]) : bone_turn[size_t(p)];
+      Q.row(k) = Q.row(p) + (b.norm() > 1e-9 ? Eigen::RowVector3d(b.normalized().transpose() * rest_bone.norm()) : Eigen::RowVector3d(rest_bone.transpose() * R.transpose()));
     }
-    for (int k = 0; k < kNumKeypoints; ++k) out.block<1, 3>(t, 3 * k) = Q.row(k);
+    if (t == 0)
+      for (int k : {7, 8, 10, 11}) lowest_joint = std::min(lowest_joint, Q(k, 1));
+    for (int k = 0; k < kNumKeypoints; ++k)
+      out.block<1, 3>(t, 3 * k) = Q.row(k) + (target_rest.row(k) - target_joints.row(k)) * bone_turn[size_t(bone[size_t(k)])].transpose();
   }
-  // Feet on the motion's ground: frame 0's lowest ankle or foot keypoint keeps its height.
-  double before = 1e300, after = 1e300;
-  for (int k : {7, 8, 10, 11}) before = std::min(before, first(k, 1)), after = std::min(after, out(0, 3 * k + 1));
-  for (int k = 0; k < kNumKeypoints; ++k) out.col(3 * k + 1).array() += before - after;
+  // Feet on the motion's ground: frame 0's lowest ankle or foot joint keeps its height.
+  double before = 1e300;
+  for (int k : {7, 8, 10, 11}) before = std::min(before, first(k, 1));
+  for (int k = 0; k < kNumKeypoints; ++k) out.col(3 * k + 1).array() += before - lowest_joint;
   return out;
+}
+}  // namespace fit_detail
+
+inline Eigen::MatrixXd fit_keypoints_to_target(const Eigen::MatrixXd& S, const KeypointMatrix& target_rest, bool turn = true) {
+  return fit_detail::to_target(S, target_rest, target_rest, turn, "fit_keypoints_to_target");
+}
+
+inline Eigen::MatrixXd fit_keypoints_to_target_by_joints(const Eigen::MatrixXd& S, const KeypointMatrix& target_joints, const KeypointMatrix& target_rest,
+                                                         bool turn = true) {
+  return fit_detail::to_target(S, target_joints, target_rest, turn, "fit_keypoints_to_target_by_joints");
 }
 
 namespace fit_detail {
@@ -182,12 +222,6 @@ inline void relative_frame(const RelativeFit& f, const KeypointMatrix& P_in, Key
     const double stretch = defined ? s.norm() / s0.norm() : 1.0;
     Q.row(k) = Q.row(p) + stretch * (bone_turn[size_t(k)] * v0).transpose();
   }
-}
-// The bone a keypoint's faces turn with when it is driven by its joint: the one leaving the joint
-// along the limb or spine (the pelvis: the root's own turn; an extremity: the bone ending there).
-inline const std::array<int, kNumKeypoints>& outgoing_bone() {
-  static const std::array<int, kNumKeypoints> bone = {0, 4, 5, 6, 7, 8, 9, 10, 11, 12, 10, 11, 15, 16, 17, 15, 18, 19, 20, 21, 20, 21};
-  return bone;
 }
 }  // namespace fit_detail
 

@@ -20,6 +20,7 @@
 #include "smf/data/keypoints/keypoint_annotation.hpp"  // kDepthRadiusScale
 #include "smf/geom/face_areas.hpp"
 #include "smf/geom/face_centroids.hpp"
+#include "smf/geom/winding_number.hpp"
 
 namespace smf {
 
@@ -35,9 +36,12 @@ struct JointFromFaces {
 // height  the mesh's height (the search's steps and the prior's pull scale with it)
 // used    #V flags: the vertices a depth is measured to (empty: all), as depth_radii
 // scale   the rule's radius over depth (character_annotation's)
+// solid   where given, only joints inside it (winding number over 1/2) are taken: a point just
+//         outside a foot's tip takes the tip's few faces too (smf_v2: ankles and feet read back
+//         outside, 3-14 cm from the joint)
 inline JointFromFaces joint_from_faces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& faces,
                                        const Eigen::RowVector3d& prior, double height, const std::vector<char>& used = {},
-                                       double scale = kDepthRadiusScale) {
+                                       double scale = kDepthRadiusScale, const WindingNumber* solid = nullptr) {
   if (V.cols() != 3 || F.cols() != 3) throw std::invalid_argument("joint_from_faces: V and F must have 3 columns");
   if (faces.empty()) throw std::invalid_argument("joint_from_faces: no faces");
   if (!(height > 0) || !prior.allFinite()) throw std::invalid_argument("joint_from_faces: height must be > 0 and the prior finite");
@@ -80,7 +84,7 @@ inline JointFromFaces joint_from_faces(const Eigen::MatrixXd& V, const Eigen::Ma
         for (int c = -n; c <= n; ++c) {
           const Eigen::RowVector3d j = centre + step * unit * Eigen::RowVector3d(a, b, c);
           const double s = score(j);
-          if (s > best_score) best_score = s, best = j;
+          if (s > best_score && (!solid || (*solid)(j.transpose()) > 0.5)) best_score = s, best = j;
         }
   }
   return {best, jaccard(best)};

@@ -1,6 +1,6 @@
 #pragma once
 // joints_from_annotation(V, F, annotation) -> where each keypoint's joint lies inside the body, read
-// back from its faces by the depth-radius rule (joint_from_faces, searched about the keypoint), the
+// back from its faces by the depth-radius rule (joint_from_faces, searched inside the body about the keypoint), the
 // rule that made the generated characters', `annotate --auto`'s and `--from`'s annotations. A keypoint
 // whose faces are no ball of the rule (a hand annotation's patch) keeps its own position.
 // A skeleton's motion (mocap joints) drives a character through them: fit_keypoints_by_joints.
@@ -32,10 +32,11 @@ inline AnnotationJoints joints_from_annotation(const Eigen::MatrixXd& V, const E
   const double height = mesh_height(V);
   if (!(height > 0)) throw std::invalid_argument("joints_from_annotation: the mesh has no height along Y");
   const KeypointMatrix keypoints = keypoint_positions(V, F, annotation);
+  const WindingNumber solid(V, F);  // joints inside the body only
   AnnotationJoints out;
   out.joints = keypoints;
   for (int k = 0; k < kNumKeypoints; ++k) {
-    const JointFromFaces j = joint_from_faces(V, F, annotation.faces[size_t(k)], keypoints.row(k), height);
+    const JointFromFaces j = joint_from_faces(V, F, annotation.faces[size_t(k)], keypoints.row(k), height, {}, kDepthRadiusScale, &solid);
     out.jaccard[size_t(k)] = j.jaccard;
     out.read[size_t(k)] = j.jaccard >= kJointReadJaccard;
     if (out.read[size_t(k)]) out.joints.row(k) = j.joint;
