@@ -1,12 +1,13 @@
 // transfer: animate a target mesh with a keypoint motion through a trained SMF checkpoint.
 //   transfer --checkpoint model.smf --mesh target.obj|.md2 --annotation keypoints.json
 //            --motion motion.bvh|keypoints.npy|coco.json [--joint-map map.json] [--fps F]
-//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit | --fit-relative FRAME] [--no-obj] [--preview PNG] --out DIR
+//            [--frames N] [--wks-cache DIR] [--face-chunk N] [--placement absolute|relative] [--no-fit | --fit-relative FRAME] [--joints]
+//            [--no-obj] [--preview PNG] --out DIR
 // --preview writes a contact sheet of 8 evenly spaced frames (front and side views, data/formats/preview.hpp).
 // A 3D motion is first fitted to the target (data/keypoints/fit_motion.hpp: the target's bone lengths, the
 // motion's heading turned to the target's facing; a BVH's joints onto the target's joints read back from
-// its annotation, each keypoint's offset from its joint turned with the bone leaving the joint); --no-fit
-// plays its keypoints as they are;
+// its annotation, each keypoint's offset from its joint turned with the bone leaving the joint; --joints says a
+// .npy motion holds joints too); --no-fit plays its keypoints as they are;
 // --fit-relative FRAME turns the target's rest bones as the motion turns its bones away from its
 // frame FRAME, one that stands as the target's rest pose does (CMU clips open with a T-pose:
 // frame 0 for a T-pose character; fit_keypoints_relative): the annotation then need not agree with
@@ -63,13 +64,15 @@ int main(int argc, char** argv) {
   text.add(app, "preview", "a contact sheet of 8 frames (.png)");
   double fps = 0;
   int64_t frames = 0, face_chunk = 0;
-  bool no_obj = false, no_fit = false;
+  bool no_obj = false, no_fit = false, joints = false;
   int64_t rest_frame = -1;
   app.add_option("--fps", fps, "resample a BVH motion to this rate")->check(smf_examples::positive());
   app.add_option("--frames", frames, "at most this many frames")->check(smf_examples::positive());
   app.add_option("--face-chunk", face_chunk, "faces per chunk of inference")->check(smf_examples::positive());
   app.add_flag("--no-obj", no_obj, "no OBJ per frame");
   app.add_flag("--no-fit", no_fit, "play a 3D motion's keypoints as they are (not fitted to the target's bones and facing)");
+  app.add_flag("--joints", joints,
+               "a .npy motion holds a skeleton's joint centres (mocap), not keypoints on a surface: fitted through the target's joints, as a BVH is");
   app.add_option("--fit-relative", rest_frame,
                  "FRAME: turn the target's rest bones as the motion turns its own away from its frame FRAME, one that stands as the target does")
       ->check(smf_examples::non_negative())
@@ -92,6 +95,8 @@ int main(int argc, char** argv) {
     if (motion.dim != config.keypoint_dim)
       throw std::invalid_argument(a["motion"] + ": a " + std::to_string(motion.dim) + "D motion, but " + a["checkpoint"] +
                                   " was trained on " + std::to_string(config.keypoint_dim) + "D keypoints");
+    if (joints && motion.dim != 3) throw std::invalid_argument(a["motion"] + ": --joints needs a 3D motion (it has " + std::to_string(motion.dim) + "D keypoints)");
+    motion.joints = motion.joints || joints;
     if (rest_frame >= 0 && (motion.dim != 3 || rest_frame >= motion.num_frames()))
       throw std::invalid_argument(a["motion"] + ": --fit-relative " + std::to_string(rest_frame) + " needs a 3D motion with that frame (it has " +
                                   std::to_string(motion.num_frames()) + " frames of " + std::to_string(motion.dim) + "D keypoints)");
