@@ -111,9 +111,6 @@ inline double body_size(const KeypointMatrix& P) {
   for (int k : body) sum += (P.row(k) - mean).squaredNorm();
   return std::sqrt(sum / double(body.size()));
 }
-}  // namespace fit_detail
-
-namespace fit_detail {
 // The bone a keypoint's faces turn with when it is driven by its joint: the one leaving the joint
 // along the limb or spine (the pelvis: the root's own turn; an extremity: the bone ending there).
 inline const std::array<int, kNumKeypoints>& outgoing_bone() {
