@@ -30,7 +30,7 @@ TEST_CASE("joints_from_annotation: a generated character's joints read back from
   a.faces[size_t(foot)] = {a.faces[size_t(foot)][0], a.faces[size_t(find_keypoint("head"))][0]};
   const AnnotationJoints patched = joints_from_annotation(ch.rest.V, ch.rest.F, a);
   CHECK_FALSE(patched.read[size_t(foot)]);
-  CHECK(patched.jaccard[size_t(foot)] < kJointReadJaccard);
+  CHECK(patched.jaccard[size_t(foot)] < kRuleJaccard);
   CHECK((patched.joints.row(foot) - keypoint_positions(ch.rest, a).row(foot)).norm() == 0);
   CHECK((patched.joints.row(0) - j.joints.row(0)).norm() == 0);  // the others as before
   CHECK_THROWS_WITH_AS(joints_from_annotation(Eigen::MatrixXd::Zero(4, 2), ch.rest.F, a), doctest::Contains("#V by 3"), std::invalid_argument);

@@ -371,7 +371,6 @@ inline std::vector<char> vertices_of(const Eigen::MatrixXi& F, Eigen::Index num_
 // Rs, Rt  their body frames
 // out   the target's faces, replaced where by_joint becomes true
 // noise   offsets from --auto's joint under this are dropped
-constexpr double kRuleJaccard = 0.8;  // a source keypoint's faces this close to a rule ball are one
 inline void place_by_joints(const Working& S, const Eigen::MatrixXi& Fs, const KeypointAnnotation& source, const Working& T,
                             const Eigen::MatrixXd& Js, const Eigen::MatrixXd& Jt, const Eigen::Matrix3d& Rs, const Eigen::Matrix3d& Rt,
                             double noise, KeypointAnnotation& out, std::array<bool, kNumKeypoints>& by_joint) {

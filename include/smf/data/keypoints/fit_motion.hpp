@@ -173,82 +173,59 @@ inline Eigen::MatrixXd fit_keypoints_to_target_by_joints(const Eigen::MatrixXd& 
 }
 
 namespace fit_detail {
-// fit_keypoints_relative's frame-independent part: the motion's rest turned to the target's facing,
-// the displacement's scale and the rest pose's pelvis frame.
-struct RelativeFit {
-  Eigen::Matrix3d turn;           // about Y, around the source's rest pelvis
-  Eigen::RowVector3d centre;      // the source's rest pelvis
-  KeypointMatrix source_rest;     // turned
-  KeypointMatrix target_rest;
-  double ratio = 1;               // body sizes, target over source
-  Eigen::Matrix3d rest_frame;     // pelvis_frame(source_rest)
-  KeypointMatrix turned(const KeypointMatrix& P) const { return ((P.rowwise() - centre) * turn.transpose()).rowwise() + centre; }
-};
-inline RelativeFit relative_fit(const Eigen::MatrixXd& S, const KeypointMatrix& source_rest, const KeypointMatrix& target_rest, bool turn,
-                                const std::string& what) {
-  if (S.cols() != 3 * kNumKeypoints)
-    throw std::invalid_argument(what + ": expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
-  if (!S.allFinite() || !source_rest.allFinite() || !target_rest.allFinite()) throw std::invalid_argument(what + ": keypoints hold NaN or Inf");
-  RelativeFit f;
-  const double angle = turn ? heading(target_rest, what + ": the target's rest pose") - heading(source_rest, what + ": the motion's rest pose") : 0.0;
-  f.turn = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  f.centre = source_rest.row(0);
-  f.source_rest = f.turned(source_rest);
-  f.target_rest = target_rest;
-  const double source_size = body_size(f.source_rest);
-  f.ratio = source_size > 1e-9 ? body_size(target_rest) / source_size : 1.0;
-  f.rest_frame = pelvis_frame(f.source_rest);
-  return f;
-}
-// One frame P (22 by 3, not yet turned): the target's keypoints Q and each bone's rotation.
-inline void relative_frame(const RelativeFit& f, const KeypointMatrix& P_in, KeypointMatrix& Q, std::array<Eigen::Matrix3d, kNumKeypoints>& bone_turn) {
-  const KeypointMatrix P = f.turned(P_in);
+// fit_keypoints_relative and fit_keypoints_by_joints: the target's joints (its keypoints, for the
+// first) turned and stretched as the motion's bones turn from its rest, each keypoint's offset from
+// its joint turned with the bone leaving the joint.
+inline Eigen::MatrixXd relative(const Eigen::MatrixXd& S, const KeypointMatrix& source_rest_in, const KeypointMatrix& target_joints,
+                                const KeypointMatrix& target_rest, bool turn, const std::string& what) {
+  if (S.cols() != 3 * kNumKeypoints) throw std::invalid_argument(what + ": expected T by 66 3D keypoints, got " + std::to_string(S.cols()) + " columns");
+  if (!S.allFinite() || !source_rest_in.allFinite() || !target_joints.allFinite() || !target_rest.allFinite())
+    throw std::invalid_argument(what + ": keypoints hold NaN or Inf");
+  const double angle = turn ? heading(target_joints, what + ": the target's rest pose") - heading(source_rest_in, what + ": the motion's rest pose") : 0.0;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::RowVector3d c = source_rest_in.row(0);
+  auto turned = [&](const KeypointMatrix& P) -> KeypointMatrix { return ((P.rowwise() - c) * R.transpose()).rowwise() + c; };
+  const KeypointMatrix source_rest = turned(source_rest_in);
+  const double source_size = body_size(source_rest);
+  const double ratio = source_size > 1e-9 ? body_size(target_joints) / source_size : 1.0;
+  const Eigen::Matrix3d rest_frame = pelvis_frame(source_rest);
   const auto& parent = keypoint_parents();
-  Q.row(0) = f.target_rest.row(0) + f.ratio * (P.row(0) - f.source_rest.row(0));
-  bone_turn[0] = pelvis_frame(P) * f.rest_frame.transpose();  // the hips' and spine's turn, twist included
-  for (int k = 1; k < kNumKeypoints; ++k) {
-    const int p = parent[size_t(k)];
-    const Eigen::Vector3d s0 = (f.source_rest.row(k) - f.source_rest.row(p)).transpose();
-    const Eigen::Vector3d s = (P.row(k) - P.row(p)).transpose();
-    const Eigen::Vector3d v0 = (f.target_rest.row(k) - f.target_rest.row(p)).transpose();
-    // the parent's turn, then the least swing that lays the bone along the frame's; a zero-length
-    // bone, at rest or now, turns with its parent and keeps its length
-    const Eigen::Matrix3d& base = bone_turn[size_t(p)];
-    const bool defined = s0.norm() > 1e-9 && s.norm() > 1e-9;
-    bone_turn[size_t(k)] = defined ? Eigen::Matrix3d(rotation_between(base * s0, s) * base) : base;
-    const double stretch = defined ? s.norm() / s0.norm() : 1.0;
-    Q.row(k) = Q.row(p) + stretch * (bone_turn[size_t(k)] * v0).transpose();
+  const auto& bone = outgoing_bone();
+  Eigen::MatrixXd out(S.rows(), S.cols());
+  std::array<Eigen::Matrix3d, kNumKeypoints> bone_turn;  // each bone's rotation in this frame
+  for (Eigen::Index t = 0; t < S.rows(); ++t) {
+    const KeypointMatrix P = turned(keypoint_frame(S, t));
+    KeypointMatrix Q;
+    Q.row(0) = target_joints.row(0) + ratio * (P.row(0) - source_rest.row(0));
+    bone_turn[0] = pelvis_frame(P) * rest_frame.transpose();  // the hips' and spine's turn, twist included
+    for (int k = 1; k < kNumKeypoints; ++k) {
+      const int p = parent[size_t(k)];
+      const Eigen::Vector3d s0 = (source_rest.row(k) - source_rest.row(p)).transpose();
+      const Eigen::Vector3d s = (P.row(k) - P.row(p)).transpose();
+      const Eigen::Vector3d v0 = (target_joints.row(k) - target_joints.row(p)).transpose();
+      // the parent's turn, then the least swing that lays the bone along the frame's; a zero-length
+      // bone, at rest or now, turns with its parent and keeps its length
+      const Eigen::Matrix3d& base = bone_turn[size_t(p)];
+      const bool defined = s0.norm() > 1e-9 && s.norm() > 1e-9;
+      bone_turn[size_t(k)] = defined ? Eigen::Matrix3d(rotation_between(base * s0, s) * base) : base;
+      const double stretch = defined ? s.norm() / s0.norm() : 1.0;
+      Q.row(k) = Q.row(p) + stretch * (bone_turn[size_t(k)] * v0).transpose();
+    }
+    for (int k = 0; k < kNumKeypoints; ++k)
+      out.block<1, 3>(t, 3 * k) = Q.row(k) + (target_rest.row(k) - target_joints.row(k)) * bone_turn[size_t(bone[size_t(k)])].transpose();
   }
+  return out;
 }
 }  // namespace fit_detail
 
 inline Eigen::MatrixXd fit_keypoints_relative(const Eigen::MatrixXd& S, const KeypointMatrix& source_rest, const KeypointMatrix& target_rest,
                                               bool turn = false) {
-  const fit_detail::RelativeFit f = fit_detail::relative_fit(S, source_rest, target_rest, turn, "fit_keypoints_relative");
-  Eigen::MatrixXd out(S.rows(), S.cols());
-  KeypointMatrix Q;
-  std::array<Eigen::Matrix3d, kNumKeypoints> bone_turn;
-  for (Eigen::Index t = 0; t < S.rows(); ++t) {
-    fit_detail::relative_frame(f, keypoint_frame(S, t), Q, bone_turn);
-    for (int k = 0; k < kNumKeypoints; ++k) out.block<1, 3>(t, 3 * k) = Q.row(k);
-  }
-  return out;
+  return fit_detail::relative(S, source_rest, target_rest, target_rest, turn, "fit_keypoints_relative");
 }
 
 inline Eigen::MatrixXd fit_keypoints_by_joints(const Eigen::MatrixXd& S, const KeypointMatrix& source_rest, const KeypointMatrix& target_joints,
                                                const KeypointMatrix& target_rest, bool turn = false) {
-  if (!target_rest.allFinite()) throw std::invalid_argument("fit_keypoints_by_joints: the target's rest keypoints hold NaN or Inf");
-  const fit_detail::RelativeFit f = fit_detail::relative_fit(S, source_rest, target_joints, turn, "fit_keypoints_by_joints");
-  const auto& bone = fit_detail::outgoing_bone();
-  Eigen::MatrixXd out(S.rows(), S.cols());
-  KeypointMatrix Q;
-  std::array<Eigen::Matrix3d, kNumKeypoints> bone_turn;
-  for (Eigen::Index t = 0; t < S.rows(); ++t) {
-    fit_detail::relative_frame(f, keypoint_frame(S, t), Q, bone_turn);
-    for (int k = 0; k < kNumKeypoints; ++k)
-      out.block<1, 3>(t, 3 * k) = Q.row(k) + (target_rest.row(k) - target_joints.row(k)) * bone_turn[size_t(bone[size_t(k)])].transpose();
-  }
-  return out;
+  return fit_detail::relative(S, source_rest, target_joints, target_rest, turn, "fit_keypoints_by_joints");
 }
 
 }  // namespace smf

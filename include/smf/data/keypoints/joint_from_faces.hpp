@@ -24,6 +24,9 @@
 
 namespace smf {
 
+// A keypoint's faces this close (Jaccard) to one ball of the rule were made by it.
+constexpr double kRuleJaccard = 0.8;
+
 struct JointFromFaces {
   Eigen::RowVector3d joint = Eigen::RowVector3d::Zero();
   double jaccard = 0;  // 0..1: 1 when the joint's ball takes exactly `faces` (area-weighted)

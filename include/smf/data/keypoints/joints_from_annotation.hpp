@@ -22,8 +22,6 @@ struct AnnotationJoints {
   std::array<bool, kNumKeypoints> read{};       // false: no ball of the rule takes them; the keypoint's position kept
 };
 
-constexpr double kJointReadJaccard = 0.8;  // a keypoint's faces this close to one ball of the rule were made by it
-
 // V           #V by 3 rest vertices (Y up)
 // F           #F by 3 faces
 // annotation  its 22 keypoints' faces
@@ -38,7 +36,7 @@ inline AnnotationJoints joints_from_annotation(const Eigen::MatrixXd& V, const E
   for (int k = 0; k < kNumKeypoints; ++k) {
     const JointFromFaces j = joint_from_faces(V, F, annotation.faces[size_t(k)], keypoints.row(k), height, {}, kDepthRadiusScale, &solid);
     out.jaccard[size_t(k)] = j.jaccard;
-    out.read[size_t(k)] = j.jaccard >= kJointReadJaccard;
+    out.read[size_t(k)] = j.jaccard >= kRuleJaccard;
     if (out.read[size_t(k)]) out.joints.row(k) = j.joint;
   }
   return out;
